@@ -1,0 +1,192 @@
+"""The SA-FOIB quarter car: two masses, tyre spring, suspension spring and damper, fractional inerter.
+
+Equations (masses from static equilibrium, zero initial state and history)::
+
+    m1 x1'' + c vr + k1 xr + F = 0
+    m2 x2'' - c vr - k1 xr - F + kt (x2 - x0) = 0,     xr = x1 - x2,  vr = xr'
+    F = b(t) D^mu xr = b(t) D^(mu-1) vr                (mu = 2: F = b xr'')
+
+Integration: the trapezoidal rule (Newmark average acceleration), second order and A-stable, so the
+stiff tyre mode is integrated stably without numerical damping.  The inerter enters implicitly: at the
+new time point the fractional derivative is ``w0 vr_new + rest`` (see :mod:`fractional_memory`), so one
+2x2 linear solve per step gives the new accelerations.  mu = 2 has its own exact branch: the inerter
+is then an added mass term ``b e e^T`` in the mass matrix.
+
+Input and switching: over each substep the road input and the inertance are held.  At the start of
+every substep the accelerations are re-evaluated from the state (so a jump of the input or of ``b`` is
+taken exactly, as a right limit), the AVS law picks ``b`` from the sign of ``ar * vr`` there, and the
+step is taken.  The inertance can therefore change at most once per substep, only on the internal grid:
+switching cannot chatter faster than that grid, and cutting the same held input into different
+communication steps that are multiples of the substep gives the same arithmetic.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Dict
+
+from .fractional_memory import CaputoMemory, ExactMemory, FastMemory, SoeKernel
+from .parameters import EXACT, MIN_STEP_DIVISOR, SuspensionParameters
+
+
+class InputError(ValueError):
+    """A road input or step size that the model refuses; the message names the value."""
+
+
+@dataclass
+class Outputs:
+    """All model outputs at one time point (SI units)."""
+
+    body_acceleration: float
+    suspension_deflection: float
+    wheel_dynamic_load: float
+    x1: float
+    x2: float
+    v1: float
+    v2: float
+    relative_velocity: float
+    relative_acceleration: float
+    inerter_force: float
+    inertance: float
+    inertance_state: int
+    switch_count: int
+
+
+def build_memory(p: SuspensionParameters) -> CaputoMemory | None:
+    """The fractional memory that parameter set ``p`` asks for (None for the integer inerter mu = 2)."""
+    if p.mu == 2.0:
+        return None
+    alpha = p.mu - 1.0
+    if p.fractional_memory == EXACT:
+        return ExactMemory(alpha)
+    kernel = SoeKernel.build(alpha, p.internal_step / MIN_STEP_DIVISOR, p.memory_horizon, p.memory_tolerance)
+    return FastMemory(kernel)
+
+
+class QuarterCar:
+    """State and time stepping of the quarter car for one validated parameter set."""
+
+    def __init__(self, params: SuspensionParameters):
+        self.p = params
+        self.memory = build_memory(params)
+        self.time = 0.0
+        self.x1 = self.x2 = self.v1 = self.v2 = 0.0
+        self.frac = 0.0          # D^(mu-1) vr at the current time point (unused for mu = 2)
+        self.high = True         # valve at b_max (ar * vr = 0 >= 0 at rest)
+        self.switch_count = 0
+
+    # --- physics at one time point -----------------------------------------------------------------
+    def _accelerations(self, x0: float, b: float):
+        """Accelerations (a1, a2) and inerter force at the current state for input ``x0`` and inertance ``b``."""
+        p = self.p
+        fs = p.c * (self.v1 - self.v2) + p.k1 * (self.x1 - self.x2)
+        ft = p.kt * (self.x2 - x0)
+        if self.memory is None:
+            det = p.m1 * p.m2 + b * (p.m1 + p.m2)
+            a1 = (-p.m2 * fs - b * ft) / det
+            a2 = (p.m1 * fs - (p.m1 + b) * ft) / det
+            return a1, a2, b * (a1 - a2)
+        force = b * self.frac
+        return -(fs + force) / p.m1, (fs + force - ft) / p.m2, force
+
+    def _inertance(self, high: bool) -> float:
+        return self.p.b_max if high else self.p.b_min
+
+    def outputs(self, x0: float) -> Outputs:
+        """Outputs at the current state with the road input ``x0`` as currently set."""
+        b = self._inertance(self.high)
+        a1, a2, force = self._accelerations(x0, b)
+        return Outputs(
+            body_acceleration=a1, suspension_deflection=self.x1 - self.x2,
+            wheel_dynamic_load=self.p.kt * (self.x2 - x0), x1=self.x1, x2=self.x2, v1=self.v1, v2=self.v2,
+            relative_velocity=self.v1 - self.v2, relative_acceleration=a1 - a2, inerter_force=force,
+            inertance=b, inertance_state=int(self.high), switch_count=self.switch_count)
+
+    # --- time stepping -----------------------------------------------------------------------------
+    def advance(self, x0: float, duration: float) -> None:
+        """Advance by ``duration`` seconds with the road input held at ``x0``.
+
+        The interval is cut into the fewest equal substeps no longer than ``internal_step``.
+        Raises :class:`InputError` (state unchanged) for a non-finite input or an unusable duration.
+        """
+        if not math.isfinite(x0):
+            raise InputError(f"road input x0 = {x0!r} is not allowed; it must be a finite number [m]")
+        h = self.p.internal_step
+        if not (math.isfinite(duration) and duration > 0.0):
+            raise InputError(f"communication step size = {duration!r} s is not allowed; it must be finite and > 0")
+        n = max(1, math.ceil(duration / h - 1e-9))
+        dt = duration / n
+        if dt < h / MIN_STEP_DIVISOR * (1.0 - 1e-12):
+            raise InputError(f"communication step size = {duration!r} s is not allowed; it must be at least "
+                             f"internal_step/{MIN_STEP_DIVISOR:g} = {h / MIN_STEP_DIVISOR!r} s (lower internal_step "
+                             f"for shorter steps)")
+        if n > 10_000_000:
+            raise InputError(f"communication step size = {duration!r} s is not allowed; it would take {n} "
+                             f"internal steps (more than 1e7 per call)")
+        for _ in range(n):
+            self._substep(x0, dt)
+        self.time += duration
+
+    def _substep(self, x0: float, dt: float) -> None:
+        p = self.p
+        b = self._inertance(self.high)
+        a1, a2, _ = self._accelerations(x0, b)
+        if p.control == 1:
+            high = (a1 - a2) * (self.v1 - self.v2) >= 0.0
+            if high != self.high:
+                self.high = high
+                self.switch_count += 1
+                b = self._inertance(high)
+                a1, a2, _ = self._accelerations(x0, b)
+        half = 0.5 * dt
+        quarter = 0.25 * dt * dt
+        # predictors: x_new = xs + quarter a_new, v_new = vs + half a_new
+        vs1 = self.v1 + half * a1
+        vs2 = self.v2 + half * a2
+        xs1 = self.x1 + dt * self.v1 + quarter * a1
+        xs2 = self.x2 + dt * self.v2 + quarter * a2
+        vrs = vs1 - vs2
+        memory = self.memory
+        if memory is None:
+            coupling, extra = b, 0.0
+        else:
+            w0, rest = memory.split(dt)
+            coupling, extra = b * w0 * half, b * (w0 * vrs + rest)
+        fs = p.c * vrs + p.k1 * (xs1 - xs2) + extra
+        r1 = -fs
+        r2 = fs - p.kt * (xs2 - x0)
+        sigma = half * p.c + quarter * p.k1 + coupling
+        s11 = p.m1 + sigma
+        s22 = p.m2 + sigma + quarter * p.kt
+        det = s11 * s22 - sigma * sigma
+        n1 = (s22 * r1 + sigma * r2) / det
+        n2 = (sigma * r1 + s11 * r2) / det
+        self.x1 = xs1 + quarter * n1
+        self.x2 = xs2 + quarter * n2
+        self.v1 = vs1 + half * n1
+        self.v2 = vs2 + half * n2
+        if memory is not None:
+            vr = self.v1 - self.v2
+            self.frac = w0 * vr + rest
+            memory.commit(vr, dt)
+
+    # --- state -------------------------------------------------------------------------------------
+    def get_state(self) -> Dict:
+        """A self-contained copy of the dynamic state (including the fractional memory)."""
+        return {"time": self.time, "x1": self.x1, "x2": self.x2, "v1": self.v1, "v2": self.v2,
+                "frac": self.frac, "high": self.high, "switch_count": self.switch_count,
+                "memory": None if self.memory is None else self.memory.get_state()}
+
+    def set_state(self, state: Dict) -> None:
+        """Restore a state from :meth:`get_state` taken with the same parameters."""
+        values = {k: float(state[k]) for k in ("time", "x1", "x2", "v1", "v2", "frac")}
+        if not all(math.isfinite(v) for v in values.values()):
+            raise ValueError(f"state holds non-finite values: {values}")
+        if (state["memory"] is None) != (self.memory is None):
+            raise ValueError("state's fractional memory does not match this model's order mu")
+        if self.memory is not None:
+            self.memory.set_state(state["memory"])
+        for k, v in values.items():
+            setattr(self, k, v)
+        self.high = bool(state["high"])
+        self.switch_count = int(state["switch_count"])

@@ -1,0 +1,55 @@
+"""The suspension parameter set the harness works with (the physical parameters of the FMU).
+
+Names and defaults are those of the FMU's parameters (DESIGN.md section 2); a test checks that they
+agree with the start values in the built FMU's modelDescription.xml.  Validation of ranges is the
+FMU's job: the harness passes values through and reports what the FMU refuses.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, replace
+
+
+@dataclass(frozen=True)
+class Suspension:
+    """SA-FOIB quarter-car parameters [SI units]; ``control`` is 1 for AVS, 0 for passive."""
+
+    m1: float = 320.0
+    m2: float = 45.0
+    k1: float = 22000.0
+    kt: float = 190000.0
+    c: float = 1500.0
+    mu: float = 1.7
+    lambda_max: float = 0.1
+    lambda_min: float = 0.0
+    control: int = 1
+
+    @property
+    def b_max(self) -> float:
+        """Large inertance b_max = lambda_max m1 [kg]."""
+        return self.lambda_max * self.m1
+
+    @property
+    def b_min(self) -> float:
+        """Small inertance b_min = lambda_min m1 [kg]."""
+        return self.lambda_min * self.m1
+
+    @property
+    def is_linear(self) -> bool:
+        """True when the inertance cannot switch (passive control or equal ratios)."""
+        return self.control == 0 or self.lambda_max == self.lambda_min
+
+    def with_(self, **changes) -> "Suspension":
+        """A copy with some parameters changed."""
+        return replace(self, **changes)
+
+    def passive(self) -> "Suspension":
+        """The P-FOIB counterpart: inertance fixed at b_max."""
+        return replace(self, control=0)
+
+    def traditional(self) -> "Suspension":
+        """The traditional spring-damper suspension (no inerter) with the same masses, springs, damper."""
+        return replace(self, lambda_max=0.0, lambda_min=0.0, control=0)
+
+    def as_dict(self) -> dict:
+        """FMU variable name -> value."""
+        return asdict(self)
