@@ -1,0 +1,223 @@
+"""FMI 2.0 co-simulation glue for the SA-FOIB quarter car (pythonfmu slave class).
+
+Only FMI plumbing lives here: variable declarations with units, the model description extras that
+pythonfmu does not write (unit definitions, output dependencies, initial unknowns), the FMI state
+machine checks, validation messages, and the FMU state with its serialisation.  The physics is in
+``safoib_core`` (packed into the FMU's resources beside this file) and is tested without FMI.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Any, Dict, Optional
+from xml.etree.ElementTree import Element, SubElement
+
+from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.enums import Fmi2Status
+
+from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
+from safoib_core.quarter_car import InputError, Outputs, QuarterCar
+
+# name, unit, causality-independent variability, direct dependency on the input x0, description
+OUTPUTS = [
+    ("body_acceleration", "m/s2", "continuous", True, "sprung-mass acceleration x1'' (depends on x0 when mu = 2)"),
+    ("suspension_deflection", "m", "continuous", False, "suspension dynamic deflection x1 - x2"),
+    ("wheel_dynamic_load", "N", "continuous", True, "wheel dynamic load kt (x2 - x0), from the input as last set"),
+    ("x1", "m", "continuous", False, "body displacement from static equilibrium"),
+    ("x2", "m", "continuous", False, "wheel displacement from static equilibrium"),
+    ("v1", "m/s", "continuous", False, "body velocity"),
+    ("v2", "m/s", "continuous", False, "wheel velocity"),
+    ("relative_velocity", "m/s", "continuous", False, "relative velocity vr = v1 - v2"),
+    ("relative_acceleration", "m/s2", "continuous", True, "relative acceleration ar = x1'' - x2''"),
+    ("inerter_force", "N", "continuous", True, "inerter force F = b D^mu xr (depends on x0 when mu = 2)"),
+    ("inertance", "kg", "discrete", False, "inertance b the valve currently selects"),
+    ("inertance_state", "", "discrete", False, "1 while at b_max, 0 while at b_min"),
+    ("switch_count", "", "discrete", False, "number of inertance switches since the start"),
+]
+INTEGER_OUTPUTS = {"inertance_state", "switch_count"}
+
+# SI base-unit exponents of every unit used above
+UNITS = {
+    "m": {"m": 1}, "kg": {"kg": 1}, "s": {"s": 1}, "N": {"kg": 1, "m": 1, "s": -2},
+    "N/m": {"kg": 1, "s": -2}, "N.s/m": {"kg": 1, "s": -1}, "m/s": {"m": 1, "s": -1},
+    "m/s2": {"m": 1, "s": -2}, "1": {},
+}
+
+STATE_HEADER = b"fosusp.SAFOIBSuspension state v1\n"
+
+
+def _escape(message: str) -> str:
+    """Escape a log message for hosts that treat it as a printf format (and '#' for FMI Library hosts)."""
+    return message.replace("%", "%%").replace("#", "##")
+
+
+class SAFOIBSuspension(Fmi2Slave):
+    """Semi-active fractional-order inerter-based quarter-car suspension with AVS control."""
+
+    author = "fosusp developers"
+    description = ("SA-FOIB quarter car: two masses, tyre spring, suspension spring and damper and a "
+                   "fractional-order inerter (Caputo order 1 < mu <= 2) whose inertance switches between "
+                   "lambda_max m1 and lambda_min m1 under acceleration-velocity switch control")
+    version = "0.1.0"
+    license = "MIT"
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=1e-3)
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._values: Dict[str, Any] = {spec.name: spec.default for spec in PARAMETERS}
+        self._x0 = 0.0
+        self._start_time = 0.0
+        self._initialized = False
+        self._car: Optional[QuarterCar] = None
+        self._cache: Optional[Outputs] = None
+
+        for spec in PARAMETERS:
+            kind = Integer if spec.integer else Real
+            self.register_variable(kind(
+                spec.name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
+                description=spec.description + f"; allowed: {spec.allowed()}",
+                getter=(lambda n=spec.name: self._values[n]),
+                setter=(lambda v, n=spec.name: self._set_parameter(n, v))))
+        self.register_variable(Real(
+            "x0", causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
+            description="road displacement under the tyre", getter=lambda: self._x0, setter=self._set_input))
+        for name, _, variability, _, text in OUTPUTS:
+            kind = Integer if name in INTEGER_OUTPUTS else Real
+            self.register_variable(kind(
+                name, causality=Fmi2Causality.output, variability=Fmi2Variability[variability],
+                description=text, getter=(lambda n=name: getattr(self._outputs(), n))))
+
+    # --- logging -----------------------------------------------------------------------------------
+    def _error(self, message: str) -> None:
+        self.log(_escape(f"[{self.instance_name}] {message}"), Fmi2Status.error)
+
+    # --- variables ---------------------------------------------------------------------------------
+    def _set_parameter(self, name: str, value) -> None:
+        if self._initialized:
+            self._error(f"parameter {name} is fixed; it cannot be set after initialisation "
+                        f"(attempted value {value!r})")
+            raise RuntimeError(f"set of fixed parameter {name} after initialisation")
+        self._values[name] = value
+        self._cache = None
+
+    def _set_input(self, value: float) -> None:
+        self._x0 = float(value)
+        self._cache = None
+
+    def _outputs(self) -> Outputs:
+        if self._cache is None:
+            car = self._car
+            if car is None:  # before initialisation: the rest state of the parameters as set so far
+                try:
+                    car = QuarterCar(SuspensionParameters(**self._values))
+                except ParameterError:
+                    car = QuarterCar(SuspensionParameters())
+            self._cache = car.outputs(self._x0)
+        return self._cache
+
+    # --- FMI state machine -------------------------------------------------------------------------
+    def setup_experiment(self, start_time: float, stop_time: Optional[float], tolerance: Optional[float]):
+        self._start_time = float(start_time)
+
+    def exit_initialization_mode(self):
+        try:
+            params = SuspensionParameters(**self._values)
+        except ParameterError as exc:
+            self._error(f"parameter refused: {exc}")
+            raise
+        self._car = QuarterCar(params)
+        self._car.time = self._start_time
+        self._initialized = True
+        self._cache = None
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        car = self._car
+        if not self._initialized or car is None:
+            self._error("doStep called before initialisation finished (call exitInitializationMode first)")
+            return False
+        if abs(current_time - car.time) > 1e-9 * max(1.0, abs(car.time)):
+            self._error(f"doStep at current time {current_time!r} s, but the FMU is at {car.time!r} s")
+            return False
+        try:
+            car.advance(self._x0, step_size)
+        except InputError as exc:
+            self._error(str(exc))
+            return False
+        self._cache = None
+        return True
+
+    # --- FMU state ---------------------------------------------------------------------------------
+    def _get_fmu_state(self) -> Dict[str, Any]:
+        return {"parameters": dict(self._values), "x0": self._x0, "start_time": self._start_time,
+                "initialized": self._initialized,
+                "car": None if self._car is None else self._car.get_state()}
+
+    def _set_fmu_state(self, state: Dict[str, Any]):
+        try:
+            if "invalid" in state:
+                raise ValueError(state["invalid"])
+            values = dict(state["parameters"])
+            car = None
+            if state["car"] is not None:
+                car = QuarterCar(SuspensionParameters(**values))
+                car.set_state(state["car"])
+            x0 = float(state["x0"])
+            start_time = float(state["start_time"])
+            initialized = bool(state["initialized"])
+        except (KeyError, TypeError, ValueError) as exc:
+            self._error(f"FMU state refused: it is corrupted or not a state of this model ({exc})")
+            raise ValueError("invalid FMU state") from exc
+        self._values, self._car, self._x0 = values, car, x0
+        self._start_time, self._initialized, self._cache = start_time, initialized, None
+
+    @staticmethod
+    def _fmu_state_to_bytes(state: Dict[str, Any]) -> bytes:
+        payload = json.dumps(state, sort_keys=True, allow_nan=False).encode("utf-8")
+        return STATE_HEADER + hashlib.sha256(payload).hexdigest().encode("ascii") + b"\n" + payload
+
+    @staticmethod
+    def _fmu_state_from_bytes(state: bytes) -> Dict[str, Any]:
+        """Parse serialised state; a damaged buffer yields ``{"invalid": reason}`` for _set_fmu_state to report."""
+        data = bytes(state)
+        if not data.startswith(STATE_HEADER):
+            return {"invalid": f"serialised state does not start with the header {STATE_HEADER!r}"}
+        digest, _, payload = data[len(STATE_HEADER):].partition(b"\n")
+        if hashlib.sha256(payload).hexdigest().encode("ascii") != digest:
+            return {"invalid": f"serialised state of {len(data)} bytes fails its checksum (truncated or altered)"}
+        return json.loads(payload.decode("utf-8"))
+
+    # --- model description -------------------------------------------------------------------------
+    def to_xml(self, model_options: Dict[str, str] = dict()) -> Element:
+        """pythonfmu's description plus units, unit definitions, output dependencies and initial unknowns."""
+        root = super().to_xml(model_options)
+        root.set("numberOfEventIndicators", "0")
+        units = {spec.name: spec.unit for spec in PARAMETERS}
+        units["x0"] = "m"
+        units.update({name: unit for name, unit, *_ in OUTPUTS})
+        index = {}
+        for i, sv in enumerate(root.find("ModelVariables"), start=1):
+            index[sv.get("name")] = i
+            real = sv.find("Real")
+            if real is not None:
+                real.set("unit", units[sv.get("name")])
+
+        definitions = Element("UnitDefinitions")
+        for name, exponents in UNITS.items():
+            unit = SubElement(definitions, "Unit", name=name)
+            SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
+        position = list(root).index(root.find("CoSimulation")) + 1
+        root.insert(position, definitions)
+
+        structure = root.find("ModelStructure")
+        for child in list(structure):
+            structure.remove(child)
+        outputs = SubElement(structure, "Outputs")
+        initial = SubElement(structure, "InitialUnknowns")
+        inputs = str(index["x0"])
+        for name, _, _, feedthrough, _ in OUTPUTS:
+            SubElement(outputs, "Unknown", index=str(index[name]), dependencies=inputs if feedthrough else "")
+        # at initialisation every output may depend on the input and on every parameter
+        knowns = " ".join(str(index[spec.name]) for spec in PARAMETERS) + " " + inputs
+        for name, *_ in OUTPUTS:
+            SubElement(initial, "Unknown", index=str(index[name]), dependencies=knowns)
+        return root

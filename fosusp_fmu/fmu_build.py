@@ -1,0 +1,67 @@
+"""Build, validate and locate the SAFOIBSuspension FMU.
+
+The FMU is built from ``fmu_src/`` of this checkout (the package is installed in editable mode) into
+``dist/SAFOIBSuspension.fmu``.  A digest of the sources is written beside it, so :func:`ensure_fmu`
+rebuilds exactly when the FMU is missing or the sources changed.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCE = ROOT / "fmu_src"
+DIST = ROOT / "dist"
+FMU_NAME = "SAFOIBSuspension.fmu"
+
+
+def source_digest(source: Path = SOURCE) -> str:
+    """SHA-256 over the relative paths and contents of every source file of the FMU."""
+    digest = hashlib.sha256()
+    for path in sorted(p for p in source.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
+        digest.update(str(path.relative_to(source)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def build_fmu(dest: Path = DIST) -> Path:
+    """Build the FMU into ``dest``, validate it with fmpy and return its path.
+
+    Raises RuntimeError listing the validator's problems if there are any.
+    """
+    from fmpy.validation import validate_fmu
+    from pythonfmu import FmuBuilder
+
+    if not (SOURCE / "safoib_fmu.py").exists():
+        raise RuntimeError(f"FMU sources not found under {SOURCE}; install fosusp in editable mode "
+                           f"(pip install -e .) from a checkout")
+    dest.mkdir(parents=True, exist_ok=True)
+    target = dest / FMU_NAME
+    FmuBuilder.build_FMU(
+        SOURCE / "safoib_fmu.py", dest=target, project_files=[SOURCE / "safoib_core"],
+        documentation_folder=SOURCE / "documentation",
+        canGetAndSetFMUstate=True, canSerializeFMUstate=True, canHandleVariableCommunicationStepSize=True)
+    problems = validate_fmu(str(target))
+    if problems:
+        target.unlink()
+        raise RuntimeError(f"fmpy validation of {target} reported {len(problems)} problem(s):\n" + "\n".join(problems))
+    (dest / (FMU_NAME + ".sha256")).write_text(source_digest() + "\n")
+    return target
+
+
+def ensure_fmu(dest: Path = DIST) -> Path:
+    """Path of an up-to-date FMU, building it first if it is missing or older than ``fmu_src/``.
+
+    ``FOSUSP_FMU`` in the environment names a prebuilt FMU to use as it is.
+    """
+    override = os.environ.get("FOSUSP_FMU")
+    if override:
+        path = Path(override)
+        if not path.is_file():
+            raise FileNotFoundError(f"FOSUSP_FMU = {override!r} is not a file")
+        return path
+    target = dest / FMU_NAME
+    stamp = dest / (FMU_NAME + ".sha256")
+    if target.is_file() and stamp.is_file() and stamp.read_text().strip() == source_digest():
+        return target
+    return build_fmu(dest)

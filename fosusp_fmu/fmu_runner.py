@@ -1,0 +1,200 @@
+"""Drive the SAFOIBSuspension FMU in-process through fmpy and return its outputs as numpy arrays.
+
+The harness talks to the model only through FMI.  :class:`FmuSession` extracts the FMU once and
+reuses the extracted folder and the model description for every run (one fresh instance per run,
+freed afterwards), so sweeps pay the extraction cost once.
+
+Input timing: the FMU holds its input over each communication step (it cannot interpolate inputs).
+At every communication point ``t_k`` the session sets ``x0 = road(t_k)`` and reads the outputs (so
+``wheel_dynamic_load`` uses the road there), then sets the value to hold over ``[t_k, t_k + h]`` and
+steps.  Holding the road at the step midpoint keeps the input error second order in ``h``; holding
+``road(t_k)`` instead lags the road by half a step.  :func:`road_samples` gives both arrays.
+"""
+from __future__ import annotations
+
+import ctypes
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Dict, Iterable, Mapping, Optional
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.fmi1 import calloc, free
+from fmpy.logging import addLoggerProxy
+
+from .fmu_build import ensure_fmu
+from .suspension import Suspension
+
+#: outputs recorded by default: every output of the FMU
+OUTPUT_NAMES = (
+    "body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
+    "relative_velocity", "relative_acceleration", "inerter_force", "inertance",
+)
+INTEGER_OUTPUT_NAMES = ("inertance_state", "switch_count")
+
+
+class FmuError(RuntimeError):
+    """The FMU refused a call; the message carries what the FMU logged."""
+
+
+def road_samples(road: Callable[[np.ndarray], np.ndarray], step: float, n_steps: int):
+    """Road values at the communication points ``t_k = k step`` (k = 0..n) and at the step midpoints."""
+    t = np.arange(n_steps + 1) * step
+    return np.asarray(road(t), dtype=float), np.asarray(road(t[:-1] + 0.5 * step), dtype=float)
+
+
+@dataclass
+class Result:
+    """Time series of one run: ``time`` and every output by name, plus the run's metadata."""
+
+    time: np.ndarray
+    outputs: Dict[str, np.ndarray]
+    suspension: Suspension
+    step: float
+    numerics: Dict[str, float] = field(default_factory=dict)
+    x0: Optional[np.ndarray] = None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.outputs[name]
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1] - self.time[0])
+
+
+class FmuSession:
+    """An extracted FMU with its shared library loaded once, ready for many runs in this process.
+
+    Messages the FMU logs are collected in :attr:`log` (cleared at every instantiation) and quoted in
+    the :class:`FmuError` raised when a call fails.
+    """
+
+    def __init__(self, fmu_path: Optional[Path] = None):
+        self.fmu_path = Path(fmu_path) if fmu_path is not None else ensure_fmu()
+        self.model_description = read_model_description(str(self.fmu_path))
+        self.unzip_dir = extract(str(self.fmu_path))
+        self.vr = {v.name: v.valueReference for v in self.model_description.modelVariables}
+        self.types = {v.name: v.type for v in self.model_description.modelVariables}
+        self.log: list[str] = []
+        self._count = 0
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._logger)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(ctypes.byref(self._callbacks))  # formats the printf-style messages
+        self._library = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
+                                  modelIdentifier=self.model_description.coSimulation.modelIdentifier)
+
+    def close(self) -> None:
+        """Unload the shared library and delete the extracted folder."""
+        self._library.freeLibrary()
+        shutil.rmtree(self.unzip_dir, ignore_errors=True)
+
+    def __enter__(self) -> "FmuSession":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --- instances ---------------------------------------------------------------------------------
+    def _logger(self, component, instance_name, status, category, message):
+        self.log.append(message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message))
+
+    def instantiate(self, parameters: Mapping[str, float]) -> FMU2Slave:
+        """A new initialised instance with ``parameters`` (FMU variable name -> value) set.
+
+        Raises :class:`FmuError` with the FMU's logged message when it refuses the parameters.
+        """
+        self._count += 1
+        fmu = self._library
+        fmu.instanceName = f"run{self._count}"
+        self.log.clear()
+        fmu.instantiate(loggingOn=True, callbacks=self._callbacks)
+        try:
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            self.set(fmu, parameters)
+            fmu.exitInitializationMode()
+        except Exception as exc:
+            self.free(fmu)
+            raise FmuError(self._message(exc)) from None
+        return fmu
+
+    @staticmethod
+    def free(fmu: FMU2Slave) -> None:
+        """Free an instance but keep the library loaded for the next one."""
+        fmu.fmi2FreeInstance(fmu.component)
+        fmu.component = None
+
+    def _message(self, exc: Exception) -> str:
+        logged = "; ".join(self.log) if self.log else "no message logged"
+        return f"{exc} -- FMU said: {logged}"
+
+    def set(self, fmu: FMU2Slave, values: Mapping[str, float]) -> None:
+        """Set variables by name (Real or Integer)."""
+        for name, value in values.items():
+            if name not in self.vr:
+                raise KeyError(f"the FMU has no variable {name!r}")
+            if self.types[name] == "Integer":
+                fmu.setInteger([self.vr[name]], [int(value)])
+            else:
+                fmu.setReal([self.vr[name]], [float(value)])
+
+    # --- runs --------------------------------------------------------------------------------------
+    def run(self, suspension: Suspension, x0_points: np.ndarray, x0_held: np.ndarray, step: float,
+            numerics: Optional[Mapping[str, float]] = None,
+            outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES) -> Result:
+        """Simulate ``len(x0_held)`` communication steps of size ``step`` from rest.
+
+        ``x0_points[k]`` is the road at ``t_k`` (used for the outputs there), ``x0_held[k]`` the value held
+        over ``[t_k, t_k+1]``.  ``numerics`` sets the FMU's numerics parameters (internal_step, ...).
+        """
+        x0_points = np.asarray(x0_points, dtype=float)
+        x0_held = np.asarray(x0_held, dtype=float)
+        n = x0_held.size
+        if x0_points.size != n + 1:
+            raise ValueError(f"x0_points has {x0_points.size} values; expected len(x0_held) + 1 = {n + 1}")
+        outputs = tuple(outputs)
+        reals = [o for o in outputs if self.types[o] == "Real"]
+        ints = [o for o in outputs if self.types[o] == "Integer"]
+        fmu = self.instantiate({**suspension.as_dict(), **dict(numerics or {})})
+        try:
+            real_data = np.empty((n + 1, len(reals)))
+            int_data = np.empty((n + 1, len(ints)), dtype=np.int64)
+            x0_vr = (ctypes.c_uint * 1)(self.vr["x0"])
+            x0_value = (ctypes.c_double * 1)()
+            real_vrs = (ctypes.c_uint * len(reals))(*[self.vr[o] for o in reals])
+            int_vrs = (ctypes.c_uint * len(ints))(*[self.vr[o] for o in ints])
+            real_buf = (ctypes.c_double * len(reals))()
+            int_buf = (ctypes.c_int * len(ints))()
+            real_view = np.ctypeslib.as_array(real_buf)
+            int_view = np.ctypeslib.as_array(int_buf)
+            set_real, get_real, get_int, do_step = fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2GetInteger, fmu.fmi2DoStep
+            component = fmu.component
+            t = 0.0
+            for k in range(n + 1):
+                x0_value[0] = x0_points[k]
+                set_real(component, x0_vr, 1, x0_value)
+                get_real(component, real_vrs, len(reals), real_buf)
+                real_data[k] = real_view
+                if ints:
+                    get_int(component, int_vrs, len(ints), int_buf)
+                    int_data[k] = int_view
+                if k == n:
+                    break
+                x0_value[0] = x0_held[k]
+                set_real(component, x0_vr, 1, x0_value)
+                try:
+                    do_step(component, t, step, 1)
+                except Exception as exc:
+                    raise FmuError(f"doStep at t = {t} s failed: {self._message(exc)}") from None
+                t = (k + 1) * step
+        finally:
+            fmu.terminate()
+            self.free(fmu)
+        data = {o: real_data[:, i] for i, o in enumerate(reals)}
+        data.update({o: int_data[:, i] for i, o in enumerate(ints)})
+        return Result(np.arange(n + 1) * step, data, suspension, step, dict(numerics or {}), x0_points)
