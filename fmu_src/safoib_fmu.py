@@ -31,10 +31,12 @@ OUTPUTS = [
     ("relative_acceleration", "m/s2", "continuous", True, "relative acceleration ar = x1'' - x2''"),
     ("inerter_force", "N", "continuous", True, "inerter force F = b D^mu xr (depends on x0 when mu = 2)"),
     ("inertance", "kg", "discrete", False, "inertance b the valve currently selects"),
-    ("inertance_state", "", "discrete", False, "1 while at b_max, 0 while at b_min"),
-    ("switch_count", "", "discrete", False, "number of inertance switches since the start"),
+    ("inertance_state", "", "discrete", False, "1 while the valve selects b_max, 0 otherwise (b_min or sliding)"),
+    ("valve_sliding", "", "discrete", False,
+     "1 while the AVS law is in its sliding regime (equivalent inertance between b_min and b_max)"),
+    ("switch_count", "", "discrete", False, "number of valve mode changes (b_max, b_min, sliding) since the start"),
 ]
-INTEGER_OUTPUTS = {"inertance_state", "switch_count"}
+INTEGER_OUTPUTS = {"inertance_state", "valve_sliding", "switch_count"}
 
 # SI base-unit exponents of every unit used above
 UNITS = {

@@ -33,7 +33,7 @@ OUTPUT_NAMES = (
     "body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
     "relative_velocity", "relative_acceleration", "inerter_force", "inertance",
 )
-INTEGER_OUTPUT_NAMES = ("inertance_state", "switch_count")
+INTEGER_OUTPUT_NAMES = ("inertance_state", "valve_sliding", "switch_count")
 
 
 class FmuError(RuntimeError):

@@ -14,10 +14,20 @@ is then an added mass term ``b e e^T`` in the mass matrix.
 
 Input and switching: over each substep the road input and the inertance are held.  At the start of
 every substep the accelerations are re-evaluated from the state (so a jump of the input or of ``b`` is
-taken exactly, as a right limit), the AVS law picks ``b`` from the sign of ``ar * vr`` there, and the
-step is taken.  The inertance can therefore change at most once per substep, only on the internal grid:
-switching cannot chatter faster than that grid, and cutting the same held input into different
-communication steps that are multiples of the substep gives the same arithmetic.
+taken exactly, as a right limit) and the AVS law ``b = b_max if ar*vr >= 0 else b_min`` picks the valve
+mode there.  Because ``ar`` itself depends on ``b``, the law is read as a Filippov system:
+
+* b_max is consistent if ``ar(b_max) * vr >= 0``, b_min if ``ar(b_min) * vr < 0``;
+* exactly one consistent: take it; both consistent: keep the current mode (no switch);
+* neither consistent (the switching surface ``ar = 0`` attracts from both sides, which happens for
+  mu < 2): the valve is in a sliding regime; it takes the equivalent inertance ``b_eq`` in
+  ``(b_min, b_max)`` that keeps ``ar = 0``, the limit of infinitely fast switching.
+
+For mu = 2 the sign of ``ar`` does not depend on ``b``, so there is never a sliding regime.  Without
+the sliding regime a fixed-step scheme chatters between b_max and b_min on every substep in such
+intervals (measured: hundreds of switches per cycle, growing as 1/step).  Modes change only on the
+internal grid, so the mode sequence depends on the substep only, never on how a held input is cut
+into communication steps that are multiples of it.
 """
 from __future__ import annotations
 
@@ -49,7 +59,12 @@ class Outputs:
     inerter_force: float
     inertance: float
     inertance_state: int
+    valve_sliding: int
     switch_count: int
+
+
+#: valve modes
+MIN, MAX, SLIDING = 0, 1, 2
 
 
 def build_memory(p: SuspensionParameters) -> CaputoMemory | None:
@@ -72,8 +87,9 @@ class QuarterCar:
         self.time = 0.0
         self.x1 = self.x2 = self.v1 = self.v2 = 0.0
         self.frac = 0.0          # D^(mu-1) vr at the current time point (unused for mu = 2)
-        self.high = True         # valve at b_max (ar * vr = 0 >= 0 at rest)
-        self.switch_count = 0
+        self.mode = MAX          # valve mode (ar * vr = 0 >= 0 at rest)
+        self.b = params.b_max    # inertance held over the last substep
+        self.switch_count = 0    # number of valve mode changes
 
     # --- physics at one time point -----------------------------------------------------------------
     def _accelerations(self, x0: float, b: float):
@@ -89,18 +105,44 @@ class QuarterCar:
         force = b * self.frac
         return -(fs + force) / p.m1, (fs + force - ft) / p.m2, force
 
-    def _inertance(self, high: bool) -> float:
-        return self.p.b_max if high else self.p.b_min
-
     def outputs(self, x0: float) -> Outputs:
         """Outputs at the current state with the road input ``x0`` as currently set."""
-        b = self._inertance(self.high)
-        a1, a2, force = self._accelerations(x0, b)
+        a1, a2, force = self._accelerations(x0, self.b)
         return Outputs(
             body_acceleration=a1, suspension_deflection=self.x1 - self.x2,
             wheel_dynamic_load=self.p.kt * (self.x2 - x0), x1=self.x1, x2=self.x2, v1=self.v1, v2=self.v2,
             relative_velocity=self.v1 - self.v2, relative_acceleration=a1 - a2, inerter_force=force,
-            inertance=b, inertance_state=int(self.high), switch_count=self.switch_count)
+            inertance=self.b, inertance_state=int(self.mode == MAX), valve_sliding=int(self.mode == SLIDING),
+            switch_count=self.switch_count)
+
+    def _select_valve(self, x0: float):
+        """Apply the AVS law (Filippov reading, see the module docstring); return the new accelerations."""
+        p = self.p
+        vr = self.v1 - self.v2
+        high = self._accelerations(x0, p.b_max)
+        low = self._accelerations(x0, p.b_min)
+        ar_high = high[0] - high[1]
+        ar_low = low[0] - low[1]
+        max_ok = ar_high * vr >= 0.0
+        min_ok = ar_low * vr < 0.0
+        if max_ok and min_ok:
+            mode = self.mode if self.mode != SLIDING else MAX
+        elif max_ok or min_ok:
+            mode = MAX if max_ok else MIN
+        else:
+            mode = SLIDING
+        if mode != self.mode:
+            self.mode = mode
+            self.switch_count += 1
+        if mode == MAX:
+            self.b = p.b_max
+            return high
+        if mode == MIN:
+            self.b = p.b_min
+            return low
+        # ar is affine in b for mu < 2 (F = b D with D fixed at this instant): interpolate to ar = 0
+        self.b = p.b_min + (p.b_max - p.b_min) * ar_low / (ar_low - ar_high)
+        return self._accelerations(x0, self.b)
 
     # --- time stepping -----------------------------------------------------------------------------
     def advance(self, x0: float, duration: float) -> None:
@@ -129,15 +171,11 @@ class QuarterCar:
 
     def _substep(self, x0: float, dt: float) -> None:
         p = self.p
-        b = self._inertance(self.high)
-        a1, a2, _ = self._accelerations(x0, b)
         if p.control == 1:
-            high = (a1 - a2) * (self.v1 - self.v2) >= 0.0
-            if high != self.high:
-                self.high = high
-                self.switch_count += 1
-                b = self._inertance(high)
-                a1, a2, _ = self._accelerations(x0, b)
+            a1, a2, _ = self._select_valve(x0)
+        else:
+            a1, a2, _ = self._accelerations(x0, self.b)
+        b = self.b
         half = 0.5 * dt
         quarter = 0.25 * dt * dt
         # predictors: x_new = xs + quarter a_new, v_new = vs + half a_new
@@ -174,12 +212,12 @@ class QuarterCar:
     def get_state(self) -> Dict:
         """A self-contained copy of the dynamic state (including the fractional memory)."""
         return {"time": self.time, "x1": self.x1, "x2": self.x2, "v1": self.v1, "v2": self.v2,
-                "frac": self.frac, "high": self.high, "switch_count": self.switch_count,
+                "frac": self.frac, "b": self.b, "mode": self.mode, "switch_count": self.switch_count,
                 "memory": None if self.memory is None else self.memory.get_state()}
 
     def set_state(self, state: Dict) -> None:
         """Restore a state from :meth:`get_state` taken with the same parameters."""
-        values = {k: float(state[k]) for k in ("time", "x1", "x2", "v1", "v2", "frac")}
+        values = {k: float(state[k]) for k in ("time", "x1", "x2", "v1", "v2", "frac", "b")}
         if not all(math.isfinite(v) for v in values.values()):
             raise ValueError(f"state holds non-finite values: {values}")
         if (state["memory"] is None) != (self.memory is None):
@@ -188,5 +226,8 @@ class QuarterCar:
             self.memory.set_state(state["memory"])
         for k, v in values.items():
             setattr(self, k, v)
-        self.high = bool(state["high"])
+        mode = int(state["mode"])
+        if mode not in (MIN, MAX, SLIDING):
+            raise ValueError(f"state's valve mode {mode!r} is not one of {MIN}, {MAX}, {SLIDING}")
+        self.mode = mode
         self.switch_count = int(state["switch_count"])
