@@ -85,6 +85,7 @@ class FmuSession:
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(ctypes.byref(self._callbacks))  # formats the printf-style messages
+        # holds the shared library open for the session's lifetime; instances get wrappers of their own
         self._library = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
                                   modelIdentifier=self.model_description.coSimulation.modelIdentifier)
 
@@ -108,9 +109,13 @@ class FmuSession:
 
         Raises :class:`FmuError` with the FMU's logged message when it refuses the parameters.
         """
+        unknown = sorted(set(parameters) - set(self.vr))
+        if unknown:
+            raise KeyError(f"the FMU has no variable(s) {unknown}; known: {sorted(self.vr)}")
         self._count += 1
-        fmu = self._library
-        fmu.instanceName = f"run{self._count}"
+        fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
+                        modelIdentifier=self.model_description.coSimulation.modelIdentifier,
+                        instanceName=f"run{self._count}")
         self.log.clear()
         fmu.instantiate(loggingOn=True, callbacks=self._callbacks)
         try:
@@ -125,7 +130,7 @@ class FmuSession:
 
     @staticmethod
     def free(fmu: FMU2Slave) -> None:
-        """Free an instance but keep the library loaded for the next one."""
+        """Free an instance; the library stays loaded (the session holds it) for the next one."""
         fmu.fmi2FreeInstance(fmu.component)
         fmu.component = None
 
@@ -136,8 +141,6 @@ class FmuSession:
     def set(self, fmu: FMU2Slave, values: Mapping[str, float]) -> None:
         """Set variables by name (Real or Integer)."""
         for name, value in values.items():
-            if name not in self.vr:
-                raise KeyError(f"the FMU has no variable {name!r}")
             if self.types[name] == "Integer":
                 fmu.setInteger([self.vr[name]], [int(value)])
             else:

@@ -20,8 +20,11 @@ mode there.  Because ``ar`` itself depends on ``b``, the law is read as a Filipp
 * b_max is consistent if ``ar(b_max) * vr >= 0``, b_min if ``ar(b_min) * vr < 0``;
 * exactly one consistent: take it; both consistent: keep the current mode (no switch);
 * neither consistent (the switching surface ``ar = 0`` attracts from both sides, which happens for
-  mu < 2): the valve is in a sliding regime; it takes the equivalent inertance ``b_eq`` in
-  ``(b_min, b_max)`` that keeps ``ar = 0``, the limit of infinitely fast switching.
+  mu < 2): the valve is in a sliding regime, the limit of infinitely fast switching.  There ``ar = 0``:
+  the relative motion is rigid (the trapezoidal rule integrates it exactly as one mass on the tyre
+  spring) and the valve supplies the equivalent inertance ``b_eq`` in ``[b_min, b_max]`` whose force
+  keeps it so (``b_eq`` is found at the start of the substep, where ``ar`` is affine in ``b``).
+  Sliding ends at the first substep start where one mode is consistent again.
 
 For mu = 2 the sign of ``ar`` does not depend on ``b``, so there is never a sliding regime.  Without
 the sliding regime a fixed-step scheme chatters between b_max and b_min on every substep in such
@@ -190,15 +193,19 @@ class QuarterCar:
         else:
             w0, rest = memory.split(dt)
             coupling, extra = b * w0 * half, b * (w0 * vrs + rest)
-        fs = p.c * vrs + p.k1 * (xs1 - xs2) + extra
-        r1 = -fs
-        r2 = fs - p.kt * (xs2 - x0)
-        sigma = half * p.c + quarter * p.k1 + coupling
-        s11 = p.m1 + sigma
-        s22 = p.m2 + sigma + quarter * p.kt
-        det = s11 * s22 - sigma * sigma
-        n1 = (s22 * r1 + sigma * r2) / det
-        n2 = (sigma * r1 + s11 * r2) / det
+        if self.mode == SLIDING:
+            # Filippov sliding: ar = 0 over the step, the car moves as one mass on the tyre spring
+            n1 = n2 = -p.kt * (xs2 - x0) / (p.m1 + p.m2 + quarter * p.kt)
+        else:
+            fs = p.c * vrs + p.k1 * (xs1 - xs2) + extra
+            r1 = -fs
+            r2 = fs - p.kt * (xs2 - x0)
+            sigma = half * p.c + quarter * p.k1 + coupling
+            s11 = p.m1 + sigma
+            s22 = p.m2 + sigma + quarter * p.kt
+            det = s11 * s22 - sigma * sigma
+            n1 = (s22 * r1 + sigma * r2) / det
+            n2 = (sigma * r1 + s11 * r2) / det
         self.x1 = xs1 + quarter * n1
         self.x2 = xs2 + quarter * n2
         self.v1 = vs1 + half * n1

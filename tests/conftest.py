@@ -1,0 +1,27 @@
+"""Shared fixtures: the model core on sys.path (it is tested without FMI) and one extracted FMU per test session."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "fmu_src"))
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    """An up-to-date dist/SAFOIBSuspension.fmu (built from fmu_src/ if missing or stale)."""
+    from fosusp_fmu.fmu_build import ensure_fmu
+
+    return ensure_fmu()
+
+
+@pytest.fixture(scope="session")
+def session(fmu_path):
+    """One extracted FMU with its library loaded, shared by the FMU tests."""
+    from fosusp_fmu.fmu_runner import FmuSession
+
+    with FmuSession(fmu_path) as s:
+        yield s
