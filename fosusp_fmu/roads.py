@@ -244,7 +244,7 @@ class MeasuredRoad:
                     raise ValueError(f"{path}, line {number}: non-numeric value in {','.join(row)!r}; "
                                      f"{allowed} (only line 1 may be a header)") from None
                 if len(point) != 2:
-                    raise ValueError(f"{path}, line {number}: {len(point)} fields in {','.join(row)!r}; {allowed}")
+                    raise ValueError(f"{path}, line {number}: {len(point)} field(s) in {','.join(row)!r}; {allowed}")
                 if not all(math.isfinite(v) for v in point):
                     raise ValueError(f"{path}, line {number}: non-finite value in {','.join(row)!r}; {allowed}")
                 if points and point[0] <= points[-1][0]:
