@@ -90,8 +90,11 @@ class FmuSession:
                                   modelIdentifier=self.model_description.coSimulation.modelIdentifier)
 
     def close(self) -> None:
-        """Unload the shared library and delete the extracted folder."""
-        self._library.freeLibrary()
+        """Delete the extracted folder.
+
+        The shared library stays loaded: pythonfmu's library runs Python objects in this interpreter, and
+        unloading it while any of them is alive crashes the process at garbage collection.
+        """
         shutil.rmtree(self.unzip_dir, ignore_errors=True)
 
     def __enter__(self) -> "FmuSession":
@@ -124,13 +127,15 @@ class FmuSession:
             self.set(fmu, parameters)
             fmu.exitInitializationMode()
         except Exception as exc:
-            self.free(fmu)
+            # The FMU refuses through fmi2Fatal (pythonfmu's only error route outside doStep).  FMI forbids
+            # any further call on the instance, fmi2FreeInstance included, and pythonfmu 0.7.0 corrupts
+            # the interpreter if it is freed: the instance is abandoned.
             raise FmuError(self._message(exc)) from None
         return fmu
 
     @staticmethod
     def free(fmu: FMU2Slave) -> None:
-        """Free an instance; the library stays loaded (the session holds it) for the next one."""
+        """Free an instance (never one that returned fmi2Fatal); the library stays loaded for the next one."""
         fmu.fmi2FreeInstance(fmu.component)
         fmu.component = None
 
