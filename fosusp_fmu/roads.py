@@ -27,7 +27,8 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass, field
+import numbers
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -50,7 +51,7 @@ STARTS = ("zero", "stationary")
 
 
 def _check_speed(speed: float) -> float:
-    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0.0):
+    if isinstance(speed, bool) or not (isinstance(speed, numbers.Real) and math.isfinite(speed) and speed > 0.0):
         raise ValueError(f"speed = {speed!r} is not allowed; the vehicle speed must be a finite number > 0 [m/s]")
     return float(speed)
 
@@ -95,15 +96,19 @@ class RandomRoad:
     convention: str = "unit"
     seed: int = 0
     start: str = "zero"
-    gq: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "gq", iso8608_gq(self.road_class))
+        iso8608_gq(self.road_class)
         _check_speed(self.speed)
         _check_choice("convention", self.convention, tuple(CONVENTIONS))
         _check_choice("start", self.start, STARTS)
 
     # --- the model -----------------------------------------------------------------------------------
+    @property
+    def gq(self) -> float:
+        """Gq(n0) [m^3] of the road class."""
+        return iso8608_gq(self.road_class)
+
     @property
     def cutoff_frequency(self) -> float:
         """f0 = 0.011 u [Hz]."""
@@ -244,7 +249,8 @@ class MeasuredRoad:
                     raise ValueError(f"{path}, line {number}: non-numeric value in {','.join(row)!r}; "
                                      f"{allowed} (only line 1 may be a header)") from None
                 if len(point) != 2:
-                    raise ValueError(f"{path}, line {number}: {len(point)} field(s) in {','.join(row)!r}; {allowed}")
+                    raise ValueError(f"{path}, line {number}: {len(point)} field(s) in {','.join(row)!r}; "
+                                     f"{allowed}")
                 if not all(math.isfinite(v) for v in point):
                     raise ValueError(f"{path}, line {number}: non-finite value in {','.join(row)!r}; {allowed}")
                 if points and point[0] <= points[-1][0]:

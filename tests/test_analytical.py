@@ -20,7 +20,8 @@ INTEGER_ORDER_CASES = [
     pytest.param(DEFAULT.traditional(), RandomRoad(), id="traditional-C-20"),
     pytest.param(DEFAULT.with_(mu=2.0).passive(), RandomRoad(), id="inerter-mu2-lambda0.1"),
     pytest.param(DEFAULT.with_(mu=2.0, lambda_max=1.0, lambda_min=1.0), RandomRoad(), id="inerter-mu2-lambda1"),
-    pytest.param(DEFAULT.with_(c=300.0).traditional(), RandomRoad(road_class="E", speed=30.0), id="light-damping-E-30"),
+    pytest.param(DEFAULT.with_(c=300.0).traditional(), RandomRoad(road_class="E", speed=30.0),
+                 id="light-damping-E-30"),
     pytest.param(DEFAULT.with_(mu=1.5, lambda_max=0.0, lambda_min=0.0), RandomRoad(convention="iso"),
                  id="lambda0-fractional-mu-iso"),
 ]

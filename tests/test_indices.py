@@ -31,7 +31,8 @@ def test_stationary_rms_drops_the_transient():
 
 def test_index_rms_from_series_mapping():
     t = np.arange(0, 10.0, 1e-3)
-    series = {"time": t, "body_acceleration": np.full(t.size, 2.0), "suspension_deflection": -0.01 * np.ones(t.size),
+    series = {"time": t, "body_acceleration": np.full(t.size, 2.0),
+              "suspension_deflection": np.full(t.size, -0.01),
               "wheel_dynamic_load": np.where(t < 1.0, 1e6, 300.0)}
     rms = index_rms(series, transient=1.0)
     assert rms.as_dict() == pytest.approx({"body_acceleration": 2.0, "suspension_deflection": 0.01,
