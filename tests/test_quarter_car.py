@@ -1,0 +1,90 @@
+"""The quarter-car core without FMI: parameters, input checks, grid independence, energy of the AVS law."""
+from __future__ import annotations
+
+import math
+from dataclasses import fields
+
+import numpy as np
+import pytest
+
+from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
+from safoib_core.quarter_car import InputError, QuarterCar
+
+
+def test_parameter_table_and_dataclass_agree():
+    assert [f.name for f in fields(SuspensionParameters)] == [p.name for p in PARAMETERS]
+    defaults = SuspensionParameters()
+    for spec in PARAMETERS:
+        assert getattr(defaults, spec.name) == spec.default, spec.name
+
+
+@pytest.mark.parametrize("changes, text", [
+    ({"mu": 2.5}, "mu = 2.5 is not allowed; allowed: 1 < mu <= 2"),
+    ({"mu": 1.0}, "mu = 1.0 is not allowed"),
+    ({"m2": 0.0}, "m2 = 0.0 is not allowed; allowed: 0 < m2"),
+    ({"c": -1.0}, "c = -1.0 is not allowed; allowed: 0 <= c"),
+    ({"kt": math.inf}, "kt = inf is not allowed"),
+    ({"lambda_min": 0.3}, "lambda_min = 0.3 exceeds lambda_max = 0.1"),
+    ({"control": 2}, "control = 2 is not allowed; allowed: 0 (passive) or 1 (AVS)"),
+    ({"fractional_memory": 0.5}, "fractional_memory = 0.5 is not allowed"),
+])
+def test_invalid_parameters_name_the_value_and_the_range(changes, text):
+    with pytest.raises(ParameterError, match=text.replace("(", r"\(").replace(")", r"\)")):
+        SuspensionParameters(**changes)
+
+
+def test_bad_input_or_step_is_refused_and_leaves_the_state_unchanged():
+    car = QuarterCar(SuspensionParameters())
+    car.advance(0.01, 0.01)
+    before = car.get_state()
+    for x0, step, text in [(math.nan, 1e-3, "x0 = nan"), (0.0, 0.0, "step size = 0.0"),
+                           (0.0, -1.0, "step size = -1.0"), (0.0, math.inf, "step size = inf"),
+                           (0.0, 1e-6, "at least internal_step/64"), (0.0, 1e5, "more than 1e7")]:
+        with pytest.raises(InputError, match=text):
+            car.advance(x0, step)
+        assert car.get_state() == before
+
+
+def test_cutting_a_held_input_differently_gives_the_same_state():
+    """10 ms held values advanced as one call or as 1 ms calls: same substeps, same numbers (1e-13)."""
+    rng = np.random.default_rng(3)
+    held = 0.01 * rng.standard_normal(100)
+    whole = QuarterCar(SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05))
+    pieces = QuarterCar(SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05))
+    for value in held:
+        whole.advance(value, 0.01)
+        for _ in range(10):
+            pieces.advance(value, 0.001)
+    a, b = whole.get_state(), pieces.get_state()
+    for key in ("x1", "x2", "v1", "v2", "frac"):
+        assert a[key] == pytest.approx(b[key], rel=1e-13, abs=1e-18), key
+    assert a["switch_count"] == b["switch_count"]
+
+
+def _energy(car: QuarterCar, x0: float) -> float:
+    p = car.p
+    kinetic = 0.5 * p.m1 * car.v1 ** 2 + 0.5 * p.m2 * car.v2 ** 2
+    potential = 0.5 * p.k1 * (car.x1 - car.x2) ** 2 + 0.5 * p.kt * (car.x2 - x0) ** 2
+    return kinetic + potential
+
+
+def test_without_damping_the_passive_inerter_conserves_energy_and_avs_removes_it():
+    """Free vibration from a 2 cm body offset, no road, c = 0, mu = 2.
+
+    Passive: the energy including the inerter's 1/2 b vr^2 is a quadratic invariant, which the
+    trapezoidal rule conserves exactly for a linear system (checked to 1e-9 relative).  AVS: the valve
+    drops to b_min = 0 only while the inerter would give energy back, so after 2 s (about 3 body
+    periods) at least 10 % of the energy is gone.
+    """
+    for control in (0, 1):
+        p = SuspensionParameters(mu=2.0, c=0.0, lambda_max=0.3, lambda_min=0.0, control=control)
+        car = QuarterCar(p)
+        car.x1 = 0.02
+        e0 = _energy(car, 0.0)
+        for _ in range(4000):
+            car.advance(0.0, 5e-4)
+        energy = _energy(car, 0.0) + 0.5 * car.b * (car.v1 - car.v2) ** 2
+        if control == 0:
+            assert energy == pytest.approx(e0, rel=1e-9)
+        else:
+            assert energy < 0.9 * e0 and car.switch_count > 4
