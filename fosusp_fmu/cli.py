@@ -38,7 +38,7 @@ def _demo(args) -> int:
     suspension = Suspension()
     start = time.perf_counter()
     with FmuSession() as session:
-        result = session.run(suspension, samples.value, samples.midpoint, args.step)
+        result = session.run(suspension, samples)
     wall = time.perf_counter() - start
     rms = index_rms({"time": result.time, **result.outputs}, transient=args.transient)
     summary = {"suspension": suspension.as_dict(), "road": {"class": args.road_class, "speed": args.speed,

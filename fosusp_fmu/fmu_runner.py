@@ -8,7 +8,7 @@ Input timing: the FMU holds its input over each communication step (it cannot in
 At every communication point ``t_k`` the session sets ``x0 = road(t_k)`` and reads the outputs (so
 ``wheel_dynamic_load`` uses the road there), then sets the value to hold over ``[t_k, t_k + h]`` and
 steps.  Holding the road at the step midpoint keeps the input error second order in ``h``; holding
-``road(t_k)`` instead lags the road by half a step.  :func:`road_samples` gives both arrays.
+``road(t_k)`` instead lags the road by half a step.  ``Road.sample_steps`` (:mod:`.roads`) gives both.
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import ctypes
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Dict, Iterable, Mapping, Optional
+from typing import Dict, Iterable, Mapping, Optional
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -26,6 +26,7 @@ from fmpy.fmi1 import calloc, free
 from fmpy.logging import addLoggerProxy
 
 from .fmu_build import ensure_fmu
+from .roads import RoadSamples
 from .suspension import Suspension
 
 #: outputs recorded by default: every output of the FMU
@@ -40,12 +41,6 @@ class FmuError(RuntimeError):
     """The FMU refused a call; the message carries what the FMU logged."""
 
 
-def road_samples(road: Callable[[np.ndarray], np.ndarray], step: float, n_steps: int):
-    """Road values at the communication points ``t_k = k step`` (k = 0..n) and at the step midpoints."""
-    t = np.arange(n_steps + 1) * step
-    return np.asarray(road(t), dtype=float), np.asarray(road(t[:-1] + 0.5 * step), dtype=float)
-
-
 @dataclass
 class Result:
     """Time series of one run: ``time`` and every output by name, plus the run's metadata."""
@@ -55,7 +50,7 @@ class Result:
     suspension: Suspension
     step: float
     numerics: Dict[str, float] = field(default_factory=dict)
-    x0: Optional[np.ndarray] = None
+    road: Optional[RoadSamples] = None
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.outputs[name]
@@ -152,19 +147,20 @@ class FmuSession:
                 fmu.setReal([self.vr[name]], [float(value)])
 
     # --- runs --------------------------------------------------------------------------------------
-    def run(self, suspension: Suspension, x0_points: np.ndarray, x0_held: np.ndarray, step: float,
-            numerics: Optional[Mapping[str, float]] = None,
+    def run(self, suspension: Suspension, road: RoadSamples, numerics: Optional[Mapping[str, float]] = None,
             outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES) -> Result:
-        """Simulate ``len(x0_held)`` communication steps of size ``step`` from rest.
+        """Simulate from rest over the grid of ``road`` (one communication step per grid step).
 
-        ``x0_points[k]`` is the road at ``t_k`` (used for the outputs there), ``x0_held[k]`` the value held
-        over ``[t_k, t_k+1]``.  ``numerics`` sets the FMU's numerics parameters (internal_step, ...).
+        ``road.value[k]`` is the road at ``t_k`` (set when the outputs there are read), ``road.midpoint[k]``
+        the value held over ``[t_k, t_k+1]``.  ``numerics`` sets the FMU's numerics parameters
+        (internal_step, fractional_memory, ...).
         """
-        x0_points = np.asarray(x0_points, dtype=float)
-        x0_held = np.asarray(x0_held, dtype=float)
+        x0_points = np.asarray(road.value, dtype=float)
+        x0_held = np.asarray(road.midpoint, dtype=float)
+        step = road.step
         n = x0_held.size
         if x0_points.size != n + 1:
-            raise ValueError(f"x0_points has {x0_points.size} values; expected len(x0_held) + 1 = {n + 1}")
+            raise ValueError(f"road has {x0_points.size} grid values; expected len(midpoint) + 1 = {n + 1}")
         outputs = tuple(outputs)
         reals = [o for o in outputs if self.types[o] == "Real"]
         ints = [o for o in outputs if self.types[o] == "Integer"]
@@ -205,4 +201,4 @@ class FmuSession:
             self.free(fmu)
         data = {o: real_data[:, i] for i, o in enumerate(reals)}
         data.update({o: int_data[:, i] for i, o in enumerate(ints)})
-        return Result(np.arange(n + 1) * step, data, suspension, step, dict(numerics or {}), x0_points)
+        return Result(np.asarray(road.time, dtype=float), data, suspension, step, dict(numerics or {}), road)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import csv
 import math
 import numbers
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -79,9 +80,37 @@ class RoadSamples:
     value: np.ndarray
     midpoint: np.ndarray
 
+    @property
+    def step(self) -> float:
+        """The grid step h [s]."""
+        return float(self.time[1] - self.time[0])
+
+
+class Road(ABC):
+    """A road input x0(t); subclasses define ``sample(t)`` for increasing times t >= 0."""
+
+    @abstractmethod
+    def sample(self, t) -> np.ndarray:
+        """x0 [m] at the increasing times t [s]."""
+
+    def sample_steps(self, step: float, duration: float) -> RoadSamples:
+        """One path on the grid of step/2 from 0 to ``duration``, split into grid points and step midpoints.
+
+        This is ``sample`` on ``t = j step/2``, so grid values and midpoint values belong to the same
+        path (the exact OU bridge is not needed: the half grid is itself sampled exactly).
+        """
+        if not (math.isfinite(step) and step > 0.0 and math.isfinite(duration) and duration >= step):
+            raise ValueError(f"step = {step!r} s and duration = {duration!r} s are not allowed; need "
+                             f"0 < step <= duration, both finite")
+        n = int(round(duration / step))
+        if not math.isclose(n * step, duration, rel_tol=1e-9):
+            raise ValueError(f"duration = {duration!r} s is not an integer number of steps of {step!r} s")
+        x = self.sample(0.5 * step * np.arange(2 * n + 1))
+        return RoadSamples(time=step * np.arange(n + 1), value=x[0::2], midpoint=x[1::2])
+
 
 @dataclass(frozen=True)
-class RandomRoad:
+class RandomRoad(Road):
     """ISO 8608 random road of class ``road_class`` at ``speed`` [m/s] as an exactly sampled OU process.
 
     ``convention`` is ``"unit"`` (q = 1, default, PSD twice ISO 8608) or ``"iso"`` (q = 1/2, PSD equal
@@ -175,24 +204,10 @@ class RandomRoad:
             x[k] = state
         return x
 
-    def sample_steps(self, step: float, duration: float) -> RoadSamples:
-        """One path on the grid of step/2 from 0 to ``duration``, split into grid points and step midpoints.
-
-        This is ``sample`` on ``t = j step/2``, so grid values and midpoint values belong to the same
-        path (the exact OU bridge is not needed: the half grid is itself sampled exactly).
-        """
-        if not (math.isfinite(step) and step > 0.0 and math.isfinite(duration) and duration >= step):
-            raise ValueError(f"step = {step!r} s and duration = {duration!r} s are not allowed; need "
-                             f"0 < step <= duration, both finite")
-        n = int(round(duration / step))
-        if not math.isclose(n * step, duration, rel_tol=1e-9):
-            raise ValueError(f"duration = {duration!r} s is not an integer number of steps of {step!r} s")
-        x = self.sample(0.5 * step * np.arange(2 * n + 1))
-        return RoadSamples(time=step * np.arange(n + 1), value=x[0::2], midpoint=x[1::2])
 
 
 @dataclass(frozen=True)
-class HarmonicRoad:
+class HarmonicRoad(Road):
     """Harmonic road x0 = amplitude cos(2 pi frequency t), amplitude [m], frequency [Hz] > 0."""
 
     amplitude: float
@@ -210,7 +225,7 @@ class HarmonicRoad:
 
 
 @dataclass(frozen=True)
-class MeasuredRoad:
+class MeasuredRoad(Road):
     """A measured elevation profile driven at constant ``speed``: x0(t) = elevation at distance d0 + u t.
 
     Between profile points the elevation is interpolated linearly; the vehicle starts at the first point

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from fosusp_fmu.fmu_runner import road_samples
+from fosusp_fmu.roads import HarmonicRoad, Road
 from fosusp_fmu.suspension import Suspension
 
 INDICES = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load")
@@ -56,8 +56,8 @@ def steady_state_gains(session, s: Suspension, f: float, step: float = 5e-4, num
     n_measure = int(round(periods / f / step))
     amplitude = 0.01
     omega = 2.0 * math.pi * f
-    points, held = road_samples(lambda t: amplitude * np.cos(omega * t), step, n_settle + n_measure)
-    result = session.run(s, points, held, step, numerics=numerics, outputs=INDICES)
+    road = HarmonicRoad(amplitude, f).sample_steps(step, (n_settle + n_measure) * step)
+    result = session.run(s, road, numerics=numerics, outputs=INDICES)
     t = result.time[n_settle:-1]
     phasor = np.exp(-1j * omega * t)
     return {name: 2.0 * np.mean(result[name][n_settle:-1] * phasor) / amplitude for name in INDICES}
@@ -114,11 +114,16 @@ def test_integration_converges_at_second_order(session):
     assert errors[0] / errors[1] > 3.0 and errors[1] / errors[2] > 3.0, errors
 
 
+class TwoTones(Road):
+    """A body-mode and a wheel-mode sine, so both the slow memory and the fast dynamics are exercised."""
+
+    def sample(self, t):
+        return 0.01 * (np.sin(2 * np.pi * 1.3 * t) + 0.5 * np.sin(2 * np.pi * 9.7 * t + 1.0))
+
+
 def _sa_foib_run(session, numerics, mu=1.7, duration=3.0, step=5e-4):
     s = Suspension(mu=mu, lambda_max=0.2, lambda_min=0.05, control=1)
-    road = lambda t: 0.01 * (np.sin(2 * np.pi * 1.3 * t) + 0.5 * np.sin(2 * np.pi * 9.7 * t + 1.0))
-    points, held = road_samples(road, step, int(round(duration / step)))
-    return session.run(s, points, held, step, numerics=numerics)
+    return session.run(s, TwoTones().sample_steps(step, duration), numerics=numerics)
 
 
 @pytest.mark.parametrize("mu", [1.05, 1.7, 1.99])
@@ -149,8 +154,8 @@ def test_avs_switching_is_bounded_and_converges_as_the_step_shrinks(session):
     for step in (1e-3, 5e-4, 2.5e-4, 1.25e-4):
         n_settle = int(round(4.0 / step))
         n = n_settle + int(round(1.0 / f / step))
-        points, held = road_samples(lambda t: 0.01 * np.cos(2 * np.pi * f * t), step, n)
-        r = session.run(s, points, held, step, numerics={"internal_step": step}, outputs=("switch_count",))
+        road = HarmonicRoad(0.01, f).sample_steps(step, n * step)
+        r = session.run(s, road, numerics={"internal_step": step}, outputs=("switch_count",))
         count = r["switch_count"]
         changes = np.flatnonzero(np.diff(count[n_settle:]))
         assert count[-1] - count[n_settle] == 6

@@ -39,7 +39,8 @@ except ImportError as exc:  # pragma: no cover - depends on the environment
                 f"to run the libcosim interoperability test", allow_module_level=True)
 
 from fosusp_fmu.fmu_build import ensure_fmu
-from fosusp_fmu.fmu_runner import FmuSession, road_samples
+from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.roads import Road, RoadSamples
 from fosusp_fmu.suspension import Suspension
 
 SCRIPT = Path(__file__).parent / "interop" / "libcosim_run.py"
@@ -57,9 +58,14 @@ CASES = {
 }
 
 
-def road(t):
-    """Harmonic road: 3 Hz, amplitude 0.01 m."""
-    return 0.01 * np.sin(2 * np.pi * 3.0 * t)
+class SineRoad(Road):
+    """Harmonic road: 3 Hz, amplitude 0.01 m, starting at 0 like the car."""
+
+    def sample(self, t):
+        return 0.01 * np.sin(2 * np.pi * 3.0 * np.asarray(t))
+
+
+ROAD = SineRoad()
 
 
 @pytest.fixture(scope="module")
@@ -79,8 +85,8 @@ def session(fmu_path):
 @pytest.fixture(scope="module")
 def road_input():
     """(x0 at t_0, x0 held over each step: the road at the step midpoints)."""
-    points, held = road_samples(road, STEP, N_STEPS)
-    return float(points[0]), held
+    samples = ROAD.sample_steps(STEP, N_STEPS * STEP)
+    return float(samples.value[0]), samples.midpoint
 
 
 def run_libcosim(fmu: Path, suspension: Suspension, held: np.ndarray, x0_initial: float, workdir: Path,
@@ -160,8 +166,9 @@ def test_libcosim_matches_fmpy(case, fmu_path, session, road_input, tmp_path):
     assert_agree(lc, fmpy_like_libcosim(session, suspension, held, x0_initial), EXACT_RTOL,
                  "an fmpy loop with libcosim's timing")
 
-    harness = session.run(suspension, np.concatenate([[x0_initial], held]), held, STEP,
-                          outputs=REAL_OUTPUTS + INTEGER_OUTPUTS)
+    libcosim_timing = RoadSamples(time=STEP * np.arange(held.size + 1),
+                                  value=np.concatenate([[x0_initial], held]), midpoint=held)
+    harness = session.run(suspension, libcosim_timing, outputs=REAL_OUTPUTS + INTEGER_OUTPUTS)
     assert_agree(lc, harness.outputs, HARNESS_RTOL, "FmuSession.run")
 
 
