@@ -1,0 +1,124 @@
+"""Harmonic-road studies through the FMU: steady-state gains, frequency sweeps, averaging comparison.
+
+A harmonic run starts from rest on ``x0 = X0 cos(2 pi f t)``, waits ``settle`` seconds for the start-up
+transient (at least 4 s and 10 periods: the slowest free decay of the quarter car is about 1-2 1/s, and
+fractional memory adds slow algebraic tails), then measures over a whole number of periods.  The gains
+per unit road amplitude are the first-harmonic phasors of BA, SDD and WDL (:func:`harmonic_amplitude`)
+and, for comparison, the half peak-to-peak values, which include the higher harmonics a switching
+valve produces.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import partial
+from typing import Dict, Mapping, Optional, Sequence
+
+import numpy as np
+
+from .analytical import averaging_gains
+from .batch import Task, run_many
+from .fmu_runner import Result
+from .indices import INDICES, ResonancePeaks, harmonic_amplitude, resonance_peaks
+from .roads import HarmonicRoad
+from .suspension import Suspension
+
+#: default communication step of harmonic runs: the FMU's default internal step, so that the held road
+#: is refreshed on every substep (a coarser hold makes the tyre force, hence ar, jump between substeps)
+HARMONIC_STEP = 5e-4
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Steady-state gains at one frequency: first-harmonic phasors and half peak-to-peak, per road amplitude."""
+
+    frequency: float
+    first_harmonic: Dict[str, complex]
+    half_peak_to_peak: Dict[str, float]
+
+
+def settle_time(frequency: float) -> float:
+    """Start-up time left out before measuring: max(4 s, 10 periods)."""
+    return max(4.0, 10.0 / frequency)
+
+
+def measured_periods(frequency: float) -> int:
+    """Whole periods measured: at least 4 and at least 2 s worth."""
+    return max(4, math.ceil(2.0 * frequency))
+
+
+def _steady_state(result: Result, frequency: float, amplitude: float, periods: int) -> SteadyState:
+    first, peak = {}, {}
+    for name in INDICES:
+        h = harmonic_amplitude(result.time, result[name], frequency, periods)
+        first[name] = h.phasor / amplitude
+        peak[name] = h.half_peak_to_peak / amplitude
+    return SteadyState(frequency, first, peak)
+
+
+def harmonic_task(suspension: Suspension, frequency: float, amplitude: float = 0.01,
+                  step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None) -> Task:
+    """The FMU run that measures the steady state at ``frequency`` (reduced to a :class:`SteadyState`)."""
+    periods = measured_periods(frequency)
+    duration = settle_time(frequency) + periods / frequency
+    duration = step * math.ceil(duration / step - 1e-9)
+    return Task(suspension, HarmonicRoad(amplitude, frequency), step, duration, dict(numerics or {}),
+                outputs=INDICES, reduce=partial(_steady_state, frequency=frequency, amplitude=amplitude,
+                                                periods=periods))
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """Gains of the three indices over a frequency sweep (per unit road amplitude)."""
+
+    suspension: Suspension
+    frequency: np.ndarray
+    first_harmonic: Dict[str, np.ndarray]      # complex
+    half_peak_to_peak: Dict[str, np.ndarray]
+
+    def peaks(self, index: str) -> ResonancePeaks:
+        """Body and wheel-hop resonance peaks of one index's first-harmonic gain."""
+        return resonance_peaks(self.frequency, np.abs(self.first_harmonic[index]))
+
+
+def frequency_sweep(suspension: Suspension, frequencies: Sequence[float], amplitude: float = 0.01,
+                    step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None,
+                    workers: Optional[int] = None, progress: bool = True) -> FrequencyResponse:
+    """Steady-state gains of BA, SDD and WDL through the FMU at each frequency (one run each, in parallel)."""
+    frequencies = np.asarray(frequencies, dtype=float)
+    tasks = [harmonic_task(suspension, float(f), amplitude, step, numerics) for f in frequencies]
+    states = run_many(tasks, workers=workers, progress=progress, description="frequency sweep")
+    return FrequencyResponse(
+        suspension, frequencies,
+        {n: np.array([s.first_harmonic[n] for s in states]) for n in INDICES},
+        {n: np.array([s.half_peak_to_peak[n] for s in states]) for n in INDICES})
+
+
+@dataclass(frozen=True)
+class AveragingComparison:
+    """The averaging method's closed-form steady state beside the FMU's first harmonic."""
+
+    fmu: FrequencyResponse
+    averaging: Dict[str, np.ndarray]           # complex gains
+
+    def relative_difference(self, index: str) -> np.ndarray:
+        """|averaging| / |FMU first harmonic| - 1 at each frequency."""
+        return np.abs(self.averaging[index]) / np.abs(self.fmu.first_harmonic[index]) - 1.0
+
+    def table(self) -> list:
+        """Rows (frequency, index, FMU gain, averaging gain, relative difference) for reports."""
+        rows = []
+        for i, f in enumerate(self.fmu.frequency):
+            for name in INDICES:
+                fmu, avg = abs(self.fmu.first_harmonic[name][i]), abs(self.averaging[name][i])
+                rows.append((float(f), name, fmu, avg, avg / fmu - 1.0))
+        return rows
+
+
+def compare_averaging(suspension: Suspension, frequencies: Sequence[float], amplitude: float = 0.01,
+                      step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None,
+                      workers: Optional[int] = None, progress: bool = True) -> AveragingComparison:
+    """Sweep the FMU and evaluate the averaging solution (:func:`averaging_gains`) at the same frequencies."""
+    response = frequency_sweep(suspension, frequencies, amplitude, step, numerics, workers, progress)
+    gains = averaging_gains(suspension, response.frequency)
+    return AveragingComparison(response, {n: getattr(gains, n) for n in INDICES})
