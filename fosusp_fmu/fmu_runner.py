@@ -135,7 +135,9 @@ class FmuSession:
         fmu.component = None
 
     def _message(self, exc: Exception) -> str:
-        logged = "; ".join(self.log) if self.log else "no message logged"
+        # pythonfmu adds a generic "Fatal py exception encountered" line after the model's own message
+        own = [m for m in self.log if not m.startswith("Fatal py exception")]
+        logged = "; ".join(own or self.log) or "no message logged"
         return f"{exc} -- FMU said: {logged}"
 
     def set(self, fmu: FMU2Slave, values: Mapping[str, float]) -> None:
