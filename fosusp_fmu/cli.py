@@ -37,24 +37,23 @@ class UsageError(Exception):
 
 
 # --- argument types ------------------------------------------------------------------------------
-def _positive(text: str) -> float:
+def _number(text: str, positive: bool) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(value) and value > 0.0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be a finite number > 0")
+    if not math.isfinite(value) or (positive and value <= 0.0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be a finite number"
+                                         f"{' > 0' if positive else ''}")
     return value
+
+
+def _positive(text: str) -> float:
+    return _number(text, positive=True)
 
 
 def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be finite")
-    return value
+    return _number(text, positive=False)
 
 
 def _workers(text: str) -> int:

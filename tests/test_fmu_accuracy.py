@@ -82,20 +82,15 @@ def test_passive_harmonic_amplitudes_match_the_exact_response(session, mu):
     print(f"mu = {mu}: worst relative amplitude error {worst:.2e}")
 
 
-def test_lambda_zero_is_the_classical_two_mass_model(session):
-    """No inerter: amplitude and phase of every index match the classical quarter car (0.5 %, 0.005 rad)."""
-    s = Suspension(lambda_max=0.0, lambda_min=0.0, control=1)  # AVS with nothing to switch
-    for f in (0.8, 1.4, 4.0, 10.0, 18.0):
-        measured = steady_state_gains(session, s, f)
-        exact = two_mass_response(s, f)
-        for name in INDICES:
-            assert abs(measured[name] / exact[name] - 1.0) < 5e-3, (name, f)
-
-
-def test_mu_two_is_the_ordinary_inerter(session):
-    """mu = 2 against the inerter as an added mass term (complex gains within 0.5 %)."""
-    s = Suspension(mu=2.0, lambda_max=0.3, lambda_min=0.3, control=0)
-    for f in (0.8, 1.4, 4.0, 8.0, 12.0):
+@pytest.mark.parametrize("s, frequencies", [
+    # no inerter (AVS with nothing to switch): the classical two-mass quarter car
+    (Suspension(lambda_max=0.0, lambda_min=0.0, control=1), (0.8, 1.4, 4.0, 10.0, 18.0)),
+    # mu = 2: the ordinary inerter, an added mass term
+    (Suspension(mu=2.0, lambda_max=0.3, lambda_min=0.3, control=0), (0.8, 1.4, 4.0, 8.0, 12.0)),
+], ids=["lambda_zero_classical", "mu_two_ordinary_inerter"])
+def test_limit_cases_match_their_classical_models(session, s, frequencies):
+    """Complex gains (amplitude and phase) of every index within 0.5 % of the classical model."""
+    for f in frequencies:
         measured = steady_state_gains(session, s, f)
         exact = two_mass_response(s, f)
         for name in INDICES:
