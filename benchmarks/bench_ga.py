@@ -1,0 +1,248 @@
+"""Paper-sized design optimisation: pymoo's GA on the SA-FOIB problem, through the FMU.
+
+The reference paper's setting (DESIGN.md section 1): variables c, lambda_max, lambda_min, mu; objective
+J = RMS(BA)/RMS(BA)_traditional + RMS(WDL)/RMS(WDL)_traditional on one class-C random road (100 s at
+1 ms, RMS after 5 s); population 50, 20 generations.  Reports the wall time on this machine, the optimum,
+the convergence history and the RMS table in the layout of the paper's Table 4 (traditional, P-FOIB
+lambda = 0.1 mu = 1.7, unoptimised SA-FOIB, GA optimum; plus the paper's optimum simulated in our model),
+with the paper's values beside ours.  ``--pareto`` adds an NSGA-II run of the same size on the three
+normalised indices (BA, WDL, SDD).
+
+    python benchmarks/bench_ga.py                       # local pool, one process per CPU
+    python benchmarks/bench_ga.py --scheduler tcp://host:8786
+    python benchmarks/bench_ga.py --generations 3 --pop 8 --duration 10 --out /tmp/ga   # a quick look
+
+Writes ``<out>/<name>.json`` and ``.md``, CSV files and PNG plots (``<name>_convergence.png``, and for
+``--pareto`` ``<name>_nsga2_pareto.png``).  ``--checkpoint DIR`` makes the runs resumable.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from importlib.metadata import version
+from pathlib import Path
+
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.algorithms.soo.nonconvex.ga import GA
+
+from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
+                                       Scenario)
+from fosusp_fmu.evaluation import DaskEngine, LocalEngine
+from fosusp_fmu.indices import INDICES
+from fosusp_fmu.optimisation import jsonable, optimise
+from fosusp_fmu.optimisation_report import (PAPER_TABLE_4, rms_table, rms_table_markdown, save_result,
+                                            table4_suspensions)
+from fosusp_fmu.roads import RandomRoad
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPERS_OPTIMUM_ROW = "paper's GA optimum"  # a row of table4_suspensions
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--pop", type=int, default=50, help="population size (default 50)")
+    parser.add_argument("--generations", type=int, default=20, help="generations, the first being the initial one")
+    parser.add_argument("--duration", type=float, default=100.0, help="road duration [s]")
+    parser.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
+    parser.add_argument("--transient", type=float, default=5.0, help="start-up time left out of the RMS [s]")
+    parser.add_argument("--road-seed", type=int, default=0, help="seed of the class-C road realisation")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the GA")
+    parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPUs)")
+    parser.add_argument("--scheduler", default=None, help="Dask scheduler address; evaluate on that cluster")
+    parser.add_argument("--pareto", action="store_true", help="also run NSGA-II on (BA, WDL, SDD)")
+    parser.add_argument("--checkpoint", type=Path, default=None, help="directory for resumable checkpoints")
+    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results", help="output directory")
+    parser.add_argument("--name", default="ga_paper_size", help="stem of the output files")
+    return parser.parse_args(argv)
+
+
+def machine() -> dict:
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
+            "cpus_available": cpus, "python": sys.version.split()[0],
+            "versions": {p: version(p) for p in ("pymoo", "fmpy", "pythonfmu", "numpy", "scipy", "distributed")}}
+
+
+def history_markdown(result) -> str:
+    names = result.objective_names
+    head = ["generation", "FMU runs", "failed", "feasible"] + [f"best {n}" for n in names] + \
+           [f"mean {n}" for n in names] + ["wall time [s]"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in result.history:
+        lines.append("| " + " | ".join([str(r.generation), str(r.simulations), str(r.failed), str(r.feasible)]
+                                        + [f"{b:.5f}" for b in r.best] + [f"{m:.5f}" for m in r.mean]
+                                        + [f"{r.seconds:.1f}"]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def report_markdown(args, info, problem, ga, table, ga_wall, setup_wall, table_wall, pareto, pareto_wall) -> str:
+    ref = table["traditional"]
+    best = ga.designs()[0]
+    j = {name: rms.body_acceleration / ref.body_acceleration + rms.wheel_dynamic_load / ref.wheel_dynamic_load
+         for name, rms in table.items()}
+    paper_ref = PAPER_TABLE_4["traditional"]
+    paper_j = {name: p.body_acceleration / paper_ref.body_acceleration + p.wheel_dynamic_load / paper_ref.wheel_dynamic_load
+               for name, p in PAPER_TABLE_4.items()}
+    engine = f"Dask cluster at {args.scheduler}" if args.scheduler else \
+        f"local process pool ({args.workers or info['cpus_available']} workers)"
+    text = [
+        f"# Paper-sized GA: population {args.pop}, {args.generations} generations, "
+        f"{args.duration:g} s class-C road",
+        "",
+        "Generated by `benchmarks/bench_ga.py` (the numbers below are this run's; rerun to reproduce, the "
+        "run is deterministic for given seeds).",
+        "",
+        "## Set-up",
+        "",
+        f"- Machine: {info['platform']}, {info['cpus_available']} CPUs available; Python {info['python']}; "
+        + ", ".join(f"{k} {v}" for k, v in info["versions"].items()) + ".",
+        f"- Evaluation engine: {engine}.",
+        f"- Road: ISO 8608 class C at 20 m/s, unit-intensity white noise, seed {args.road_seed} (common random "
+        f"numbers: every design sees this realisation); {args.duration:g} s at a {args.step * 1e3:g} ms "
+        f"communication step; RMS over t >= {args.transient:g} s.",
+        "- Objective: J = RMS(BA)/RMS(BA)_trad + RMS(WDL)/RMS(WDL)_trad, the traditional suspension being "
+        "lambda = 0 with the default c = 1500 N s/m on the same road (J = 2 for it). Constraints "
+        "lambda_min - lambda_max <= 0 (violating designs are not simulated) and FMU failure (infeasible).",
+        "- Bounds: " + ", ".join(f"{k} in [{lo:g}, {hi:g}]" for k, (lo, hi) in DEFAULT_BOUNDS.items()) + ".",
+        f"- Algorithm: pymoo GA, population {args.pop}, its default operators (random initial population, "
+        f"binary tournament on feasibility then J, SBX crossover, polynomial mutation, elitist (mu + lambda) "
+        f"survival, duplicate elimination), seed {args.seed}. The paper used MATLAB's GA toolbox, whose "
+        "operators differ.",
+        "",
+        "## Wall time",
+        "",
+        f"- GA: **{ga_wall:.0f} s** ({ga_wall / 60:.1f} min) for {ga.history[-1].simulations} FMU runs "
+        f"({ga.history[-1].evaluations} designs evaluated, "
+        f"{ga.history[-1].evaluations - ga.history[-1].simulations} of them not simulated for "
+        f"lambda_min > lambda_max), {ga_wall / max(1, ga.history[-1].simulations):.2f} s wall per FMU run.",
+        f"- Reference (traditional) run when the problem is made: {setup_wall:.1f} s; Table 4 rows: "
+        f"{table_wall:.1f} s.",
+    ]
+    if pareto is not None:
+        text.append(f"- NSGA-II (same size): **{pareto_wall:.0f} s** for {pareto.history[-1].simulations} FMU runs.")
+    text += [
+        "",
+        "## Optimum",
+        "",
+        "| | c [N s/m] | lambda_max | lambda_min | mu | J |",
+        "|---|---|---|---|---|---|",
+        f"| GA optimum (ours) | {best['c']:.1f} | {best['lambda_max']:.4f} | {best['lambda_min']:.4f} | "
+        f"{best['mu']:.3f} | {ga.F[0, 0]:.4f} |",
+        f"| paper's GA optimum | {PAPER_OPTIMUM['c']} | {PAPER_OPTIMUM['lambda_max']} | "
+        f"{PAPER_OPTIMUM['lambda_min']} | {PAPER_OPTIMUM['mu']} | {j[PAPERS_OPTIMUM_ROW]:.4f} "
+        f"(in our model; {paper_j['GA optimum']:.4f} from the paper's own table) |",
+        "",
+        "## RMS on the class-C road (layout of the paper's Table 4)",
+        "",
+        "Each cell: RMS (ratio to the traditional suspension of the same source). J = BA ratio + WDL ratio.",
+        "",
+        rms_table_markdown(table),
+        f"Our GA optimum changes BA by {100 * (table['GA optimum'].body_acceleration / ref.body_acceleration - 1):+.1f} %, "
+        f"SDD by {100 * (table['GA optimum'].suspension_deflection / ref.suspension_deflection - 1):+.1f} % and WDL by "
+        f"{100 * (table['GA optimum'].wheel_dynamic_load / ref.wheel_dynamic_load - 1):+.1f} % against the traditional "
+        f"suspension; the paper reports "
+        f"{100 * (PAPER_TABLE_4['GA optimum'].body_acceleration / paper_ref.body_acceleration - 1):+.1f} %, "
+        f"{100 * (PAPER_TABLE_4['GA optimum'].suspension_deflection / paper_ref.suspension_deflection - 1):+.1f} % and "
+        f"{100 * (PAPER_TABLE_4['GA optimum'].wheel_dynamic_load / paper_ref.wheel_dynamic_load - 1):+.1f} % for its optimum.",
+        "",
+        "Why the figures differ from the paper's (DESIGN.md): the paper's parameter table was not recoverable; "
+        "with the default parameters the traditional BA and SDD come within a few per cent of the paper's but "
+        "the WDL does not (about 1150 N against 2666.7 N), so the WDL term of J weighs differently; the "
+        "objective formula itself is inferred, and the paper's own SA-FOIB row contradicts its text. Our road "
+        "is one realisation (seed above), the paper's is unknown.",
+        "",
+        "## Convergence (GA)",
+        "",
+        f"![convergence]({args.name}_convergence.png)",
+        "",
+        history_markdown(ga),
+    ]
+    if pareto is not None:
+        text += [
+            "## Beyond the paper: Pareto front (NSGA-II on BA, WDL, SDD)",
+            "",
+            f"{len(pareto.F)} non-dominated designs after {pareto.generations} generations (objectives are "
+            f"ratios to the traditional suspension). The single weighted J picks one point of this trade-off; "
+            f"the front shows what BA costs in WDL and SDD.",
+            "",
+            f"![pareto]({args.name}_nsga2_pareto.png)",
+            "",
+            "| c | lambda_max | lambda_min | mu | BA ratio | WDL ratio | SDD ratio | J |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        order = pareto.F[:, 0].argsort()
+        for x, f in zip(pareto.X[order], pareto.F[order]):
+            text.append(f"| {x[0]:.1f} | {x[1]:.4f} | {x[2]:.4f} | {x[3]:.3f} | {f[0]:.4f} | {f[1]:.4f} | "
+                        f"{f[2]:.4f} | {f[0] + f[1]:.4f} |")
+        text.append("")
+    return "\n".join(text)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    info = machine()
+    scenario = Scenario(road=RandomRoad("C", speed=20.0, seed=args.road_seed), step=args.step,
+                        duration=args.duration, transient=args.transient)
+    engine = DaskEngine(args.scheduler) if args.scheduler else LocalEngine(args.workers)
+    checkpoint = (lambda stem: args.checkpoint / f"{args.name}_{stem}.pkl") if args.checkpoint else (lambda stem: None)
+    try:
+        start = time.perf_counter()
+        problem = PaperDesignProblem(scenario)
+        setup_wall = time.perf_counter() - start
+        print(f"traditional reference: {problem.reference} ({setup_wall:.1f} s)", flush=True)
+
+        start = time.perf_counter()
+        ga = optimise(problem, GA(pop_size=args.pop), args.generations, engine=engine, seed=args.seed,
+                      checkpoint=checkpoint("ga"))
+        ga_wall = time.perf_counter() - start
+        print(f"GA: {ga_wall:.0f} s, optimum {ga.designs()[0]}, J = {ga.F[0, 0]:.5f}", flush=True)
+
+        start = time.perf_counter()
+        table = rms_table(scenario, table4_suspensions(ga.suspensions[0]), engine=engine)
+        table_wall = time.perf_counter() - start
+
+        pareto, pareto_wall = None, None
+        if args.pareto:
+            start = time.perf_counter()
+            pareto = optimise(ParetoDesignProblem(scenario, reference=problem.reference), NSGA2(pop_size=args.pop),
+                              args.generations, engine=engine, seed=args.seed, checkpoint=checkpoint("nsga2"))
+            pareto_wall = time.perf_counter() - start
+            print(f"NSGA-II: {pareto_wall:.0f} s, {len(pareto.F)} non-dominated designs", flush=True)
+    finally:
+        if hasattr(engine, "close"):
+            engine.close()
+
+    extra = {
+        "benchmark": {
+            "settings": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
+            "machine": info,
+            "wall_time_s": {"reference_run": setup_wall, "ga": ga_wall, "table4": table_wall,
+                            "nsga2": pareto_wall},
+            "note": "wall_time_s.ga is this invocation's GA wall time; wall_time_s at the top level sums the "
+                    "per-generation times over every resumed session",
+        },
+        "table4": {
+            "ours": {name: rms.as_dict() for name, rms in table.items()},
+            "paper": {name: rms.as_dict() for name, rms in PAPER_TABLE_4.items()},
+            "suspensions": {name: s.as_dict() for name, s in table4_suspensions(ga.suspensions[0]).items()},
+            "indices": list(INDICES),
+        },
+        "paper_optimum": PAPER_OPTIMUM,
+    }
+    paths = save_result(ga, args.out, args.name, extra=extra)
+    if pareto is not None:
+        paths.update({f"nsga2_{k}": v for k, v in save_result(pareto, args.out, f"{args.name}_nsga2").items()})
+    markdown = args.out / f"{args.name}.md"
+    markdown.write_text(report_markdown(args, info, problem, ga, table, ga_wall, setup_wall, table_wall,
+                                        pareto, pareto_wall))
+    print(json.dumps(jsonable({k: str(v) for k, v in paths.items()}), indent=1))
+    print(f"wrote {markdown}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

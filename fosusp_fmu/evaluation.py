@@ -1,0 +1,127 @@
+"""Evaluation engines: where the FMU tasks of a population run.
+
+An engine has one method, ``run(tasks) -> results`` (results in task order; an FMU failure comes back
+as a :class:`~fosusp_fmu.batch.TaskFailure` in its place, never raised), and knows nothing about
+design problems or optimisers:
+
+* :class:`LocalEngine`: a pool of worker processes on this machine (:func:`fosusp_fmu.batch.run_many`).
+* :class:`DaskEngine`: the workers of a Dask distributed cluster, given its scheduler address (or a
+  ``distributed.Client``), for populations that outgrow one machine.
+
+Each FMU run is deterministic, so both engines (and any number of workers) give identical results.
+:func:`evaluate` combines a design problem, a population and an engine.
+"""
+from __future__ import annotations
+
+import threading
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Protocol, Sequence, Union
+
+import numpy as np
+
+from .batch import Task, run_many, run_task
+from .design_problem import Outcome, SuspensionDesignProblem
+from .fmu_build import ensure_fmu
+from .fmu_runner import FmuSession
+
+
+class Engine(Protocol):
+    """Runs FMU tasks somewhere and returns their results (or TaskFailures) in task order."""
+
+    def run(self, tasks: Sequence[Task]) -> List[Any]: ...
+
+
+class LocalEngine:
+    """A local pool of ``workers`` processes (default: one per CPU; 1 runs in this process)."""
+
+    def __init__(self, workers: Optional[int] = None):
+        self.workers = workers
+
+    def run(self, tasks: Sequence[Task]) -> List[Any]:
+        return run_many(tasks, workers=self.workers, progress=False, errors="return")
+
+    def close(self) -> None:
+        """Nothing to release (a pool lives for one ``run``)."""
+
+    def __enter__(self) -> "LocalEngine":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"LocalEngine(workers={self.workers!r})"
+
+
+# --- on a Dask worker -------------------------------------------------------------------------------
+_WORKER_SESSIONS: Dict[str, FmuSession] = {}
+_WORKER_LOCK = threading.Lock()
+
+
+def run_on_dask_worker(task: Task, fmu_path: Optional[str]) -> Any:
+    """Run one task on a Dask worker with that worker process's own FMU session.
+
+    ``fmu_path`` is the client's FMU; a worker that cannot see that file (another machine) locates or
+    builds its own with :func:`~fosusp_fmu.fmu_build.ensure_fmu`.  A process lock serialises the runs of
+    the worker's threads: pythonfmu FMUs must not be driven from several threads of one process at once
+    (with ``threads_per_worker=1``, the advice, the lock is never contended).
+    """
+    with _WORKER_LOCK:
+        path = fmu_path if fmu_path and Path(fmu_path).is_file() else str(ensure_fmu())
+        session = _WORKER_SESSIONS.get(path)
+        if session is None:
+            session = _WORKER_SESSIONS[path] = FmuSession(Path(path))
+        return run_task(task, session, errors="return")
+
+
+class DaskEngine:
+    """The workers of a Dask distributed cluster.
+
+    ``scheduler`` is the scheduler's address (``"tcp://host:8786"``; a client is connected and closed by
+    :meth:`close`) or a ``distributed.Client`` the caller owns.  Start the workers with one thread each
+    (``dask worker --nthreads 1 ...`` or ``LocalCluster(threads_per_worker=1)``): the FMU runs of one
+    worker process are serialised anyway.  The workers need fosusp installed (the same version);
+    ``fmu_path`` (default: this machine's up-to-date FMU) is used where the workers can see it.
+    """
+
+    def __init__(self, scheduler: Union[str, "distributed.Client"], fmu_path: Optional[Path] = None):  # noqa: F821
+        from distributed import Client
+
+        if isinstance(scheduler, Client):
+            self.client, self._owns_client = scheduler, False
+        else:
+            self.client, self._owns_client = Client(scheduler), True
+        self.fmu_path = str(fmu_path if fmu_path is not None else ensure_fmu())
+
+    def run(self, tasks: Sequence[Task]) -> List[Any]:
+        futures = self.client.map(run_on_dask_worker, list(tasks), fmu_path=self.fmu_path, pure=False)
+        return self.client.gather(futures)
+
+    def close(self) -> None:
+        """Close the client if this engine connected it."""
+        if self._owns_client:
+            self.client.close()
+
+    def __enter__(self) -> "DaskEngine":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"DaskEngine({self.client.scheduler.address!r})"
+
+
+def evaluate(problem: SuspensionDesignProblem, X: np.ndarray, engine: Engine) -> Outcome:
+    """Evaluate the designs X (n, 4) of ``problem`` with ``engine`` as one batch of FMU tasks.
+
+    Designs the problem does not simulate (lambda_min > lambda_max) are not sent to the engine.
+    """
+    X = np.atleast_2d(X)
+    tasks = problem.tasks(X)
+    to_run = [i for i, task in enumerate(tasks) if task is not None]
+    ran = engine.run([tasks[i] for i in to_run]) if to_run else []
+    results: List[Any] = [None] * len(tasks)
+    for i, result in zip(to_run, ran):
+        results[i] = result
+    return problem.outcome(X, results)
