@@ -1,0 +1,270 @@
+/*
+ * A minimal FMI 2.0 co-simulation host in plain C, for tests/test_c_host.py.
+ *
+ * It loads an extracted FMU's shared library with dlopen, instantiates it with the resources URI,
+ * sets parameters in initialisation mode, steps a harmonic road x0(t) = A sin(2 pi f t) and prints
+ * the outputs.  Nothing here knows about Python: what pythonfmu needs from a C host (libpython
+ * loaded globally, the right Python prefix) comes from the environment the test sets up.
+ *
+ * Timing (the same as fosusp_fmu.fmu_runner.FmuSession.run): at every communication point t_k the
+ * host sets x0 = x0(t_k) and reads the outputs, then sets x0 = x0(t_k + h/2), the value held over
+ * [t_k, t_k + h], and calls fmi2DoStep(t_k, h) with t_k = k h.
+ *
+ * Usage:
+ *   host UNZIP_DIR GUID INSTANCE_NAME STEP N_STEPS AMPLITUDE FREQUENCY X0_VR OUT_VRS [options]
+ *     OUT_VRS        comma-separated value references of the Real outputs to print
+ *   options:
+ *     --real VR=VALUE   set a Real in initialisation mode (repeatable)
+ *     --int VR=VALUE    set an Integer in initialisation mode (repeatable)
+ *     --nan-at K        at step K first try to hold x0 = NaN: the FMU must answer fmi2Discard, after
+ *                       which the host holds the proper value and steps again (repeatable)
+ *     --no-logging      instantiate with loggingOn = fmi2False
+ *     --libpython PATH  dlopen PATH with RTLD_GLOBAL before the FMU: the in-program alternative to
+ *                       LD_PRELOAD for making libpython's symbols visible to the FMU's library
+ *
+ * Output, on stdout:  "DATA t x0_point x0_held out..." per communication point (the last point has
+ *                     x0_held = nan: no step follows), all as %.17g so every double reads back exactly;
+ *                     "DISCARD k" when a --nan-at step was refused; "DONE" after fmi2FreeInstance.
+ * On stderr:          "LOG status=S category=C instance=I: MESSAGE" for every logged message, where
+ *                     MESSAGE is formatted the way FMI 2.0 asks of a host: vsnprintf over the format
+ *                     string and its arguments, then "##" read back as "#" (newlines shown as "\n").
+ * Exit status: 0 success, 2 usage or load error (dlopen, dlsym), 3 an FMI call returned fmi2Error or
+ *              fmi2Fatal (the instance is then abandoned, never freed, as FMI requires after fatal),
+ *              4 an unexpected status.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <dlfcn.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* --- the few FMI 2.0 declarations needed (fmi2FunctionTypes.h, fmi2TypesPlatform.h) ---------------- */
+typedef void *fmi2Component;
+typedef void *fmi2ComponentEnvironment;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Integer;
+typedef int fmi2Boolean;
+typedef const char *fmi2String;
+typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
+typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
+#define fmi2True 1
+#define fmi2False 0
+
+typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+typedef void *(*fmi2CallbackAllocateMemory)(size_t, size_t);
+typedef void (*fmi2CallbackFreeMemory)(void *);
+typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment, fmi2Status);
+typedef struct {
+    fmi2CallbackLogger logger;
+    fmi2CallbackAllocateMemory allocateMemory;
+    fmi2CallbackFreeMemory freeMemory;
+    fmi2StepFinished stepFinished;
+    fmi2ComponentEnvironment componentEnvironment;
+} fmi2CallbackFunctions;
+
+typedef fmi2Component (*fmi2InstantiateTYPE)(fmi2String, fmi2Type, fmi2String, fmi2String,
+                                             const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
+typedef void (*fmi2FreeInstanceTYPE)(fmi2Component);
+typedef fmi2Status (*fmi2SetupExperimentTYPE)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
+typedef fmi2Status (*fmi2ComponentTYPE)(fmi2Component);
+typedef fmi2Status (*fmi2SetRealTYPE)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Real *);
+typedef fmi2Status (*fmi2GetRealTYPE)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Real *);
+typedef fmi2Status (*fmi2SetIntegerTYPE)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Integer *);
+typedef fmi2Status (*fmi2DoStepTYPE)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
+
+#define MAX_OUT 64
+#define MAX_SET 64
+#define MAX_NAN 16
+
+static const char *status_name(fmi2Status s)
+{
+    static const char *names[] = {"ok", "warning", "discard", "error", "fatal", "pending"};
+    return (s >= fmi2OK && s <= fmi2Pending) ? names[s] : "invalid";
+}
+
+/* FMI 2.0 logger: the message is a printf format string; '#' is FMI's escape character ("##" = '#'). */
+static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
+                   fmi2String message, ...)
+{
+    char formatted[8192], shown[16384];
+    size_t i, j = 0;
+    va_list args;
+    (void)env;
+    va_start(args, message);
+    vsnprintf(formatted, sizeof formatted, message ? message : "", args);
+    va_end(args);
+    for (i = 0; formatted[i] != '\0' && j + 2 < sizeof shown; i++) {
+        if (formatted[i] == '#' && formatted[i + 1] == '#') {
+            shown[j++] = '#';
+            i++;
+        } else if (formatted[i] == '\n') {
+            shown[j++] = '\\';
+            shown[j++] = 'n';
+        } else {
+            shown[j++] = formatted[i];
+        }
+    }
+    shown[j] = '\0';
+    fprintf(stderr, "LOG status=%s category=%s instance=%s: %s\n", status_name(status),
+            category ? category : "", instance ? instance : "", shown);
+    fflush(stderr);
+}
+
+static void *symbol(void *lib, const char *name)
+{
+    void *f = dlsym(lib, name);
+    if (f == NULL) {
+        fprintf(stderr, "host: dlsym(%s) failed: %s\n", name, dlerror());
+        exit(2);
+    }
+    return f;
+}
+
+static int parse_assignment(const char *text, fmi2ValueReference *vr, double *value)
+{
+    char *end;
+    unsigned long r = strtoul(text, &end, 10);
+    if (*end != '=' || r > UINT_MAX)
+        return 0;
+    *vr = (fmi2ValueReference)r;
+    *value = strtod(end + 1, &end);
+    return *end == '\0';
+}
+
+/* Carries on when s is fmi2OK; abandons the run (exit 3, instance not freed) on error or fatal. */
+static void check(fmi2Status s, const char *what)
+{
+    if (s == fmi2OK)
+        return;
+    fprintf(stdout, "STATUS %s %s\n", what, status_name(s));
+    fflush(stdout);
+    exit((s == fmi2Error || s == fmi2Fatal) ? 3 : 4);
+}
+
+int main(int argc, char **argv)
+{
+    const double pi = 3.14159265358979323846;
+    char path[4096], uri[4096];
+    fmi2ValueReference out_vr[MAX_OUT], real_vr[MAX_SET], int_vr[MAX_SET], x0_vr;
+    double real_value[MAX_SET], int_value[MAX_SET], out[MAX_OUT];
+    long nan_at[MAX_NAN];
+    int n_out = 0, n_real = 0, n_int = 0, n_nan = 0, logging_on = fmi2True, i;
+    long k, n_steps;
+    double step, amplitude, frequency;
+    char *list, *token;
+    const char *libpython = NULL;
+
+    if (argc < 10) {
+        fprintf(stderr, "usage: %s UNZIP_DIR GUID INSTANCE_NAME STEP N_STEPS AMPLITUDE FREQUENCY X0_VR OUT_VRS "
+                        "[--real VR=V] [--int VR=V] [--nan-at K] [--no-logging] [--libpython PATH]\n", argv[0]);
+        return 2;
+    }
+    step = strtod(argv[4], NULL);
+    n_steps = strtol(argv[5], NULL, 10);
+    amplitude = strtod(argv[6], NULL);
+    frequency = strtod(argv[7], NULL);
+    x0_vr = (fmi2ValueReference)strtoul(argv[8], NULL, 10);
+    list = argv[9];
+    for (token = strtok(list, ","); token != NULL && n_out < MAX_OUT; token = strtok(NULL, ","))
+        out_vr[n_out++] = (fmi2ValueReference)strtoul(token, NULL, 10);
+    for (i = 10; i < argc; i++) {
+        if (strcmp(argv[i], "--real") == 0 && i + 1 < argc && n_real < MAX_SET) {
+            if (!parse_assignment(argv[++i], &real_vr[n_real], &real_value[n_real])) {
+                fprintf(stderr, "host: bad --real %s\n", argv[i]);
+                return 2;
+            }
+            n_real++;
+        } else if (strcmp(argv[i], "--int") == 0 && i + 1 < argc && n_int < MAX_SET) {
+            if (!parse_assignment(argv[++i], &int_vr[n_int], &int_value[n_int])) {
+                fprintf(stderr, "host: bad --int %s\n", argv[i]);
+                return 2;
+            }
+            n_int++;
+        } else if (strcmp(argv[i], "--nan-at") == 0 && i + 1 < argc && n_nan < MAX_NAN) {
+            nan_at[n_nan++] = strtol(argv[++i], NULL, 10);
+        } else if (strcmp(argv[i], "--no-logging") == 0) {
+            logging_on = fmi2False;
+        } else if (strcmp(argv[i], "--libpython") == 0 && i + 1 < argc) {
+            libpython = argv[++i];
+        } else {
+            fprintf(stderr, "host: unknown or incomplete option %s\n", argv[i]);
+            return 2;
+        }
+    }
+
+    if (libpython != NULL && dlopen(libpython, RTLD_NOW | RTLD_GLOBAL) == NULL) {
+        fprintf(stderr, "host: dlopen of libpython failed: %s\n", dlerror());
+        return 2;
+    }
+    snprintf(path, sizeof path, "%s/binaries/linux64/SAFOIBSuspension.so", argv[1]);
+    void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (lib == NULL) {
+        fprintf(stderr, "host: dlopen failed: %s\n", dlerror());
+        return 2;
+    }
+    fmi2InstantiateTYPE instantiate = (fmi2InstantiateTYPE)symbol(lib, "fmi2Instantiate");
+    fmi2FreeInstanceTYPE free_instance = (fmi2FreeInstanceTYPE)symbol(lib, "fmi2FreeInstance");
+    fmi2SetupExperimentTYPE setup = (fmi2SetupExperimentTYPE)symbol(lib, "fmi2SetupExperiment");
+    fmi2ComponentTYPE enter_init = (fmi2ComponentTYPE)symbol(lib, "fmi2EnterInitializationMode");
+    fmi2ComponentTYPE exit_init = (fmi2ComponentTYPE)symbol(lib, "fmi2ExitInitializationMode");
+    fmi2ComponentTYPE terminate = (fmi2ComponentTYPE)symbol(lib, "fmi2Terminate");
+    fmi2SetRealTYPE set_real = (fmi2SetRealTYPE)symbol(lib, "fmi2SetReal");
+    fmi2GetRealTYPE get_real = (fmi2GetRealTYPE)symbol(lib, "fmi2GetReal");
+    fmi2SetIntegerTYPE set_integer = (fmi2SetIntegerTYPE)symbol(lib, "fmi2SetInteger");
+    fmi2DoStepTYPE do_step = (fmi2DoStepTYPE)symbol(lib, "fmi2DoStep");
+
+    fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
+    snprintf(uri, sizeof uri, "file://%s/resources", argv[1]);
+    fmi2Component c = instantiate(argv[3], fmi2CoSimulation, argv[2], uri, &callbacks, fmi2False, logging_on);
+    if (c == NULL) {
+        fprintf(stdout, "STATUS fmi2Instantiate null\n");
+        return 3;
+    }
+    check(setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
+    check(enter_init(c), "fmi2EnterInitializationMode");
+    for (i = 0; i < n_real; i++)
+        check(set_real(c, &real_vr[i], 1, &real_value[i]), "fmi2SetReal");
+    for (i = 0; i < n_int; i++) {
+        fmi2Integer v = (fmi2Integer)int_value[i];
+        check(set_integer(c, &int_vr[i], 1, &v), "fmi2SetInteger");
+    }
+    check(exit_init(c), "fmi2ExitInitializationMode");
+
+    for (k = 0; k <= n_steps; k++) {
+        double t = (double)k * step;
+        double x0_point = amplitude * sin(2.0 * pi * frequency * t);
+        double x0_held = amplitude * sin(2.0 * pi * frequency * (t + 0.5 * step));
+        check(set_real(c, &x0_vr, 1, &x0_point), "fmi2SetReal");
+        check(get_real(c, out_vr, (size_t)n_out, out), "fmi2GetReal");
+        printf("DATA %.17g %.17g %.17g", t, x0_point, k < n_steps ? x0_held : NAN);
+        for (i = 0; i < n_out; i++)
+            printf(" %.17g", out[i]);
+        printf("\n");
+        if (k == n_steps)
+            break;
+        for (i = 0; i < n_nan; i++) {
+            if (nan_at[i] == k) {
+                double bad = NAN;
+                fmi2Status s;
+                check(set_real(c, &x0_vr, 1, &bad), "fmi2SetReal");
+                s = do_step(c, t, step, fmi2True);
+                if (s != fmi2Discard) {
+                    printf("STATUS fmi2DoStep(NaN input) %s\n", status_name(s));
+                    return 4;
+                }
+                printf("DISCARD %ld\n", k);
+            }
+        }
+        check(set_real(c, &x0_vr, 1, &x0_held), "fmi2SetReal");
+        check(do_step(c, t, step, fmi2True), "fmi2DoStep");
+    }
+    check(terminate(c), "fmi2Terminate");
+    free_instance(c);
+    printf("DONE\n");
+    fflush(stdout);
+    return 0;
+}

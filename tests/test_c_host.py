@@ -1,0 +1,245 @@
+"""Interoperability with a plain C host: ``tests/c_host/host.c``, compiled here with the system C compiler.
+
+The host dlopens ``binaries/linux64/SAFOIBSuspension.so`` of an extracted FMU, implements the FMI 2.0
+callbacks (a logger that formats the message as FMI 2.0 asks: ``vsnprintf`` over the format string,
+then ``##`` read as ``#``), instantiates with the ``file://`` URI of ``resources/``, sets parameters in
+initialisation mode, steps a harmonic road and prints every output with ``%.17g`` (so each double
+reads back exactly).  Its timing is the harness's: at ``t_k`` it sets ``x0 = x0(t_k)`` and reads the
+outputs, then holds ``x0(t_k + h/2)`` over ``doStep(t_k, h)``.
+
+What a C host needs (measured, see ``host_environment``): pythonfmu's library does not link
+libpython, so libpython's symbols must be global before the FMU is loaded (``LD_PRELOAD`` of the very
+interpreter build whose packages are used, or ``dlopen(..., RTLD_GLOBAL)`` by the host itself), else
+dlopen fails with ``undefined symbol: _Py_NoneStruct``; ``PYTHONHOME = sys.base_prefix``, else the
+embedded interpreter takes its standard library from whatever ``python3`` is first on ``PATH``
+(measured here: Debian's /usr/lib/python3.11 with pyenv's libpython, which fails on
+``No module named 'math'``); and ``PYTHONPATH`` = the venv's site-packages, else it silently imports
+the base interpreter's numpy and scipy.
+
+Skipped only when no C compiler is found or this Python has no shared libpython.
+"""
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import site
+import subprocess
+import sys
+import sysconfig
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fosusp_fmu.fmu_build import ensure_fmu
+from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.roads import RoadSamples
+from fosusp_fmu.suspension import Suspension
+
+SOURCE = Path(__file__).parent / "c_host" / "host.c"
+OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
+           "relative_acceleration", "inerter_force", "inertance")
+STEP = 1e-3
+N_STEPS = 1000          # 1 s
+AMPLITUDE = 0.01        # m
+FREQUENCY = 3.0         # Hz
+# The C host and fmpy run the same Python model code on bit-identical inputs (the host prints the
+# road values it set with %.17g and the fmpy run uses exactly those), so the outputs are expected to
+# be bit-identical; 1e-12 of each output's peak leaves room only for last-bit effects of a different
+# BLAS kernel choice in the other process.  A real difference (a parameter not applied, the input
+# held one step late, a lost valve switch) is orders of magnitude larger: holding x0(t_k) instead
+# of the midpoint moves the wheel load by about 1 % of its peak at 3 Hz.
+RTOL = 1e-12
+TIMEOUT = 120           # s per host run (a run takes about a second)
+
+CASES = {
+    "avs": Suspension(),                                 # SA-FOIB: mu 1.7, lambda 0.1 / 0, AVS
+    "passive_mu2": Suspension().with_(mu=2.0, control=0),
+    "avs_exact_memory": Suspension().with_(mu=1.4, lambda_max=0.3, lambda_min=0.05),
+}
+NUMERICS = {"avs_exact_memory": {"fractional_memory": 1}}
+
+
+def _compiler():
+    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if name and shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def _libpython():
+    """The interpreter's shared libpython (LIBDIR/LDLIBRARY), or None for a statically linked Python."""
+    libdir, library = sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY")
+    if not (libdir and library) or library.endswith(".a"):
+        return None
+    path = Path(libdir) / library
+    return path if path.is_file() else None
+
+
+@pytest.fixture(scope="module")
+def host(tmp_path_factory):
+    """The compiled C host (skip if there is no C compiler)."""
+    cc = _compiler()
+    if cc is None:
+        pytest.skip("no C compiler found (cc, gcc, clang or $CC)")
+    exe = tmp_path_factory.mktemp("c_host") / "host"
+    proc = subprocess.run([cc, "-O2", "-std=c99", "-Wall", "-Wextra", "-o", str(exe), str(SOURCE), "-ldl", "-lm"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, f"compiling {SOURCE} failed:\n{proc.stdout}\n{proc.stderr}"
+    assert "warning" not in proc.stderr, proc.stderr
+    return exe
+
+
+@pytest.fixture(scope="module")
+def fmu_copy(tmp_path_factory) -> Path:
+    """A private copy of the up-to-date FMU, so a concurrent rebuild cannot change it between runs."""
+    dest = tmp_path_factory.mktemp("fmu") / "SAFOIBSuspension.fmu"
+    shutil.copy2(ensure_fmu(), dest)
+    return dest
+
+
+@pytest.fixture(scope="module")
+def unzip_dir(fmu_copy, tmp_path_factory) -> Path:
+    """The FMU extracted the way a C host would (plain unzip, no fmpy)."""
+    target = tmp_path_factory.mktemp("extracted")
+    with zipfile.ZipFile(fmu_copy) as z:
+        z.extractall(target)
+    return target
+
+
+@pytest.fixture(scope="module")
+def session(fmu_copy):
+    with FmuSession(fmu_copy) as s:
+        yield s
+
+
+@pytest.fixture(scope="module")
+def host_environment():
+    """The environment a C host needs for a pythonfmu FMU (see the module docstring)."""
+    libpython = _libpython()
+    if libpython is None:
+        pytest.skip(f"this Python has no shared libpython ({sysconfig.get_config_var('LDLIBRARY')!r}); "
+                    f"a C host cannot load a pythonfmu FMU with it")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON") and k != "LD_PRELOAD"}
+    env.update(LD_PRELOAD=str(libpython), PYTHONHOME=sys.base_prefix,
+               PYTHONPATH=os.pathsep.join(site.getsitepackages()))
+    return env
+
+
+def run_host(host, unzip_dir, session, params, env, instance="car", extra=(), n_steps=N_STEPS):
+    """Run the C host; return (process, data dict or None, logged messages, discarded steps)."""
+    vr, types = session.vr, session.types
+    args = [str(host), str(unzip_dir), session.model_description.guid, instance, repr(STEP), str(n_steps),
+            repr(AMPLITUDE), repr(FREQUENCY), str(vr["x0"]), ",".join(str(vr[o]) for o in OUTPUTS)]
+    for name, value in params.items():
+        args += ["--int", f"{vr[name]}={int(value)}"] if types[name] == "Integer" else \
+                ["--real", f"{vr[name]}={float(value)!r}"]
+    args += list(extra)
+    proc = subprocess.run(args, env=env, capture_output=True, text=True, timeout=TIMEOUT)
+    rows = [line.split()[1:] for line in proc.stdout.splitlines() if line.startswith("DATA ")]
+    data = None
+    if rows:
+        table = np.array(rows, dtype=float)
+        data = {"time": table[:, 0], "x0_point": table[:, 1], "x0_held": table[:, 2][:-1]}
+        data.update({o: table[:, 3 + i] for i, o in enumerate(OUTPUTS)})
+    logs = [line.split(": ", 1)[1] for line in proc.stderr.splitlines() if line.startswith("LOG ")]
+    discards = [int(line.split()[1]) for line in proc.stdout.splitlines() if line.startswith("DISCARD ")]
+    return proc, data, logs, discards
+
+
+def describe(proc):
+    return f"exit status {proc.returncode}\n--- stdout (tail) ---\n{proc.stdout[-2000:]}\n--- stderr ---\n{proc.stderr[-4000:]}"
+
+
+def fmpy_run(session, suspension, data, numerics=None):
+    """The same run through fmpy (FmuSession.run), fed the very road values the C host used."""
+    road = RoadSamples(time=data["time"], value=data["x0_point"], midpoint=data["x0_held"])
+    return session.run(suspension, road, numerics=numerics, outputs=OUTPUTS).outputs
+
+
+def assert_agree(host_data, fmpy_data):
+    for name in OUTPUTS:
+        a, b = host_data[name], fmpy_data[name]
+        assert a.shape == b.shape, name
+        scale = max(np.max(np.abs(b)), 1e-300)
+        worst = np.max(np.abs(a - b)) / scale
+        assert worst <= RTOL, f"{name}: C host and fmpy differ by {worst:.3g} of the peak"
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_c_host_runs_the_fmu_and_agrees_with_fmpy(host, unzip_dir, session, host_environment, case):
+    suspension, numerics = CASES[case], NUMERICS.get(case, {})
+    proc, data, logs, _ = run_host(host, unzip_dir, session, {**suspension.as_dict(), **numerics},
+                                   host_environment)
+    assert proc.returncode == 0 and "DONE" in proc.stdout, describe(proc)
+    assert logs == [], logs  # a clean run logs nothing
+    assert data["time"].size == N_STEPS + 1
+    np.testing.assert_array_equal(data["time"], STEP * np.arange(N_STEPS + 1))
+    # the road the host computed is the harmonic road (libm's sin vs numpy's: last-bit differences only)
+    np.testing.assert_allclose(data["x0_held"], AMPLITUDE * np.sin(2 * np.pi * FREQUENCY * (data["time"][:-1] + STEP / 2)),
+                               rtol=0, atol=1e-15)
+    # the run is not trivial: the body moves and, under AVS, the valve switches
+    assert np.max(np.abs(data["x1"])) > 1e-3
+    if suspension.control == 1:
+        assert len(set(data["inertance"])) >= 2
+    assert_agree(data, fmpy_run(session, suspension, data, numerics))
+
+
+def test_c_host_logger_gets_escaped_messages_and_the_instance_survives_a_discard(host, unzip_dir, session,
+                                                                                 host_environment):
+    """A NaN road input is refused with fmi2Discard; the message, formatted by the host's vsnprintf,
+    shows the instance name (which holds printf directives and '#') literally; the run then carries
+    on exactly as an undisturbed run (the refused step left the state unchanged)."""
+    instance = "car%d%x%s%%#7"
+    params = Suspension().as_dict()
+    proc, data, logs, discards = run_host(host, unzip_dir, session, params, host_environment, instance=instance,
+                                          extra=["--nan-at", "3", "--nan-at", "250"], n_steps=300)
+    assert proc.returncode == 0 and "DONE" in proc.stdout, describe(proc)
+    assert discards == [3, 250]
+    assert len(logs) == 2, logs
+    for message in logs:
+        assert message.startswith(f"[{instance}] road input x0 = nan is not allowed"), message
+    _, undisturbed, _, _ = run_host(host, unzip_dir, session, params, host_environment, n_steps=300)
+    for name in OUTPUTS:
+        np.testing.assert_array_equal(data[name], undisturbed[name], err_msg=name)
+
+
+def test_c_host_sees_a_refused_parameter_with_its_message(host, unzip_dir, session, host_environment):
+    """mu = 2.5 is refused at fmi2ExitInitializationMode (fmi2Fatal, pythonfmu's only route there); the
+    host gets the FMU's message, abandons the instance (FMI allows no further call) and exits normally."""
+    instance = "bad%s%d#car"
+    proc, data, logs, _ = run_host(host, unzip_dir, session, {**Suspension().as_dict(), "mu": 2.5},
+                                   host_environment, instance=instance)
+    assert proc.returncode == 3, describe(proc)  # 3: the host's exit status for an fmi2Error/fmi2Fatal
+    assert "STATUS fmi2ExitInitializationMode fatal" in proc.stdout, describe(proc)
+    assert data is None
+    ours = [m for m in logs if m.startswith(f"[{instance}] parameter refused")]
+    assert ours and "mu = 2.5 is not allowed; allowed: 1 < mu <= 2" in ours[0], logs
+
+
+def test_c_host_without_logging_gets_no_messages(host, unzip_dir, session, host_environment):
+    proc, _, logs, discards = run_host(host, unzip_dir, session, Suspension().as_dict(), host_environment,
+                                       extra=["--nan-at", "2", "--no-logging"], n_steps=5)
+    assert proc.returncode == 0, describe(proc)
+    assert discards == [2] and logs == []
+
+
+def test_c_host_can_load_libpython_itself_instead_of_ld_preload(host, unzip_dir, session, host_environment):
+    """dlopen(libpython, RTLD_NOW | RTLD_GLOBAL) in the host before the FMU does what LD_PRELOAD does."""
+    env = dict(host_environment)
+    libpython = env.pop("LD_PRELOAD")
+    proc, data, _, _ = run_host(host, unzip_dir, session, Suspension().as_dict(), env, n_steps=200,
+                                extra=["--libpython", libpython])
+    assert proc.returncode == 0, describe(proc)
+    assert_agree(data, fmpy_run(session, Suspension(), data))
+
+
+def test_c_host_without_libpython_cannot_load_the_fmu(host, unzip_dir, session, host_environment):
+    """pythonfmu's library does not link libpython: without it the dynamic loader refuses the FMU."""
+    env = dict(host_environment)
+    env.pop("LD_PRELOAD")
+    proc, _, _, _ = run_host(host, unzip_dir, session, Suspension().as_dict(), env, n_steps=5)
+    assert proc.returncode == 2, describe(proc)
+    assert "undefined symbol: _Py" in proc.stderr, describe(proc)
