@@ -30,7 +30,7 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.algorithms.soo.nonconvex.ga import GA
 
 from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
-                                       Scenario)
+                                       Scenario, paper_objective)
 from fosusp_fmu.evaluation import DaskEngine, LocalEngine
 from fosusp_fmu.indices import INDICES
 from fosusp_fmu.optimisation import jsonable, optimise
@@ -79,14 +79,16 @@ def history_markdown(result) -> str:
     return "\n".join(lines) + "\n"
 
 
-def report_markdown(args, info, problem, ga, table, ga_wall, setup_wall, table_wall, pareto, pareto_wall) -> str:
-    ref = table["traditional"]
+def report_markdown(args, info, ga, table, ga_wall, setup_wall, table_wall, pareto, pareto_wall) -> str:
+    ref, paper_ref = table["traditional"], PAPER_TABLE_4["traditional"]
     best = ga.designs()[0]
-    j = {name: rms.body_acceleration / ref.body_acceleration + rms.wheel_dynamic_load / ref.wheel_dynamic_load
-         for name, rms in table.items()}
-    paper_ref = PAPER_TABLE_4["traditional"]
-    paper_j = {name: p.body_acceleration / paper_ref.body_acceleration + p.wheel_dynamic_load / paper_ref.wheel_dynamic_load
-               for name, p in PAPER_TABLE_4.items()}
+    j = {name: paper_objective(rms, ref) for name, rms in table.items()}
+    paper_j = {name: paper_objective(p, paper_ref) for name, p in PAPER_TABLE_4.items()}
+
+    def change(rms, reference, index):
+        return f"{100 * (getattr(rms, index) / getattr(reference, index) - 1):+.1f} %"
+
+    ours, papers = table["GA optimum"], PAPER_TABLE_4["GA optimum"]
     engine = f"Dask cluster at {args.scheduler}" if args.scheduler else \
         f"local process pool ({args.workers or info['cpus_available']} workers)"
     text = [
@@ -141,13 +143,11 @@ def report_markdown(args, info, problem, ga, table, ga_wall, setup_wall, table_w
         "Each cell: RMS (ratio to the traditional suspension of the same source). J = BA ratio + WDL ratio.",
         "",
         rms_table_markdown(table),
-        f"Our GA optimum changes BA by {100 * (table['GA optimum'].body_acceleration / ref.body_acceleration - 1):+.1f} %, "
-        f"SDD by {100 * (table['GA optimum'].suspension_deflection / ref.suspension_deflection - 1):+.1f} % and WDL by "
-        f"{100 * (table['GA optimum'].wheel_dynamic_load / ref.wheel_dynamic_load - 1):+.1f} % against the traditional "
-        f"suspension; the paper reports "
-        f"{100 * (PAPER_TABLE_4['GA optimum'].body_acceleration / paper_ref.body_acceleration - 1):+.1f} %, "
-        f"{100 * (PAPER_TABLE_4['GA optimum'].suspension_deflection / paper_ref.suspension_deflection - 1):+.1f} % and "
-        f"{100 * (PAPER_TABLE_4['GA optimum'].wheel_dynamic_load / paper_ref.wheel_dynamic_load - 1):+.1f} % for its optimum.",
+        f"Our GA optimum changes BA by {change(ours, ref, 'body_acceleration')}, SDD by "
+        f"{change(ours, ref, 'suspension_deflection')} and WDL by {change(ours, ref, 'wheel_dynamic_load')} against "
+        f"the traditional suspension; the paper reports {change(papers, paper_ref, 'body_acceleration')}, "
+        f"{change(papers, paper_ref, 'suspension_deflection')} and {change(papers, paper_ref, 'wheel_dynamic_load')} "
+        f"for its optimum.",
         "",
         "Why the figures differ from the paper's (DESIGN.md): the paper's parameter table was not recoverable; "
         "with the default parameters the traditional BA and SDD come within a few per cent of the paper's but "
@@ -237,7 +237,7 @@ def main(argv=None) -> int:
     if pareto is not None:
         paths.update({f"nsga2_{k}": v for k, v in save_result(pareto, args.out, f"{args.name}_nsga2").items()})
     markdown = args.out / f"{args.name}.md"
-    markdown.write_text(report_markdown(args, info, problem, ga, table, ga_wall, setup_wall, table_wall,
+    markdown.write_text(report_markdown(args, info, ga, table, ga_wall, setup_wall, table_wall,
                                         pareto, pareto_wall))
     print(json.dumps(jsonable({k: str(v) for k, v in paths.items()}), indent=1))
     print(f"wrote {markdown}")

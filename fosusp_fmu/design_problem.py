@@ -78,6 +78,15 @@ CONSTRAINTS = ("lambda_min - lambda_max", "evaluation failed")
 """The meaning of the two columns of G (each must be <= 0)."""
 
 
+PAPER_OBJECTIVE_TERMS = ("body_acceleration", "wheel_dynamic_load")
+"""The indices whose normalised RMS the paper's objective J adds up."""
+
+
+def paper_objective(rms: IndexRMS, reference: IndexRMS) -> float:
+    """J = RMS(BA)/RMS(BA)_reference + RMS(WDL)/RMS(WDL)_reference of one suspension."""
+    return sum(getattr(rms, name) / getattr(reference, name) for name in PAPER_OBJECTIVE_TERMS)
+
+
 def rms_indices(result: Result, transient: float) -> IndexRMS:
     """RMS of the three indices of one FMU run after ``transient`` seconds (the reduce of a design task)."""
     return index_rms({"time": result.time, **result.outputs}, transient=transient)
@@ -261,8 +270,7 @@ class PaperDesignProblem(SuspensionDesignProblem):
 
     def objectives(self, rms: np.ndarray) -> np.ndarray:
         ratio = self.normalised(rms)
-        return (ratio[:, INDICES.index("body_acceleration")]
-                + ratio[:, INDICES.index("wheel_dynamic_load")])[:, None]
+        return ratio[:, [INDICES.index(name) for name in PAPER_OBJECTIVE_TERMS]].sum(axis=1, keepdims=True)
 
 
 class ParetoDesignProblem(SuspensionDesignProblem):

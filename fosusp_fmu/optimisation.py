@@ -18,7 +18,7 @@ and population, the history and the failures) is pickled after every generation,
 :func:`optimise` again with the same path resumes after the last finished generation without
 re-evaluating anything, and gives the same final result as an uninterrupted run; a larger
 ``generations`` extends a finished run.  A checkpoint is refused if it was written for a different
-problem.  Checkpoints are (cloud)pickles: load only your own.
+problem, algorithm class, population size or seed.  Checkpoints are (cloud)pickles: load only your own.
 
 Failed evaluations (the FMU refused or failed on a design) are logged and collected, with the design
 and the FMU's message, in :attr:`OptimisationResult.failures`; the design is infeasible for the
@@ -234,8 +234,13 @@ def optimise(problem: SuspensionDesignProblem, algorithm: Algorithm, generations
         if state["problem"] != description:
             raise ValueError(f"checkpoint {checkpoint} was written for another problem:\n{state['problem']}\n"
                              f"not\n{description}")
-        if state["seed"] != seed:
-            raise ValueError(f"checkpoint {checkpoint} was written for seed {state['seed']}, not {seed}")
+        stored = state["algorithm"]
+        if state["seed"] != seed or type(stored) is not type(algorithm) or \
+                getattr(stored, "pop_size", None) != getattr(algorithm, "pop_size", None):
+            raise ValueError(f"checkpoint {checkpoint} was written for {type(stored).__name__} (population "
+                             f"{getattr(stored, 'pop_size', None)}) with seed {state['seed']}, not for "
+                             f"{type(algorithm).__name__} (population {getattr(algorithm, 'pop_size', None)}) "
+                             f"with seed {seed}")
         algorithm, history, failures = state["algorithm"], state["history"], state["failures"]
         problem = algorithm.problem
         logger.info("resuming from %s after generation %d", checkpoint, len(history))

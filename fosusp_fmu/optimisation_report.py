@@ -20,7 +20,7 @@ from typing import Dict, List, Mapping, Optional
 import numpy as np
 
 from .batch import TaskFailure
-from .design_problem import DESIGN_VARIABLES, PAPER_OPTIMUM, Scenario
+from .design_problem import DESIGN_VARIABLES, PAPER_OPTIMUM, Scenario, paper_objective
 from .evaluation import Engine, LocalEngine
 from .indices import INDICES, IndexRMS
 from .optimisation import OptimisationResult, jsonable
@@ -82,13 +82,12 @@ def rms_table_markdown(table: Mapping[str, IndexRMS], reference: str = "traditio
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     paper_ref = paper.get(reference)
     for name, rms in table.items():
-        j = rms.body_acceleration / ref.body_acceleration + rms.wheel_dynamic_load / ref.wheel_dynamic_load
         row = [name] + [f"{getattr(rms, i):.4g} ({getattr(rms, i) / getattr(ref, i):.3f})" for i in INDICES]
-        row.append(f"{j:.4f}")
+        row.append(f"{paper_objective(rms, ref):.4f}")
         if name in paper and paper_ref is not None:
             p = paper[name]
             row += [f"{getattr(p, i):.5g} ({getattr(p, i) / getattr(paper_ref, i):.3f})" for i in INDICES]
-            row.append(f"{p.body_acceleration / paper_ref.body_acceleration + p.wheel_dynamic_load / paper_ref.wheel_dynamic_load:.4f}")
+            row.append(f"{paper_objective(p, paper_ref):.4f}")
         else:
             row += ["-"] * (len(INDICES) + 1)
         lines.append("| " + " | ".join(row) + " |")

@@ -162,11 +162,16 @@ def test_resume_after_interruption_gives_the_uninterrupted_result(problem, ga_ru
     assert again.calls == 0
 
 
-def test_checkpoint_of_another_problem_is_refused(problem, tmp_path):
+def test_checkpoint_of_another_run_is_refused(problem, tmp_path):
     checkpoint = tmp_path / "other.pkl"
     save_checkpoint(checkpoint, {"algorithm": None, "seed": SEED, "history": [], "failures": [],
                                  "problem": {**problem.describe(), "bounds": {}}})
     with pytest.raises(ValueError, match="another problem"):
+        optimise(problem, GA(pop_size=8), 1, engine=LocalEngine(1), seed=SEED, checkpoint=checkpoint,
+                 progress=False)
+    save_checkpoint(checkpoint, {"algorithm": GA(pop_size=4), "seed": SEED, "history": [], "failures": [],
+                                 "problem": problem.describe()})
+    with pytest.raises(ValueError, match=r"GA \(population 4\)"):
         optimise(problem, GA(pop_size=8), 1, engine=LocalEngine(1), seed=SEED, checkpoint=checkpoint,
                  progress=False)
 
