@@ -67,6 +67,31 @@ def machine() -> dict:
             "versions": {p: version(p) for p in ("pymoo", "fmpy", "pythonfmu", "numpy", "scipy", "distributed")}}
 
 
+def cpu_seconds() -> float:
+    """User + system CPU time of this process and its finished children (the local pool's workers) [s]."""
+    import resource
+
+    return sum(getattr(resource.getrusage(who), f) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+               for f in ("ru_utime", "ru_stime"))
+
+
+class Timer:
+    """Wall time, CPU time (this process and its finished children) and load average of one phase."""
+
+    def __enter__(self) -> "Timer":
+        self.load_before = os.getloadavg()[0]
+        self.cpu0, self.wall0 = cpu_seconds(), time.perf_counter()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.wall = time.perf_counter() - self.wall0
+        self.cpu = cpu_seconds() - self.cpu0
+        self.load_after = os.getloadavg()[0]
+
+    def as_dict(self) -> dict:
+        return {"wall_s": self.wall, "cpu_s": self.cpu, "load_average_1min": [self.load_before, self.load_after]}
+
+
 def history_markdown(result) -> str:
     names = result.objective_names
     head = ["generation", "FMU runs", "failed", "feasible"] + [f"best {n}" for n in names] + \
@@ -79,7 +104,8 @@ def history_markdown(result) -> str:
     return "\n".join(lines) + "\n"
 
 
-def report_markdown(args, info, ga, table, ga_wall, setup_wall, table_wall, pareto, pareto_wall) -> str:
+def report_markdown(args, info, ga, table, timers, pareto) -> str:
+    ga_wall = timers["ga"].wall
     ref, paper_ref = table["traditional"], PAPER_TABLE_4["traditional"]
     best = ga.designs()[0]
     j = {name: paper_objective(rms, ref) for name, rms in table.items()}
@@ -117,15 +143,24 @@ def report_markdown(args, info, ga, table, ga_wall, setup_wall, table_wall, pare
         "",
         "## Wall time",
         "",
-        f"- GA: **{ga_wall:.0f} s** ({ga_wall / 60:.1f} min) for {ga.history[-1].simulations} FMU runs "
+        "CPU time is this process's and its local pool workers' (not counted on a Dask cluster); the load "
+        "average (1 min, at start and end of each phase) shows what else the machine was running.",
+        "",
+        f"- GA: **{ga_wall:.0f} s** ({ga_wall / 60:.1f} min) wall for {ga.history[-1].simulations} FMU runs "
         f"({ga.history[-1].evaluations} designs evaluated, "
         f"{ga.history[-1].evaluations - ga.history[-1].simulations} of them not simulated for "
-        f"lambda_min > lambda_max), {ga_wall / max(1, ga.history[-1].simulations):.2f} s wall per FMU run.",
-        f"- Reference (traditional) run when the problem is made: {setup_wall:.1f} s; Table 4 rows: "
-        f"{table_wall:.1f} s.",
+        f"lambda_min > lambda_max): {ga_wall / max(1, ga.history[-1].simulations):.2f} s wall and "
+        f"{timers['ga'].cpu / max(1, ga.history[-1].simulations):.2f} s CPU per FMU run; "
+        f"{timers['ga'].cpu:.0f} s CPU in all; load average {timers['ga'].load_before:.1f} -> "
+        f"{timers['ga'].load_after:.1f}.",
+        f"- Reference (traditional) run when the problem is made: {timers['reference'].wall:.1f} s; Table 4 rows: "
+        f"{timers['table4'].wall:.1f} s.",
     ]
     if pareto is not None:
-        text.append(f"- NSGA-II (same size): **{pareto_wall:.0f} s** for {pareto.history[-1].simulations} FMU runs.")
+        t = timers["nsga2"]
+        text.append(f"- NSGA-II (same size): **{t.wall:.0f} s** wall, {t.cpu:.0f} s CPU for "
+                    f"{pareto.history[-1].simulations} FMU runs; load average {t.load_before:.1f} -> "
+                    f"{t.load_after:.1f}.")
     text += [
         "",
         "## Optimum",
@@ -189,29 +224,27 @@ def main(argv=None) -> int:
                         duration=args.duration, transient=args.transient)
     engine = DaskEngine(args.scheduler) if args.scheduler else LocalEngine(args.workers)
     checkpoint = (lambda stem: args.checkpoint / f"{args.name}_{stem}.pkl") if args.checkpoint else (lambda stem: None)
+    timers = {name: Timer() for name in ("reference", "ga", "table4", "nsga2")}
     try:
-        start = time.perf_counter()
-        problem = PaperDesignProblem(scenario)
-        setup_wall = time.perf_counter() - start
-        print(f"traditional reference: {problem.reference} ({setup_wall:.1f} s)", flush=True)
+        with timers["reference"]:
+            problem = PaperDesignProblem(scenario)
+        print(f"traditional reference: {problem.reference} ({timers['reference'].wall:.1f} s)", flush=True)
 
-        start = time.perf_counter()
-        ga = optimise(problem, GA(pop_size=args.pop), args.generations, engine=engine, seed=args.seed,
-                      checkpoint=checkpoint("ga"))
-        ga_wall = time.perf_counter() - start
-        print(f"GA: {ga_wall:.0f} s, optimum {ga.designs()[0]}, J = {ga.F[0, 0]:.5f}", flush=True)
+        with timers["ga"]:
+            ga = optimise(problem, GA(pop_size=args.pop), args.generations, engine=engine, seed=args.seed,
+                          checkpoint=checkpoint("ga"))
+        print(f"GA: {timers['ga'].wall:.0f} s, optimum {ga.designs()[0]}, J = {ga.F[0, 0]:.5f}", flush=True)
 
-        start = time.perf_counter()
-        table = rms_table(scenario, table4_suspensions(ga.suspensions[0]), engine=engine)
-        table_wall = time.perf_counter() - start
+        with timers["table4"]:
+            table = rms_table(scenario, table4_suspensions(ga.suspensions[0]), engine=engine)
 
-        pareto, pareto_wall = None, None
+        pareto = None
         if args.pareto:
-            start = time.perf_counter()
-            pareto = optimise(ParetoDesignProblem(scenario, reference=problem.reference), NSGA2(pop_size=args.pop),
-                              args.generations, engine=engine, seed=args.seed, checkpoint=checkpoint("nsga2"))
-            pareto_wall = time.perf_counter() - start
-            print(f"NSGA-II: {pareto_wall:.0f} s, {len(pareto.F)} non-dominated designs", flush=True)
+            with timers["nsga2"]:
+                pareto = optimise(ParetoDesignProblem(scenario, reference=problem.reference),
+                                  NSGA2(pop_size=args.pop), args.generations, engine=engine, seed=args.seed,
+                                  checkpoint=checkpoint("nsga2"))
+            print(f"NSGA-II: {timers['nsga2'].wall:.0f} s, {len(pareto.F)} non-dominated designs", flush=True)
     finally:
         if hasattr(engine, "close"):
             engine.close()
@@ -220,10 +253,10 @@ def main(argv=None) -> int:
         "benchmark": {
             "settings": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
             "machine": info,
-            "wall_time_s": {"reference_run": setup_wall, "ga": ga_wall, "table4": table_wall,
-                            "nsga2": pareto_wall},
-            "note": "wall_time_s.ga is this invocation's GA wall time; wall_time_s at the top level sums the "
-                    "per-generation times over every resumed session",
+            "phases": {name: t.as_dict() for name, t in timers.items() if hasattr(t, "wall")},
+            "note": "phases.*.wall_s are this invocation's wall times (cpu_s: this process and its local pool "
+                    "workers); wall_time_s at the top level sums the per-generation times over every resumed "
+                    "session",
         },
         "table4": {
             "ours": {name: rms.as_dict() for name, rms in table.items()},
@@ -237,8 +270,7 @@ def main(argv=None) -> int:
     if pareto is not None:
         paths.update({f"nsga2_{k}": v for k, v in save_result(pareto, args.out, f"{args.name}_nsga2").items()})
     markdown = args.out / f"{args.name}.md"
-    markdown.write_text(report_markdown(args, info, ga, table, ga_wall, setup_wall, table_wall,
-                                        pareto, pareto_wall))
+    markdown.write_text(report_markdown(args, info, ga, table, timers, pareto))
     print(json.dumps(jsonable({k: str(v) for k, v in paths.items()}), indent=1))
     print(f"wrote {markdown}")
     return 0
