@@ -16,10 +16,15 @@ DIST = ROOT / "dist"
 FMU_NAME = "SAFOIBSuspension.fmu"
 
 
+#: what goes into the FMU (fmu_src/reference/ holds the cross-check result and is not packed)
+PACKED = ("safoib_fmu.py", "safoib_core", "documentation")
+
+
 def source_digest(source: Path = SOURCE) -> str:
-    """SHA-256 over the relative paths and contents of every source file of the FMU."""
+    """SHA-256 over the relative paths and contents of every file that goes into the FMU."""
     digest = hashlib.sha256()
-    for path in sorted(p for p in source.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
+    files = [p for name in PACKED for p in ([source / name] if (source / name).is_file() else (source / name).rglob("*"))]
+    for path in sorted(p for p in files if p.is_file() and "__pycache__" not in p.parts):
         digest.update(str(path.relative_to(source)).encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()
 
