@@ -14,13 +14,20 @@ normalised indices (BA, WDL, SDD).
 
 Writes ``<out>/<name>.json`` and ``.md``, CSV files and PNG plots (``<name>_convergence.png``, and for
 ``--pareto`` ``<name>_nsga2_pareto.png``).  ``--checkpoint DIR`` makes the runs resumable.
+
+Every generation must see the same model: the local pool locates the FMU with ``ensure_fmu()`` at each
+generation, so a rebuild of ``dist/`` during the run (someone editing ``fmu_src/``) would switch models
+or race with the workers.  For a long run pin a copy with ``FOSUSP_FMU=/path/to/copy.fmu``; the FMU used
+is recorded (path and SHA-256).
 """
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import platform
+import subprocess
 import sys
 import time
 from importlib.metadata import version
@@ -32,6 +39,7 @@ from pymoo.algorithms.soo.nonconvex.ga import GA
 from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
                                        Scenario, paper_objective)
 from fosusp_fmu.evaluation import DaskEngine, LocalEngine
+from fosusp_fmu.fmu_build import ensure_fmu
 from fosusp_fmu.indices import INDICES
 from fosusp_fmu.optimisation import jsonable, optimise
 from fosusp_fmu.optimisation_report import (PAPER_TABLE_4, rms_table, rms_table_markdown, save_result,
@@ -61,10 +69,18 @@ def parse_args(argv=None) -> argparse.Namespace:
 
 
 def machine() -> dict:
+    """The machine, the package versions, the checkout and the FMU this run used."""
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    fmu = ensure_fmu()
+    try:
+        commit = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True,
+                                text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit = "unknown"
     return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
             "cpus_available": cpus, "python": sys.version.split()[0],
-            "versions": {p: version(p) for p in ("pymoo", "fmpy", "pythonfmu", "numpy", "scipy", "distributed")}}
+            "versions": {p: version(p) for p in ("pymoo", "fmpy", "pythonfmu", "numpy", "scipy", "distributed")},
+            "checkout": commit, "fmu": str(fmu), "fmu_sha256": hashlib.sha256(fmu.read_bytes()).hexdigest()}
 
 
 def cpu_seconds() -> float:
@@ -128,6 +144,8 @@ def report_markdown(args, info, ga, table, timers, pareto) -> str:
         "",
         f"- Machine: {info['platform']}, {info['cpus_available']} CPUs available; Python {info['python']}; "
         + ", ".join(f"{k} {v}" for k, v in info["versions"].items()) + ".",
+        f"- Checkout {info['checkout']}; FMU {info['fmu']} (SHA-256 {info['fmu_sha256'][:16]}...; "
+        + ("pinned with FOSUSP_FMU)." if os.environ.get("FOSUSP_FMU") else "dist/, not pinned).")),
         f"- Evaluation engine: {engine}.",
         f"- Road: ISO 8608 class C at 20 m/s, unit-intensity white noise, seed {args.road_seed} (common random "
         f"numbers: every design sees this realisation); {args.duration:g} s at a {args.step * 1e3:g} ms "
