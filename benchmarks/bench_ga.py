@@ -145,7 +145,7 @@ def report_markdown(args, info, ga, table, timers, pareto) -> str:
         f"- Machine: {info['platform']}, {info['cpus_available']} CPUs available; Python {info['python']}; "
         + ", ".join(f"{k} {v}" for k, v in info["versions"].items()) + ".",
         f"- Checkout {info['checkout']}; FMU {info['fmu']} (SHA-256 {info['fmu_sha256'][:16]}...; "
-        + ("pinned with FOSUSP_FMU)." if os.environ.get("FOSUSP_FMU") else "dist/, not pinned).")),
+        + ("pinned with FOSUSP_FMU)." if os.environ.get("FOSUSP_FMU") else "dist/, not pinned)."),
         f"- Evaluation engine: {engine}.",
         f"- Road: ISO 8608 class C at 20 m/s, unit-intensity white noise, seed {args.road_seed} (common random "
         f"numbers: every design sees this realisation); {args.duration:g} s at a {args.step * 1e3:g} ms "
