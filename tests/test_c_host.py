@@ -20,23 +20,20 @@ Skipped only when no C compiler is found or this Python has no shared libpython.
 """
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import site
 import subprocess
 import sys
 import sysconfig
-import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fosusp_fmu.fmu_build import ensure_fmu
-from fosusp_fmu.fmu_runner import FmuSession
 from fosusp_fmu.roads import RoadSamples
 from fosusp_fmu.suspension import Suspension
+from test_misuse import route_fmpy_messages_to
 
 SOURCE = Path(__file__).parent / "c_host" / "host.c"
 OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
@@ -92,27 +89,17 @@ def host(tmp_path_factory):
     return exe
 
 
-@pytest.fixture(scope="module")
-def fmu_copy(tmp_path_factory) -> Path:
-    """A private copy of the up-to-date FMU, so a concurrent rebuild cannot change it between runs."""
-    dest = tmp_path_factory.mktemp("fmu") / "SAFOIBSuspension.fmu"
-    shutil.copy2(ensure_fmu(), dest)
-    return dest
+@pytest.fixture(scope="module", autouse=True)
+def fmpy_messages(session):
+    """The FMU's messages in fmpy runs reach session.log (fmpy's logger proxy is process-wide)."""
+    route_fmpy_messages_to(session.log)
 
 
 @pytest.fixture(scope="module")
-def unzip_dir(fmu_copy, tmp_path_factory) -> Path:
-    """The FMU extracted the way a C host would (plain unzip, no fmpy)."""
-    target = tmp_path_factory.mktemp("extracted")
-    with zipfile.ZipFile(fmu_copy) as z:
-        z.extractall(target)
-    return target
-
-
-@pytest.fixture(scope="module")
-def session(fmu_copy):
-    with FmuSession(fmu_copy) as s:
-        yield s
+def unzip_dir(session) -> Path:
+    """The C host loads the very files the fmpy session extracted, so both run the same FMU even if
+    dist/ is rebuilt meanwhile (one FmuSession per process: see test_misuse.route_fmpy_messages_to)."""
+    return Path(session.unzip_dir)
 
 
 @pytest.fixture(scope="module")
@@ -243,3 +230,14 @@ def test_c_host_without_libpython_cannot_load_the_fmu(host, unzip_dir, session, 
     proc, _, _, _ = run_host(host, unzip_dir, session, Suspension().as_dict(), env, n_steps=5)
     assert proc.returncode == 2, describe(proc)
     assert "undefined symbol: _Py" in proc.stderr, describe(proc)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "pythonfmu 0.7.0 problem (its C++ fmi2Instantiate, not fixable in fmu_src): a resources URI that does not "
+    "point at the FMU's resources/ folder (a missing folder, the unzip root, an http:// URI) crashes the host "
+    "with SIGSEGV instead of returning NULL with a message (measured in this C host and under fmpy). "
+    "A host must pass file://<unzip dir>/resources."))
+def test_c_host_survives_a_wrong_resources_uri(host, unzip_dir, session, host_environment):
+    proc, _, _, _ = run_host(host, unzip_dir, session, Suspension().as_dict(), host_environment, n_steps=5,
+                             extra=["--resources-uri", f"file://{unzip_dir}"])
+    assert proc.returncode == 3 and "STATUS fmi2Instantiate null" in proc.stdout, describe(proc)

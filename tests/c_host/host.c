@@ -19,6 +19,7 @@
  *     --nan-at K        at step K first try to hold x0 = NaN: the FMU must answer fmi2Discard, after
  *                       which the host holds the proper value and steps again (repeatable)
  *     --no-logging      instantiate with loggingOn = fmi2False
+ *     --resources-uri U fmuResourceLocation to pass (default file://UNZIP_DIR/resources)
  *     --libpython PATH  dlopen PATH with RTLD_GLOBAL before the FMU: the in-program alternative to
  *                       LD_PRELOAD for making libpython's symbols visible to the FMU's library
  *
@@ -156,11 +157,12 @@ int main(int argc, char **argv)
     long k, n_steps;
     double step, amplitude, frequency;
     char *list, *token;
-    const char *libpython = NULL;
+    const char *libpython = NULL, *resources_uri = NULL;
 
     if (argc < 10) {
         fprintf(stderr, "usage: %s UNZIP_DIR GUID INSTANCE_NAME STEP N_STEPS AMPLITUDE FREQUENCY X0_VR OUT_VRS "
-                        "[--real VR=V] [--int VR=V] [--nan-at K] [--no-logging] [--libpython PATH]\n", argv[0]);
+                        "[--real VR=V] [--int VR=V] [--nan-at K] [--no-logging] [--resources-uri URI] "
+                        "[--libpython PATH]\n", argv[0]);
         return 2;
     }
     step = strtod(argv[4], NULL);
@@ -188,6 +190,8 @@ int main(int argc, char **argv)
             nan_at[n_nan++] = strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--no-logging") == 0) {
             logging_on = fmi2False;
+        } else if (strcmp(argv[i], "--resources-uri") == 0 && i + 1 < argc) {
+            resources_uri = argv[++i];
         } else if (strcmp(argv[i], "--libpython") == 0 && i + 1 < argc) {
             libpython = argv[++i];
         } else {
@@ -218,7 +222,10 @@ int main(int argc, char **argv)
     fmi2DoStepTYPE do_step = (fmi2DoStepTYPE)symbol(lib, "fmi2DoStep");
 
     fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
-    snprintf(uri, sizeof uri, "file://%s/resources", argv[1]);
+    if (resources_uri != NULL)
+        snprintf(uri, sizeof uri, "%s", resources_uri);
+    else
+        snprintf(uri, sizeof uri, "file://%s/resources", argv[1]);
     fmi2Component c = instantiate(argv[3], fmi2CoSimulation, argv[2], uri, &callbacks, fmi2False, logging_on);
     if (c == NULL) {
         fprintf(stdout, "STATUS fmi2Instantiate null\n");
