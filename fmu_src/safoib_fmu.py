@@ -16,7 +16,7 @@ from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variabili
 from pythonfmu.enums import Fmi2Status
 
 from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
-from safoib_core.quarter_car import InputError, Outputs, QuarterCar
+from safoib_core.quarter_car import DivergenceError, InputError, Outputs, QuarterCar
 
 # name, unit, causality-independent variability, direct dependency on the input x0, description
 OUTPUTS = [
@@ -70,6 +70,8 @@ class SAFOIBSuspension(Fmi2Slave):
         self._x0 = 0.0
         self._start_time = 0.0
         self._initialized = False
+        self._terminated = False
+        self._diverged: Optional[str] = None  # why the model cannot continue, once its state is non-finite
         self._car: Optional[QuarterCar] = None
         self._cache: Optional[Outputs] = None
 
@@ -92,6 +94,47 @@ class SAFOIBSuspension(Fmi2Slave):
     # --- logging -----------------------------------------------------------------------------------
     def _error(self, message: str) -> None:
         self.log(_escape(f"[{self.instance_name}] {message}"), Fmi2Status.error)
+
+    def _check_references(self, vrs) -> None:
+        """Refuse (logged, then fmi2Fatal) value references that name no variable of this FMU."""
+        unknown = [vr for vr in vrs if vr not in self.vars]
+        for vr in unknown:
+            self._error(f"value reference {vr} is not a variable of this FMU "
+                        f"(valid: 0..{len(self.vars) - 1}, see modelDescription.xml)")
+        if unknown:
+            raise KeyError(unknown)
+
+    def get_real(self, vrs):
+        self._check_references(vrs)
+        return super().get_real(vrs)
+
+    def get_integer(self, vrs):
+        self._check_references(vrs)
+        return super().get_integer(vrs)
+
+    def get_boolean(self, vrs):
+        self._check_references(vrs)
+        return super().get_boolean(vrs)
+
+    def get_string(self, vrs):
+        self._check_references(vrs)
+        return super().get_string(vrs)
+
+    def set_real(self, vrs, values):
+        self._check_references(vrs)
+        super().set_real(vrs, values)
+
+    def set_integer(self, vrs, values):
+        self._check_references(vrs)
+        super().set_integer(vrs, values)
+
+    def set_boolean(self, vrs, values):
+        self._check_references(vrs)
+        super().set_boolean(vrs, values)
+
+    def set_string(self, vrs, values):
+        self._check_references(vrs)
+        super().set_string(vrs, values)
 
     # --- variables ---------------------------------------------------------------------------------
     def _set_parameter(self, name: str, value) -> None:
@@ -122,22 +165,39 @@ class SAFOIBSuspension(Fmi2Slave):
         self._start_time = float(start_time)
 
     def exit_initialization_mode(self):
+        if self._initialized:
+            self._error("exitInitializationMode called again after initialisation; the state is kept "
+                        "(FMI allows it only once, in initialisation mode)")
+            raise RuntimeError("exitInitializationMode outside initialisation mode")
         try:
             params = SuspensionParameters(**self._values)
         except ParameterError as exc:
             self._error(f"parameter refused: {exc}")
             raise
-        self._car = QuarterCar(params)
+        try:
+            self._car = QuarterCar(params)
+        except Exception as exc:  # a set the ranges allow but the numerics cannot build: say which
+            self._error(f"parameter refused: the model could not be built from {self._values}: {exc}")
+            raise
         self._car.time = self._start_time
         self._initialized = True
         self._cache = None
+
+    def terminate(self):
+        self._terminated = True
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         car = self._car
         if not self._initialized or car is None:
             self._error("doStep called before initialisation finished (call exitInitializationMode first)")
             return False
-        if abs(current_time - car.time) > 1e-9 * max(1.0, abs(car.time)):
+        if self._terminated:
+            self._error("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
+            return False
+        if self._diverged is not None:
+            self._error(f"the model cannot continue: {self._diverged}; restore a saved FMU state or re-instantiate")
+            return False
+        if not abs(current_time - car.time) <= 1e-9 * max(1.0, abs(car.time)):  # NaN-safe
             self._error(f"doStep at current time {current_time!r} s, but the FMU is at {car.time!r} s")
             return False
         try:
@@ -145,13 +205,18 @@ class SAFOIBSuspension(Fmi2Slave):
         except InputError as exc:
             self._error(str(exc))
             return False
+        except DivergenceError as exc:
+            self._diverged = str(exc)
+            self._cache = None
+            self._error(f"{exc}; the parameters {self._values} cannot be integrated at internal_step")
+            return False
         self._cache = None
         return True
 
     # --- FMU state ---------------------------------------------------------------------------------
     def _get_fmu_state(self) -> Dict[str, Any]:
         return {"parameters": dict(self._values), "x0": self._x0, "start_time": self._start_time,
-                "initialized": self._initialized,
+                "initialized": self._initialized, "terminated": self._terminated, "diverged": self._diverged,
                 "car": None if self._car is None else self._car.get_state()}
 
     def _set_fmu_state(self, state: Dict[str, Any]):
@@ -166,11 +231,16 @@ class SAFOIBSuspension(Fmi2Slave):
             x0 = float(state["x0"])
             start_time = float(state["start_time"])
             initialized = bool(state["initialized"])
-        except (KeyError, TypeError, ValueError) as exc:
-            self._error(f"FMU state refused: it is corrupted or not a state of this model ({exc})")
+            terminated = bool(state["terminated"])
+            diverged = state["diverged"]
+            if diverged is not None and not isinstance(diverged, str):
+                raise ValueError(f"diverged = {diverged!r} must be null or a message")
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            self._error(f"FMU state refused: it is corrupted or not a state of this model ({exc!r})")
             raise ValueError("invalid FMU state") from exc
         self._values, self._car, self._x0 = values, car, x0
         self._start_time, self._initialized, self._cache = start_time, initialized, None
+        self._terminated, self._diverged = terminated, diverged
 
     @staticmethod
     def _fmu_state_to_bytes(state: Dict[str, Any]) -> bytes:
@@ -186,7 +256,11 @@ class SAFOIBSuspension(Fmi2Slave):
         digest, _, payload = data[len(STATE_HEADER):].partition(b"\n")
         if hashlib.sha256(payload).hexdigest().encode("ascii") != digest:
             return {"invalid": f"serialised state of {len(data)} bytes fails its checksum (truncated or altered)"}
-        return json.loads(payload.decode("utf-8"))
+        try:
+            state = json.loads(payload.decode("utf-8"))
+        except ValueError as exc:  # JSONDecodeError and UnicodeDecodeError
+            return {"invalid": f"serialised state payload is not UTF-8 JSON ({exc})"}
+        return state if isinstance(state, dict) else {"invalid": "serialised state payload is not a JSON object"}
 
     # --- model description -------------------------------------------------------------------------
     def to_xml(self, model_options: Dict[str, str] = dict()) -> Element:

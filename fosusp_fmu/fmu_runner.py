@@ -13,7 +13,9 @@ steps.  Holding the road at the step midpoint keeps the input error second order
 from __future__ import annotations
 
 import ctypes
+import itertools
 import shutil
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, Iterable, Mapping, Optional
@@ -60,11 +62,34 @@ class Result:
         return float(self.time[-1] - self.time[0])
 
 
+def _dispatch_message(component, instance_name, status, category, message) -> None:
+    """The process's one FMI logger: hands each message to the log of the instance's session."""
+    text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
+    name = instance_name.decode("utf-8", "replace") if isinstance(instance_name, bytes) else str(instance_name)
+    log = _LOGS.get(name)
+    if log is not None:
+        log.append(text)
+    else:  # an instance this module did not create: do not lose the message
+        print(f"[{name}] {text}", file=sys.stderr)
+
+
+# fmpy's native logger proxy (which formats the printf-style messages) keeps ONE target logger per
+# process, so the callbacks are created once, never freed, and route by instance name.
+_LOGS: Dict[str, list] = {}
+_INSTANCE_NUMBERS = itertools.count(1)
+CALLBACKS = fmi2CallbackFunctions()
+CALLBACKS.logger = fmi2CallbackLoggerTYPE(_dispatch_message)
+CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+addLoggerProxy(ctypes.byref(CALLBACKS))
+
+
 class FmuSession:
     """An extracted FMU with its shared library loaded once, ready for many runs in this process.
 
-    Messages the FMU logs are collected in :attr:`log` (cleared at every instantiation) and quoted in
-    the :class:`FmuError` raised when a call fails.
+    Messages the FMU logs for this session's instances are collected in :attr:`log` (cleared at every
+    instantiation) and quoted in the :class:`FmuError` raised when a call fails.  Instance names are
+    unique in the process, so several sessions keep their messages apart.
     """
 
     def __init__(self, fmu_path: Optional[Path] = None):
@@ -74,12 +99,6 @@ class FmuSession:
         self.vr = {v.name: v.valueReference for v in self.model_description.modelVariables}
         self.types = {v.name: v.type for v in self.model_description.modelVariables}
         self.log: list[str] = []
-        self._count = 0
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._logger)
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(self._callbacks))  # formats the printf-style messages
         # holds the shared library open for the session's lifetime; instances get wrappers of their own
         self._library = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
                                   modelIdentifier=self.model_description.coSimulation.modelIdentifier)
@@ -99,9 +118,6 @@ class FmuSession:
         self.close()
 
     # --- instances ---------------------------------------------------------------------------------
-    def _logger(self, component, instance_name, status, category, message):
-        self.log.append(message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message))
-
     def instantiate(self, parameters: Mapping[str, float]) -> FMU2Slave:
         """A new initialised instance with ``parameters`` (FMU variable name -> value) set.
 
@@ -110,12 +126,12 @@ class FmuSession:
         unknown = sorted(set(parameters) - set(self.vr))
         if unknown:
             raise KeyError(f"the FMU has no variable(s) {unknown}; known: {sorted(self.vr)}")
-        self._count += 1
+        name = f"fosusp{next(_INSTANCE_NUMBERS)}"
         fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
-                        modelIdentifier=self.model_description.coSimulation.modelIdentifier,
-                        instanceName=f"run{self._count}")
+                        modelIdentifier=self.model_description.coSimulation.modelIdentifier, instanceName=name)
         self.log.clear()
-        fmu.instantiate(loggingOn=True, callbacks=self._callbacks)
+        _LOGS[name] = self.log
+        fmu.instantiate(loggingOn=True, callbacks=CALLBACKS)
         try:
             fmu.setupExperiment(startTime=0.0)
             fmu.enterInitializationMode()
@@ -133,6 +149,7 @@ class FmuSession:
         """Free an instance (never one that returned fmi2Fatal); the library stays loaded for the next one."""
         fmu.fmi2FreeInstance(fmu.component)
         fmu.component = None
+        _LOGS.pop(fmu.instanceName, None)
 
     def _message(self, exc: Exception) -> str:
         # pythonfmu adds a generic "Fatal py exception encountered" line after the model's own message

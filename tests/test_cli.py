@@ -76,7 +76,7 @@ def test_sweep_and_compare_write_gains_and_peaks(tmp_path, capsys, command):
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["simulate", "--mu", "2.5", "--duration", "3"], "mu = 2.5 is not allowed; allowed: 1 < mu <= 2"),
+    (["simulate", "--mu", "2.5", "--duration", "3"], "mu = 2.5 is not allowed; allowed: 1.000001 <= mu <= 2"),
     (["simulate", "--step", "-1"], "argument --step: '-1' is not allowed"),
     (["simulate", "--control", "maybe"], "argument --control: invalid choice: 'maybe'"),
     (["simulate", "--road", "profile"], "argument --profile: required"),

@@ -169,9 +169,9 @@ def test_instances_in_one_process_are_independent(session):
 
 
 @pytest.mark.parametrize("params, words", [
-    ({"mu": 2.5}, ["mu = 2.5", "1 < mu <= 2"]),
-    ({"mu": 1.0}, ["mu = 1.0", "1 < mu <= 2"]),
-    ({"m1": -320.0}, ["m1 = -320.0", "0 < m1"]),
+    ({"mu": 2.5}, ["mu = 2.5", "1.000001 <= mu <= 2"]),
+    ({"mu": 1.0}, ["mu = 1.0", "1.000001 <= mu <= 2"]),
+    ({"m1": -320.0}, ["m1 = -320.0", "0.001 <= m1 <= 1000000"]),
     ({"lambda_min": 0.2, "lambda_max": 0.1}, ["lambda_min = 0.2", "lambda_min <= lambda_max"]),
     ({"lambda_max": math.nan}, ["lambda_max = nan", "finite"]),
     ({"control": 3}, ["control = 3", "0 (passive) or 1 (AVS)"]),

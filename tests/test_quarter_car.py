@@ -19,9 +19,9 @@ def test_parameter_table_and_dataclass_agree():
 
 
 @pytest.mark.parametrize("changes, text", [
-    ({"mu": 2.5}, "mu = 2.5 is not allowed; allowed: 1 < mu <= 2"),
+    ({"mu": 2.5}, "mu = 2.5 is not allowed; allowed: 1.000001 <= mu <= 2"),
     ({"mu": 1.0}, "mu = 1.0 is not allowed"),
-    ({"m2": 0.0}, "m2 = 0.0 is not allowed; allowed: 0 < m2"),
+    ({"m2": 0.0}, "m2 = 0.0 is not allowed; allowed: 0.001 <= m2"),
     ({"c": -1.0}, "c = -1.0 is not allowed; allowed: 0 <= c"),
     ({"kt": math.inf}, "kt = inf is not allowed"),
     ({"lambda_min": 0.3}, "lambda_min = 0.3 exceeds lambda_max = 0.1"),

@@ -41,6 +41,14 @@ def _check_alpha(alpha: float) -> float:
     return float(alpha)
 
 
+def _finite_array(values, name: str) -> np.ndarray:
+    """A 1-D float array of finite values from a state, or ValueError naming the entry."""
+    array = np.asarray(values, dtype=float)
+    if array.ndim != 1 or not np.all(np.isfinite(array)):
+        raise ValueError(f"memory state entry {name!r} must be a list of finite numbers")
+    return array
+
+
 def newest_interval_moments(alpha: float, dt: float) -> Tuple[float, float]:
     """Exact moments of the kernel over the newest interval of length ``dt``.
 
@@ -131,8 +139,9 @@ class SoeKernel:
             else:
                 lo = h
         h = lo
-        # top: drop rates whose contribution at tau_min is below eps (regularised upper incomplete gamma)
-        x_hi = math.log(special.gammainccinv(alpha, eps) / tau_min)
+        # top: drop rates whose contribution at tau_min is below eps (regularised upper incomplete gamma);
+        # for alpha -> 0 every rate qualifies and the inverse underflows, so keep rates up to 1/tau_min
+        x_hi = math.log(max(special.gammainccinv(alpha, eps), 1.0) / tau_min)
         # bottom: the lumped node is exact to first order; its second moment sets the cut
         y = (2.0 * eps * (alpha + 2.0) * math.gamma(alpha)) ** (1.0 / (alpha + 2.0))
         x_lo = math.log(y / tau_max)
@@ -225,10 +234,12 @@ class CaputoMemory(ABC):
 
     def set_state(self, state: dict) -> None:
         """Restore a state produced by :meth:`get_state` of a memory with the same configuration."""
-        self.steps = int(state["steps"])
-        self.f_last = float(state["f_last"])
-        self.secant_last = float(state["secant_last"])
-        self.dt_last = float(state["dt_last"])
+        steps = int(state["steps"])
+        scalars = {k: float(state[k]) for k in ("f_last", "secant_last", "dt_last")}
+        if steps < 0 or not all(math.isfinite(v) for v in scalars.values()) or scalars["dt_last"] < 0.0:
+            raise ValueError(f"memory state is invalid: steps = {steps}, {scalars}")
+        self.steps = steps
+        self.f_last, self.secant_last, self.dt_last = scalars["f_last"], scalars["secant_last"], scalars["dt_last"]
         self._set_arrays(state)
 
     @abstractmethod
@@ -292,7 +303,7 @@ class ExactMemory(CaputoMemory):
 
     def _set_arrays(self, state: dict) -> None:
         n = self.steps
-        arrays = [np.asarray(state[k], dtype=float) for k in ("ends", "sigma", "kappa", "lengths")]
+        arrays = [_finite_array(state[k], k) for k in ("ends", "sigma", "kappa", "lengths")]
         if any(a.shape != (n,) for a in arrays):
             raise ValueError(f"exact-memory state is inconsistent: {n} steps but arrays of other length")
         self._capacity = max(1024, 2 * n)
@@ -361,7 +372,7 @@ class FastMemory(CaputoMemory):
         return {"u": self._u.tolist()}
 
     def _set_arrays(self, state: dict) -> None:
-        u = np.asarray(state["u"], dtype=float)
+        u = _finite_array(state["u"], "u")
         if u.shape != self._u.shape:
             raise ValueError(f"fast-memory state has {u.size} exponentials, this memory has {self._u.size}")
         self._u = u.copy()

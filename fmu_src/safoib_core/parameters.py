@@ -36,10 +36,10 @@ class ParameterSpec:
             return " or ".join(f"{k} ({v})" for k, v in self.choices.items())
         parts = []
         if self.low is not None:
-            parts.append(f"{self.low:g} {'<' if self.low_open else '<='} ")
+            parts.append(f"{self.low:.10g} {'<' if self.low_open else '<='} ")
         parts.append(self.name)
         if self.high is not None:
-            parts.append(f" {'<' if self.high_open else '<='} {self.high:g}")
+            parts.append(f" {'<' if self.high_open else '<='} {self.high:.10g}")
         return "".join(parts) + " (finite)"
 
     def check(self, value) -> None:
@@ -60,14 +60,18 @@ class ParameterSpec:
 
 FAST, EXACT = 0, 1
 
+#: largest |x0| [m] accepted as road input; beyond it the tyre force overflows long before physics ends
+MAX_ROAD_INPUT = 1e3
+
 PARAMETERS: List[ParameterSpec] = [
-    ParameterSpec("m1", 320.0, "kg", "sprung (body) mass", 0.0, None, low_open=True),
-    ParameterSpec("m2", 45.0, "kg", "unsprung (wheel) mass", 0.0, None, low_open=True),
-    ParameterSpec("k1", 22000.0, "N/m", "suspension spring stiffness", 0.0, None),
-    ParameterSpec("kt", 190000.0, "N/m", "tyre stiffness", 0.0, None, low_open=True),
-    ParameterSpec("c", 1500.0, "N.s/m", "suspension damping coefficient", 0.0, None),
+    ParameterSpec("m1", 320.0, "kg", "sprung (body) mass", 1e-3, 1e6),
+    ParameterSpec("m2", 45.0, "kg", "unsprung (wheel) mass", 1e-3, 1e6),
+    ParameterSpec("k1", 22000.0, "N/m", "suspension spring stiffness", 0.0, 1e9),
+    ParameterSpec("kt", 190000.0, "N/m", "tyre stiffness", 0.0, 1e9, low_open=True),
+    ParameterSpec("c", 1500.0, "N.s/m", "suspension damping coefficient", 0.0, 1e7),
+    # 1 < mu <= 2; within 1e-6 of 1 the kernel of order mu - 1 cannot be represented to tolerance
     ParameterSpec("mu", 1.7, "1", "Caputo order of the fractional inerter (2 = ordinary inerter)",
-                  1.0, 2.0, low_open=True),
+                  1.0 + 1e-6, 2.0),
     ParameterSpec("lambda_max", 0.1, "1", "large inertance-to-sprung-mass ratio, b_max = lambda_max m1",
                   0.0, 10.0),
     ParameterSpec("lambda_min", 0.0, "1", "small inertance-to-sprung-mass ratio, b_min = lambda_min m1",
@@ -117,6 +121,18 @@ class SuspensionParameters:
         if self.lambda_min > self.lambda_max:
             raise ParameterError(f"lambda_min = {self.lambda_min!r} exceeds lambda_max = {self.lambda_max!r}; "
                                  f"allowed: 0 <= lambda_min <= lambda_max")
+        if self.control == 1 and self.fastest_mode * self.internal_step > 1.0:
+            # the switched scheme is measured to inject energy once omega h exceeds about 2
+            raise ParameterError(
+                f"internal_step = {self.internal_step!r} s is not allowed with control = 1 (AVS) for these masses "
+                f"and stiffnesses: their fastest mode, {self.fastest_mode:.6g} rad/s, needs "
+                f"internal_step <= {1.0 / self.fastest_mode:.6g} s; allowed: internal_step <= "
+                f"1 / sqrt(k1/m1 + (k1 + kt)/m2)")
+
+    @property
+    def fastest_mode(self) -> float:
+        """Upper bound of the undamped natural frequencies without inerter [rad/s] (trace of M^-1 K)."""
+        return math.sqrt(self.k1 / self.m1 + (self.k1 + self.kt) / self.m2)
 
     @property
     def b_max(self) -> float:

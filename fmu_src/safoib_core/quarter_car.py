@@ -39,11 +39,15 @@ from dataclasses import dataclass
 from typing import Dict
 
 from .fractional_memory import CaputoMemory, ExactMemory, FastMemory, SoeKernel
-from .parameters import EXACT, MIN_STEP_DIVISOR, SuspensionParameters
+from .parameters import EXACT, MAX_ROAD_INPUT, MIN_STEP_DIVISOR, SuspensionParameters
 
 
 class InputError(ValueError):
     """A road input or step size that the model refuses; the message names the value."""
+
+
+class DivergenceError(RuntimeError):
+    """The state became non-finite during a step; the model cannot continue from it."""
 
 
 @dataclass
@@ -152,10 +156,13 @@ class QuarterCar:
         """Advance by ``duration`` seconds with the road input held at ``x0``.
 
         The interval is cut into the fewest equal substeps no longer than ``internal_step``.
-        Raises :class:`InputError` (state unchanged) for a non-finite input or an unusable duration.
+        Raises :class:`InputError` (state unchanged) for a non-finite input or an unusable duration, and
+        :class:`DivergenceError` if the state becomes non-finite (the model is then unusable).
         """
         if not math.isfinite(x0):
             raise InputError(f"road input x0 = {x0!r} is not allowed; it must be a finite number [m]")
+        if abs(x0) > MAX_ROAD_INPUT:
+            raise InputError(f"road input x0 = {x0!r} is not allowed; allowed: |x0| <= {MAX_ROAD_INPUT:g} m")
         h = self.p.internal_step
         if not (math.isfinite(duration) and duration > 0.0):
             raise InputError(f"communication step size = {duration!r} s is not allowed; it must be finite and > 0")
@@ -171,6 +178,9 @@ class QuarterCar:
         for _ in range(n):
             self._substep(x0, dt)
         self.time += duration
+        if not all(map(math.isfinite, (self.x1, self.x2, self.v1, self.v2, self.frac))):
+            raise DivergenceError(f"the state became non-finite in the step to t = {self.time!r} s "
+                                  f"(x1 = {self.x1!r}, x2 = {self.x2!r}, road input x0 = {x0!r})")
 
     def _substep(self, x0: float, dt: float) -> None:
         p = self.p
