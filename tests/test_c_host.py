@@ -14,7 +14,9 @@ dlopen fails with ``undefined symbol: _Py_NoneStruct``; ``PYTHONHOME = sys.base_
 embedded interpreter takes its standard library from whatever ``python3`` is first on ``PATH``
 (measured here: Debian's /usr/lib/python3.11 with pyenv's libpython, which fails on
 ``No module named 'math'``); and ``PYTHONPATH`` = the venv's site-packages, else it silently imports
-the base interpreter's numpy and scipy.
+the base interpreter's numpy and scipy.  The resources URI must be ``file://<unzip dir>/resources``:
+pythonfmu 0.7.0 segfaults in fmi2Instantiate on any other (strict xfail below).  Nothing else: no
+link against libpython, no Python headers, a plain ``cc host.c -ldl -lm``.
 
 Skipped only when no C compiler is found or this Python has no shared libpython.
 """
