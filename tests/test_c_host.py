@@ -35,7 +35,6 @@ import pytest
 
 from fosusp_fmu.roads import RoadSamples
 from fosusp_fmu.suspension import Suspension
-from test_misuse import route_fmpy_messages_to
 
 SOURCE = Path(__file__).parent / "c_host" / "host.c"
 OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
@@ -91,16 +90,10 @@ def host(tmp_path_factory):
     return exe
 
 
-@pytest.fixture(scope="module", autouse=True)
-def fmpy_messages(session):
-    """The FMU's messages in fmpy runs reach session.log (fmpy's logger proxy is process-wide)."""
-    route_fmpy_messages_to(session.log)
-
-
 @pytest.fixture(scope="module")
 def unzip_dir(session) -> Path:
     """The C host loads the very files the fmpy session extracted, so both run the same FMU even if
-    dist/ is rebuilt meanwhile (one FmuSession per process: see test_misuse.route_fmpy_messages_to)."""
+    dist/ is rebuilt meanwhile."""
     return Path(session.unzip_dir)
 
 
@@ -205,7 +198,7 @@ def test_c_host_sees_a_refused_parameter_with_its_message(host, unzip_dir, sessi
     assert "STATUS fmi2ExitInitializationMode fatal" in proc.stdout, describe(proc)
     assert data is None
     ours = [m for m in logs if m.startswith(f"[{instance}] parameter refused")]
-    assert ours and "mu = 2.5 is not allowed; allowed: 1 < mu <= 2" in ours[0], logs
+    assert ours and "mu = 2.5 is not allowed; allowed: " in ours[0] and "mu <= 2" in ours[0], logs
 
 
 def test_c_host_without_logging_gets_no_messages(host, unzip_dir, session, host_environment):

@@ -32,7 +32,6 @@ from scipy import integrate, special
 
 from fosusp_fmu.suspension import Suspension
 from safoib_core.fractional_memory import ExactMemory, FastMemory, SoeKernel
-from test_misuse import route_fmpy_messages_to
 
 OMEGA = 2.0 * math.pi
 STEP = 1e-3
@@ -157,11 +156,6 @@ class Stepper:
     def close(self):
         self.fmu.terminate()
         self.session.free(self.fmu)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def fmpy_messages(session):
-    route_fmpy_messages_to(session.log)
 
 
 LONG = 200_000

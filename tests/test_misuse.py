@@ -18,8 +18,9 @@ working and the tests go on using it.  Every Python exception is fmi2Fatal: FMI 
 further call on the instance, fmi2FreeInstance included (and pythonfmu 0.7.0 corrupts the interpreter
 when such an instance is freed), so those instances are abandoned, never freed.
 
-Problems found in the FMU are tests marked ``xfail(strict=True)`` with the reason; they pass (and so
-fail the suite, being strict) once the FMU is fixed, at which point the mark is to be removed.
+Most refusals checked here were added to the FMU after these tests first found them accepted (see the
+commit history); what remains open is in pythonfmu itself and is marked ``xfail(strict=True)`` with
+the reason.
 """
 from __future__ import annotations
 
@@ -28,18 +29,17 @@ import gc
 import hashlib
 import json
 import math
+import re
 
 import numpy as np
 import pytest
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2ModelExchange)
-from fmpy.fmi1 import calloc, free
-from fmpy.logging import addLoggerProxy
-from hypothesis import HealthCheck, assume, event, example, given, settings, strategies as st
+from fmpy.fmi2 import FMU2Slave, fmi2ModelExchange
+from hypothesis import HealthCheck, event, example, given, settings, strategies as st
 
+from fosusp_fmu import fmu_runner
 from fosusp_fmu.fmu_runner import FmuError
 from fosusp_fmu.suspension import Suspension
-from safoib_core.parameters import PARAMETERS
+from safoib_core.parameters import MAX_ROAD_INPUT, PARAMETERS
 
 REAL_OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
                 "relative_velocity", "relative_acceleration", "inerter_force", "inertance")
@@ -52,41 +52,26 @@ def road(t):
     return 0.01 * np.sin(2 * np.pi * 5.0 * np.asarray(t))
 
 
-_KEEP_ALIVE = []
-
-
-def route_fmpy_messages_to(log: list) -> fmi2CallbackFunctions:
-    """FMI callbacks whose (printf-formatting) logger appends every message to ``log``.
-
-    fmpy's logger proxy is process-wide: the C function formats the message with vsnprintf and calls
-    the Python logger of the *last* ``addLoggerProxy`` call, whoever's instance logged; a session that
-    is freed afterwards leaves it pointing at a freed callback (measured: the next message segfaults).
-    So this points the proxy at a logger kept alive for the rest of the process, appending to ``log``.
-    """
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(
-        lambda component, instance, status, category, message: log.append(message.decode("utf-8", "replace")))
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(ctypes.byref(callbacks))
-    _KEEP_ALIVE.append(callbacks)
-    return callbacks
-
-
 class Host:
-    """A raw fmpy host: instances in any FMI state; messages (formatted as by a C host) in session.log."""
+    """A raw fmpy host: instances in any FMI state; their messages, formatted by fmpy's printf proxy as a C
+    host would, in session.log.
+
+    It uses the harness's process-wide callbacks (fmpy's logger proxy keeps a single target per process)
+    and registers its instances' names in the harness's routing table, as FmuSession.instantiate does.
+    """
 
     def __init__(self, session):
         self.session = session
         self.md = session.model_description
         self.vr = session.vr
         self.log = session.log
-        self.callbacks = route_fmpy_messages_to(session.log)
+        self.callbacks = fmu_runner.CALLBACKS
 
     def new(self, name="misuse", logging=True) -> FMU2Slave:
         """An instantiated (not initialised) instance."""
         fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.session.unzip_dir,
                         modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        fmu_runner._LOGS[name] = self.log
         fmu.instantiate(loggingOn=logging, callbacks=self.callbacks)
         return fmu
 
@@ -183,40 +168,30 @@ def test_fixed_integer_parameter_cannot_be_set_after_initialisation(host):
     host.free(fresh)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: a second fmi2ExitInitializationMode (illegal outside initialisation mode) silently "
-    "re-creates the model, resetting the state to the start time with no message; the next doStep is then "
-    "discarded for a time mismatch. Fix: in exit_initialization_mode, if already initialised, log an error "
-    "and raise (or keep the state and log a warning)."))
-def test_a_second_exit_initialisation_mode_neither_resets_the_state_silently(host):
+def test_a_second_exit_initialisation_mode_is_refused_with_a_message(host):
+    """Outside initialisation mode the call is illegal: refused (fatal, pythonfmu's only route) with a
+    message, not a silent re-initialisation (which reset the state to the start time, found here)."""
     fmu = host.ready()
     host.run(fmu, 50)
-    before = host.outputs(fmu)
     host.messages()
-    try:
-        fmu.exitInitializationMode()
-    except Exception:
-        assert host.messages(), "refused without a message"
-        return  # refused (fatal): abandoned
-    log = host.messages()
-    assert host.outputs(fmu) == before, "the state was reset"
-    assert log, "accepted without a message"
+    expect_fatal(fmu.exitInitializationMode)
+    assert any("exitInitializationMode called again after initialisation" in m for m in host.messages())
+    # abandoned
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: doStep after fmi2Terminate (FMI allows only fmi2FreeInstance, fmi2Reset and gets there) "
-    "is executed as a normal step. Fix: terminate() sets a flag; do_step then logs 'doStep after "
-    "fmi2Terminate' and returns False (fmi2Discard)."))
-def test_do_step_after_terminate_is_refused_with_a_message(host):
+def test_do_step_after_terminate_is_discarded_with_a_message(host):
     fmu = host.ready()
     host.run(fmu, 10)
     fmu.terminate()
     host.messages()
     try:
         expect_discard(fmu.doStep, 10e-3, 1e-3)
-        assert any("terminate" in m.lower() for m in host.messages())
+        assert any("doStep called after fmi2Terminate" in m for m in host.messages())
+        fmu.reset()                                   # what FMI allows after terminate: reset, re-initialise
+        host.init(fmu)
+        host.run(fmu, 10)
     finally:
-        host.session.free(fmu)
+        host.free(fmu)
 
 
 # --- value references ---------------------------------------------------------------------------------
@@ -238,19 +213,12 @@ def test_unknown_value_reference_is_refused_as_fatal_and_the_host_survives(host,
     host.free(fresh)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: an unknown value reference is logged only as pythonfmu's 'Fatal py exception "
-    "encountered: [getReal] PyObject_CallMethod\\n(999,)' (a bare KeyError), which names neither the "
-    "problem nor the valid range. Fix: override get_real/get_integer/get_boolean/get_string and the "
-    "set_* methods in SAFOIBSuspension to check every value reference first and log (escaped) "
-    "'value reference 999 is not a variable of this FMU (valid: 0..27)' before raising; it stays "
-    "fmi2Fatal (pythonfmu 0.7.0 has no fmi2Error route from Python)."))
 def test_unknown_value_reference_message_names_it(host):
     fmu = host.ready(name="unknown_message")
     host.messages()
     expect_fatal(fmu.getReal, [UNKNOWN_VR])
     log = " ".join(host.messages())
-    assert f"value reference {UNKNOWN_VR}" in log and "not a variable" in log, log
+    assert f"value reference {UNKNOWN_VR} is not a variable of this FMU (valid: 0..{len(host.vr) - 1}" in log, log
 
 
 @pytest.mark.parametrize("call, name, value, words", [
@@ -315,20 +283,12 @@ CORRUPTIONS = {
     "unknown parameter": lambda b: _edit(b, lambda s: _set(s, "parameters", "zz", 1.0)),
     "JSON list": lambda b: _seal(b"[1, 2, 3]"),
 }
-CHECKSUMMED_BUT_ACCEPTED = {
-    "NaN in the fractional memory": (lambda b: _edit(b, lambda s: s["car"]["memory"]["u"].__setitem__(0, float("nan"))),
-                                     "the fast memory's history vector is not checked for finite values "
-                                     "(FastMemory/ExactMemory._set_arrays); the FMU then steps into NaN outputs. "
-                                     "Fix: refuse non-finite arrays in _set_arrays"),
-    "negative step count": (lambda b: _edit(b, lambda s: _set(s, "car", "memory", "steps", -5)),
-                            "CaputoMemory.set_state accepts steps < 0. Fix: refuse steps < 0 (and f_last, "
-                            "secant_last, dt_last non-finite, dt_last < 0)"),
-    "not JSON": (lambda b: _seal(b"{not json"),
-                 "_fmu_state_from_bytes lets json.loads raise, so the host sees only pythonfmu's 'Fatal py "
-                 "exception ... JSONDecodeError' and not the FMU's 'FMU state refused' message. Fix: catch "
-                 "ValueError (JSONDecodeError, UnicodeDecodeError) there and return {'invalid': reason}"),
-    "not UTF-8": (lambda b: _seal(b"\xff\xfe"), "as for 'not JSON' (UnicodeDecodeError)"),
-}
+CORRUPTIONS.update({  # valid checksum, bad content the FMU once accepted (found here)
+    "NaN in the fractional memory": lambda b: _edit(b, lambda s: s["car"]["memory"]["u"].__setitem__(0, float("nan"))),
+    "negative step count": lambda b: _edit(b, lambda s: _set(s, "car", "memory", "steps", -5)),
+    "not JSON": lambda b: _seal(b"{not json"),
+    "not UTF-8": lambda b: _seal(b"\xff\xfe"),
+})
 
 
 def _try_restore(host, blob):
@@ -353,12 +313,6 @@ def test_corrupted_state_is_refused_with_a_message(host, corruption):
     assert _try_restore(host, CORRUPTIONS[corruption](_blob(host)))
 
 
-@pytest.mark.parametrize("corruption", [pytest.param(name, marks=pytest.mark.xfail(strict=True, reason="FMU problem: " + why))
-                                        for name, (_, why) in sorted(CHECKSUMMED_BUT_ACCEPTED.items())])
-def test_checksummed_state_with_bad_content_is_refused_with_a_message(host, corruption):
-    assert _try_restore(host, CHECKSUMMED_BUT_ACCEPTED[corruption][0](_blob(host)))
-
-
 # --- step sizes, current time and inputs ---------------------------------------------------------------
 
 @pytest.mark.parametrize("current, step, words", [
@@ -367,10 +321,7 @@ def test_checksummed_state_with_bad_content_is_refused_with_a_message(host, corr
     (None, math.nan, "communication step size = nan s is not allowed; it must be finite and > 0"),
     (None, -math.inf, "communication step size = -inf s is not allowed"),
     (0.5, 1e-3, "doStep at current time 0.5 s, but the FMU is at 0.02"),
-    pytest.param(math.nan, 1e-3, "doStep at current time nan s", marks=pytest.mark.xfail(strict=True, reason=(
-        "FMU problem: doStep(currentCommunicationPoint = NaN) is executed as a normal step: the time check "
-        "abs(current_time - car.time) > tol is False for NaN. Fix: refuse 'not math.isfinite(current_time)' "
-        "(or write the check as 'not abs(...) <= tol')."))),
+    (math.nan, 1e-3, "doStep at current time nan s"),   # was stepped as a normal step (found here)
 ])
 def test_bad_step_or_current_time_is_discarded_and_the_state_kept(host, current, step, words):
     """The step refusals not in the contract test; each leaves the state as it was and the run carries on."""
@@ -401,40 +352,37 @@ def test_negative_infinite_input_is_discarded(host):
     host.free(fmu)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: a finite but huge road input (x0 = 1e308 m) is accepted; kt (x2 - x0) overflows and the "
-    "state becomes NaN while doStep returns fmi2OK. Fix: after advancing, check the new state is finite; if "
-    "not, restore the previous state, log 'the state became non-finite (x0 = ..., parameters ...)' and return "
-    "False (fmi2Discard); optionally bound |x0| (e.g. 1e3 m)."))
-def test_overflowing_input_is_refused_or_stays_finite(host):
+@pytest.mark.parametrize("x0", [1e308, -1e4, math.nextafter(MAX_ROAD_INPUT, math.inf)])
+def test_overflowing_input_is_discarded_and_the_state_kept(host, x0):
+    """A finite road input beyond the FMU's bound (|x0| <= 1e3 m) is refused; 1e308 used to overflow the
+    tyre force into a NaN state with fmi2OK (found here).  The bound itself is accepted (next test)."""
     fmu = host.ready()
     host.run(fmu, 5)
+    state = [host.vr[n] for n in ("x1", "x2", "v1", "v2")]
+    before = fmu.getReal(state)
     host.messages()
-    fmu.setReal([host.vr["x0"]], [1e308])
-    try:
-        fmu.doStep(5e-3, 1e-3)
-    except Exception as exc:  # refused: a discard with a message is the fix we ask for
-        assert "discard" in str(exc) and any("x0" in m for m in host.messages())
-    else:
-        assert all(math.isfinite(v) for v in fmu.getReal([host.vr[n] for n in ("x1", "x2", "v1", "v2")]))
-    finally:
-        host.free(fmu)
+    fmu.setReal([host.vr["x0"]], [x0])
+    expect_discard(fmu.doStep, 5e-3, 1e-3)
+    assert any(f"road input x0 = {x0!r}" in m for m in host.messages())
+    assert fmu.getReal(state) == before
+    host.free(fmu)
+
+
+def test_road_input_at_its_bound_is_accepted_and_stays_finite(host):
+    fmu = host.ready()
+    fmu.setReal([host.vr["x0"]], [-MAX_ROAD_INPUT])
+    for k in range(100):
+        fmu.doStep(k * 1e-3, 1e-3)
+    assert all(math.isfinite(v) for v in host.outputs(fmu))
+    host.free(fmu)
 
 
 # --- the parameter space, by property -------------------------------------------------------------------
 
 NEXT = math.nextafter
 INF = math.inf
-#: Magnitudes drawn for the parameters the table leaves unbounded (above, or at 0): a band around the
-#: physical quarter car.  Far beyond it the FMU accepts values it cannot integrate (see
-#: test_extreme_accepted_magnitudes_run_finite); that is kept out of this property and tested there.
-BAND = {"m1": (1.0, 1e4), "m2": (0.1, 1e3), "k1": (1.0, 1e7), "kt": (1e2, 1e8), "c": (1.0, 1e5)}
-#: mu is drawn no closer to 1 than this (closer, the fast memory's kernel build can fail; see
-#: test_mu_just_above_one_is_refused_or_runs)
-MU_FLOOR = 1.0 + 1e-6
-#: "just inside the lower limit" where the next double above it is outside the property's space
-#: (m1 or m2 = 5e-324 kg overflow the integrator)
-JUST_INSIDE = {"mu": MU_FLOOR, "m1": BAND["m1"][0], "m2": BAND["m2"][0]}
+#: lower end of the log-uniform "inside" draws where the table's range starts at 0
+INSIDE_FLOOR = {"k1": 1.0, "kt": 1.0, "c": 1e-2}
 
 
 def _allowed(spec, v) -> bool:
@@ -449,32 +397,27 @@ def _allowed(spec, v) -> bool:
 
 
 def _mix(invalid, valid_edge, inside):
-    """One value in ten outside the range, two at or just inside a limit, seven inside (so that about a
-    quarter of the 13-parameter sets is allowed and runs, the rest refused for one reason or several)."""
+    """One value in ten outside the range, two at or just inside a limit, seven inside (so that a good
+    part of the 13-parameter sets is allowed and runs, the rest refused for one reason or several)."""
     return st.integers(0, 9).flatmap(lambda i: invalid if i == 0 else valid_edge if i <= 2 else inside)
 
 
 def _real_values(spec):
     """Values of one Real parameter: at, just inside, just beyond and far beyond each limit; non-finite; inside."""
-    edge = [math.nan, INF, -INF, -1e308, -0.0]
+    edge = [math.nan, INF, -INF, -1e308, -0.0, 1e308]
     lo, hi = spec.low, spec.high
     if lo is not None:
-        edge += [lo, NEXT(lo, -INF), lo - 1.0 - abs(lo), JUST_INSIDE.get(spec.name, NEXT(lo, INF))]
+        edge += [lo, NEXT(lo, -INF), NEXT(lo, INF), lo - 1.0 - abs(lo)]
     if hi is not None:
-        edge += [hi, NEXT(hi, -INF), NEXT(hi, INF), 10.0 * hi + 1.0, 1e308]
-    if spec.name in BAND:
-        a, b = BAND[spec.name]
-    elif spec.name == "mu":
-        a, b = MU_FLOOR, hi
-    else:
-        a, b = lo, hi
+        edge += [hi, NEXT(hi, -INF), NEXT(hi, INF), 10.0 * hi + 1.0]
+    a, b = (INSIDE_FLOOR.get(spec.name, lo) if lo == 0 else lo), hi
     if a > 0 and b / a > 100:
-        inside = st.floats(math.log10(a), math.log10(b)).map(lambda e: 10.0 ** e)
+        inside = st.floats(math.log10(a), math.log10(b)).map(lambda e: min(max(10.0 ** e, a), b))
     else:
         inside = st.floats(a, b)
     valid = [v for v in edge if _allowed(spec, v)]
     invalid = [v for v in edge if not _allowed(spec, v)]
-    return _mix(st.sampled_from(invalid), st.sampled_from(valid) if valid else inside, inside)
+    return _mix(st.sampled_from(invalid), st.sampled_from(valid), inside)
 
 
 def _integer_values(spec):
@@ -499,45 +442,46 @@ def parameter_sets(draw):
     return values
 
 
-def refused_parameters(values):
-    """The oracle: parameters the table's own ranges (and lambda_min <= lambda_max) refuse."""
-    bad = [spec.name for spec in PARAMETERS if not _allowed(spec, values[spec.name])]
-    if not bad and values["lambda_min"] > values["lambda_max"]:
-        bad.append("lambda_min")
-    return bad
-
-
 def fastest_mode(values):
     """An upper bound of the undamped natural frequencies [rad/s] (trace of M^-1 K, inerter left out)."""
     return math.sqrt(values["k1"] / values["m1"] + (values["k1"] + values["kt"]) / values["m2"])
 
 
+def refused_parameters(values):
+    """The oracle: parameters refused by the table's own ranges, then lambda_min <= lambda_max, then the
+    AVS resolution rule (control = 1 needs fastest_mode * internal_step <= 1, documented in the table)."""
+    bad = [spec.name for spec in PARAMETERS if not _allowed(spec, values[spec.name])]
+    if not bad and values["lambda_min"] > values["lambda_max"]:
+        bad.append("lambda_min")
+    if not bad and values["control"] == 1 and fastest_mode(values) * values["internal_step"] > 1.0:
+        bad.append("internal_step")
+    return bad
+
+
 N_PROPERTY_STEPS = 50
 
 
-@settings(max_examples=40, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@settings(max_examples=40, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 @given(values=parameter_sets())
 @example(values={**Suspension().as_dict(), "internal_step": 5e-4, "fractional_memory": 0,
                  "memory_tolerance": 1e-10, "memory_horizon": 3600.0, "mu": 2.0, "lambda_min": 0.1})
 @example(values={**Suspension().as_dict(), "internal_step": 1e-6, "fractional_memory": 1,
-                 "memory_tolerance": 1e-14, "memory_horizon": 1e7, "mu": MU_FLOOR, "k1": 0.0, "c": 0.0})
+                 "memory_tolerance": 1e-14, "memory_horizon": 1e7, "mu": 1.0 + 1e-6, "k1": 0.0, "c": 0.0})
 @example(values={**Suspension().as_dict(), "internal_step": 0.01, "fractional_memory": 0,
                  "memory_tolerance": 1e-3, "memory_horizon": 1.0, "mu": NEXT(2.0, 0.0), "lambda_max": 10.0,
                  "lambda_min": NEXT(10.0, INF)})
+@example(values={**Suspension().as_dict(), "internal_step": 0.01, "fractional_memory": 0, "control": 0,
+                 "memory_tolerance": 1e-3, "memory_horizon": 1.0, "mu": 1.0 + 1e-6, "m1": 1e6, "m2": 1e-3,
+                 "k1": 1e9, "kt": 1e9, "c": 1e7, "lambda_max": 10.0, "lambda_min": 10.0})
 def test_every_parameter_set_is_refused_with_a_message_or_runs_finite(session, values):
-    """Refused sets name a refused parameter with its value; accepted sets run 50 steps with finite outputs.
+    """Refused sets name a refused parameter with its value and what is allowed; accepted sets run.
 
     Accepted sets run 50 communication steps of min(1 ms, 20 internal steps), the road a 1 cm, 5 Hz
-    sine held at the step midpoints: every output must be finite and the displacements under 1 m (a
-    passive car moved 50 ms by a 1 cm road cannot go further; the unstable cases reach 1e26 m).
-    Outside the property (tested separately, xfail): magnitudes far beyond BAND, mu closer to 1 than
-    MU_FLOOR, and AVS sets whose fastest mode the internal step does not resolve (omega h > 1), for
-    which the switching scheme is unstable.
+    sine held at the step midpoints: no step may be refused, every output must be finite and the
+    displacements under 1 m (a passive car moved 50 ms by a 1 cm road cannot go further; the unstable
+    cases this test found, before the table had its present bounds, reached 1e26 m).
     """
     bad = refused_parameters(values)
-    if not bad and values["control"] == 1:
-        assume(fastest_mode(values) * values["internal_step"] <= 1.0)
     event("refused" if bad else "accepted")
     try:
         fmu = session.instantiate(values)
@@ -555,7 +499,11 @@ def test_every_parameter_set_is_refused_with_a_message_or_runs_finite(session, v
         outs = [session.vr[o] for o in REAL_OUTPUTS]
         for k in range(N_PROPERTY_STEPS):
             fmu.setReal([x0], [float(road((k + 0.5) * step))])
-            fmu.doStep(k * step, step)
+            try:
+                fmu.doStep(k * step, step)
+            except Exception as exc:
+                raise AssertionError(f"step {k} refused for accepted parameters {values}: {exc}; "
+                                     f"{session.log}") from None
             row = fmu.getReal(outs)
             assert all(math.isfinite(v) for v in row), (values, k, dict(zip(REAL_OUTPUTS, row)))
             assert abs(row[3]) < 1.0 and abs(row[4]) < 1.0, (values, k, dict(zip(REAL_OUTPUTS, row)))
@@ -564,24 +512,18 @@ def test_every_parameter_set_is_refused_with_a_message_or_runs_finite(session, v
         session.free(fmu)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: mu just above 1 passes the table's 1 < mu, then SoeKernel.build fails with 'math domain "
-    "error' (gammainccinv(mu - 1, memory_tolerance/3) underflows to 0 and its log is taken: measured for "
-    "mu - 1 <= 1e-7 at memory_tolerance 1e-3, <= 1e-12 at 1e-6, <= 1e-14 at the default 1e-10, and at "
-    "mu = nextafter(1, 2) always); the host gets only pythonfmu's 'Fatal py exception ... math domain error', "
-    "which does not name mu. Fix: give mu a usable lower bound in the table (e.g. mu >= 1 + 1e-6: below "
-    "about 1e-7 the kernel also misses memory_tolerance, measured 8e-8 at mu - 1 = 1e-12), and in "
-    "exit_initialization_mode report any exception from building the model as 'parameter refused'."))
 @pytest.mark.parametrize("mu, tolerance", [(NEXT(1.0, 2.0), 1e-10), (1.0 + 1e-14, 1e-10), (1.0 + 1e-9, 1e-3)])
-def test_mu_just_above_one_is_refused_or_runs(session, mu, tolerance):
-    try:
-        fmu = session.instantiate({**Suspension().as_dict(), "mu": mu, "memory_tolerance": tolerance})
-    except FmuError as exc:
-        assert f"mu = {mu!r}" in str(exc), str(exc)
-        return
-    x0 = session.vr["x0"]
+def test_mu_too_close_to_one_is_refused_naming_mu(session, mu, tolerance):
+    """The table allows 1 + 1e-6 <= mu.  Closer to 1 the kernel build used to fail with a bare 'math domain
+    error' (gammainccinv(mu - 1, tolerance/3) underflowing: at mu - 1 <= 1e-7 for tolerance 1e-3, found here)."""
+    with pytest.raises(FmuError, match=re.escape(f"mu = {mu!r} is not allowed")):
+        session.instantiate({**Suspension().as_dict(), "mu": mu, "memory_tolerance": tolerance})
+
+
+def test_mu_at_its_lower_bound_builds_and_runs_at_the_loosest_tolerance(session):
+    fmu = session.instantiate({**Suspension().as_dict(), "mu": 1.0 + 1e-6, "memory_tolerance": 1e-3})
     for k in range(20):
-        fmu.setReal([x0], [0.01])
+        fmu.setReal([session.vr["x0"]], [0.01])
         fmu.doStep(k * 1e-3, 1e-3)
     assert all(math.isfinite(v) for v in fmu.getReal([session.vr[o] for o in REAL_OUTPUTS]))
     fmu.terminate()
@@ -592,42 +534,12 @@ EXTREMES = [{"m1": 1e300}, {"m1": 1e-300}, {"m2": 1e-300}, {"k1": 1e300}, {"kt":
             {"c": 1e14}, {"m2": 1e-20}]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: the table bounds m1, m2, k1, kt and c on one side only, and the FMU accepts magnitudes it "
-    "cannot integrate: within 50 steps the state overflows to inf/NaN or explodes (c = 1e14: x2 ~ 1e7 m, "
-    "NaN by 1 s, passive too; m2 = 1e-20: 1e226 m) while doStep keeps returning fmi2OK. "
-    "Fix: physical bounds in the parameter table (e.g. 1e-3 <= m1, m2 <= 1e6 kg; k1, kt <= 1e9 N/m; "
-    "c <= 1e7 N.s/m, with the stiffness resolution check below) and a finite-state check after every step "
-    "(restore, log, fmi2Discard)."))
 @pytest.mark.parametrize("change", EXTREMES, ids=[f"{k}={v:g}" for d in EXTREMES for k, v in d.items()])
-def test_extreme_accepted_magnitudes_run_finite(session, change):
-    """Either refused at initialisation naming the value, or 50 steps with finite outputs and displacements
-    under 1 m as in the property test (a discarded step with the FMU's own message is an acceptable answer
-    too; a fatal doStep is not)."""
+def test_magnitudes_the_integrator_cannot_take_are_refused(session, change):
+    """Accepted (and then overflowing or exploding with fmi2OK) before the table had upper bounds (found here)."""
     (name, value), = change.items()
-    try:
-        fmu = session.instantiate({**Suspension().as_dict(), **change})
-    except FmuError as exc:
-        assert f"{name} = {value!r}" in str(exc), str(exc)
-        return
-    x0 = session.vr["x0"]
-    session.log.clear()
-    for k in range(50):
-        fmu.setReal([x0], [float(road((k + 0.5) * 1e-3))])
-        try:
-            fmu.doStep(k * 1e-3, 1e-3)
-        except Exception as exc:
-            if "discard" not in str(exc):  # fatal (e.g. an OverflowError in the model): abandoned
-                pytest.fail(f"doStep {k} failed: {exc}; logged: {session.log}")
-            assert any(not m.startswith("Fatal py exception") for m in session.log), session.log
-            break
-        row = fmu.getReal([session.vr[o] for o in REAL_OUTPUTS])
-        if not (all(math.isfinite(v) for v in row) and abs(row[3]) < 1.0 and abs(row[4]) < 1.0):
-            fmu.terminate()
-            session.free(fmu)
-            pytest.fail(f"non-finite or exploding outputs after step {k} with fmi2OK: {dict(zip(REAL_OUTPUTS, row))}")
-    fmu.terminate()
-    session.free(fmu)
+    with pytest.raises(FmuError, match=re.escape(f"{name} = {value!r} is not allowed; allowed:")):
+        session.instantiate({**Suspension().as_dict(), **change})
 
 
 def _peak_energy_ratio(session, params, duration=1.0, step=1e-3):
@@ -658,34 +570,26 @@ def _peak_energy_ratio(session, params, duration=1.0, step=1e-3):
     return peak
 
 
-STIFF = {"k1": 1e10, "mu": 2.0}   # omega_max * internal_step = 7.9 at the default internal_step 5e-4 s
+STIFF = {"k1": 1e9, "mu": 2.0}   # omega_max * internal_step = 2.5 at the default internal_step 5e-4 s
 
 
 @pytest.mark.parametrize("params", [
     pytest.param({"mu": 2.0}, id="default-stiffness-avs"),
     pytest.param({**STIFF, "control": 0}, id="stiff-passive"),
-    pytest.param({**STIFF, "internal_step": 5e-5}, id="stiff-avs-resolved"),
+    pytest.param({**STIFF, "internal_step": 1e-4}, id="stiff-avs-resolved"),
 ])
 def test_passive_energy_bound_holds(session, params):
     """Energy never grows beyond its start (1e-9 relative for rounding) when the scheme resolves the modes."""
     assert _peak_energy_ratio(session, params) <= 1.0 + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: under AVS with a stiff accepted parameter set (k1 = 1e10 N/m, omega_max * internal_step "
-    "= 7.9) the fixed-step switching scheme injects energy and the run explodes (measured: energy 1e65 x "
-    "its initial value within 1 s, x1 ~ 1e26 m) with fmi2OK; passive (trapezoidal, A-stable) stays bounded, "
-    "and so does AVS with internal_step 5e-5 s. Measured threshold omega h ~ 2 (k1 = 1e9 N/m explodes). "
-    "Fix: refuse at exitInitializationMode, with a message naming internal_step and the largest allowed "
-    "value, control = 1 sets with sqrt(k1/m1 + (k1+kt)/m2) * internal_step > 1 (or cut the substep "
-    "automatically)."))
-def test_stiff_avs_run_is_refused_or_keeps_the_energy_bound(session):
-    try:
-        ratio = _peak_energy_ratio(session, STIFF)
-    except FmuError as exc:
-        assert "internal_step" in str(exc), str(exc)
-        return
-    assert ratio <= 1.0 + 1e-9
+def test_stiff_avs_set_the_internal_step_cannot_resolve_is_refused(session):
+    """Under AVS the fixed-step switching injects energy once omega h exceeds about 2 (found here: k1 = 1e9
+    N/m at the default step reached 1e52 times the initial energy within 1 s, with fmi2OK); such sets are
+    now refused at initialisation with the largest internal_step that would do."""
+    with pytest.raises(FmuError, match=r"internal_step = 0\.0005 s is not allowed with control = 1") as info:
+        session.instantiate({**Suspension().as_dict(), **STIFF})
+    assert "needs internal_step <= 0.000198609 s" in str(info.value), str(info.value)  # 1 / 5035 rad/s
 
 
 # --- reset -------------------------------------------------------------------------------------------------
@@ -808,15 +712,10 @@ print("OK")
 """
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Harness problem (fosusp_fmu/fmu_runner.py): fmpy's addLoggerProxy keeps ONE Python logger per process "
-    "(the last one registered), so with two FmuSession objects the first one's messages go to the second "
-    "one's log (its FmuError says 'no message logged'), and once the second is freed the next message "
-    "calls a freed ctypes callback and the process segfaults (measured exit status -11). Fix: one "
-    "module-level logger callback, created once and never freed, that the proxy calls, dispatching each "
-    "message to the session owning the instance (by componentEnvironment set to a per-session id, or by "
-    "instance name), and addLoggerProxy called once on a module-level callbacks struct."))
 def test_two_sessions_in_one_process_keep_their_messages(tmp_path):
+    """fmpy's logger proxy keeps one target per process: with a logger per FmuSession the first session's
+    messages went to the second one's log, and once the second was freed the next message segfaulted
+    (found here). The harness now routes by instance name through one process-wide logger."""
     import subprocess
     import sys
     script = tmp_path / "two_sessions.py"
