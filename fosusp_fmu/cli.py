@@ -5,6 +5,8 @@
 ``simulate``  one run on a harmonic, random (ISO 8608) or measured-profile road: CSV, plot, summary
 ``sweep``     steady-state gains over a frequency range through the FMU, with resonance peaks
 ``compare``   the averaging solution beside the FMU's steady state over a frequency range
+``optimise``  the paper's GA (or an NSGA-II Pareto front) on c, lambda_max, lambda_min, mu; local or Dask
+``reproduce`` the report folder of our versions of the paper's figures and tables (``--quick`` for CI)
 
 Every study takes the suspension parameters by flag (``--mu 1.8``) or from a TOML/JSON file
 (``--params design.toml``, flags win), prints a machine-readable summary with ``--json`` and shows
@@ -331,6 +333,59 @@ def _sweep(args, compare: bool = False) -> int:
     return _finish(args, summary, "\n".join(lines))
 
 
+def _optimise(args) -> int:
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.algorithms.soo.nonconvex.ga import GA
+
+    from .design_problem import PaperDesignProblem, ParetoDesignProblem, Scenario
+    from .evaluation import DaskEngine, LocalEngine
+    from .optimisation import optimise
+    from .optimisation_report import rms_table, rms_table_markdown, save_result, table4_suspensions
+    from .roads import RandomRoad
+
+    if args.population < 2 or args.generations < 1:
+        raise UsageError(f"argument --population/--generations: {args.population}/{args.generations} is not "
+                         f"allowed; need a population >= 2 and generations >= 1")
+    if not 0.0 <= args.transient < args.duration:
+        raise UsageError(f"argument --transient: {args.transient} s must lie in [0, --duration = {args.duration} s)")
+    baseline = suspension_from(args)
+    scenario = Scenario(RandomRoad(args.road_class, args.speed, args.convention, args.road_seed), args.step,
+                        args.duration, args.transient, numerics_from(args))
+    out = _out_dir(args)
+    problem_class, algorithm = ((PaperDesignProblem, GA(pop_size=args.population)) if args.method == "ga" else
+                                (ParetoDesignProblem, NSGA2(pop_size=args.population)))
+    engine = DaskEngine(args.scheduler) if args.scheduler else LocalEngine(args.workers)
+    with engine:
+        problem = problem_class(scenario, baseline)
+        result = optimise(problem, algorithm, args.generations, engine=engine, seed=args.seed,
+                          checkpoint=args.checkpoint, progress=not args.json)
+        extra = {}
+        if args.method == "ga":
+            table = rms_table(scenario, table4_suspensions(result.suspensions[0], baseline), engine)
+            extra["table4"] = {k: v.as_dict() for k, v in table.items()}
+            (out / "table4.md").write_text(rms_table_markdown(table) + "\n")
+    paths = save_result(result, out, name=args.method, extra=extra)
+    summary = {"command": "optimise", **result.to_dict(), "files": [str(p) for p in paths.values()]}
+    lines = [f"{type(algorithm).__name__}: {result.generations} generations of {args.population} in "
+             f"{result.wall_time:.1f} s, {len(result.failures)} failed evaluation(s)"]
+    for design, objectives in zip(result.designs()[:5], result.F[:5]):
+        lines.append("  " + ", ".join(f"{k} = {v:.5g}" for k, v in design.items())
+                     + "  ->  " + ", ".join(f"{o:.5g}" for o in objectives))
+    if len(result.F) > 5:
+        lines.append(f"  ... {len(result.F)} non-dominated designs in {args.method}_optimum.csv")
+    lines.append(f"wrote {', '.join(p.name for p in paths.values())} to {out}")
+    return _finish(args, summary, "\n".join(lines))
+
+
+def _reproduce(args) -> int:
+    from .reproduce import reproduce
+
+    summary = reproduce(_out_dir(args), quick=args.quick, workers=args.workers, progress=not args.json)
+    return _finish(args, summary, f"wrote the report {Path(args.out) / 'report.md'} "
+                                  f"({len(summary['figures'])} figures, {len(summary['tables'])} tables) "
+                                  f"in {summary['wall_time_s']:.0f} s")
+
+
 def _demo(args) -> int:
     from .fmu_runner import FmuSession
     from .indices import index_rms
@@ -415,6 +470,32 @@ def parser() -> argparse.ArgumentParser:
         w.add_argument("--step", type=_positive, default=5e-4, help="communication step [s] (default 5e-4)")
         w.add_argument("--out", default=f"results/{name}", help=f"output folder (default results/{name})")
         w.set_defaults(func=(lambda a, c=(name == "compare"): _sweep(a, compare=c)))
+
+    o = sub.add_parser("optimise", help="GA (paper) or NSGA-II (Pareto) design of c, lambda_max, lambda_min, mu")
+    _add_suspension_arguments(o)
+    o.add_argument("--method", choices=["ga", "pareto"], default="ga",
+                   help="ga: the paper's weighted objective; pareto: NSGA-II on BA, WDL, SDD (default ga)")
+    o.add_argument("--population", type=int, default=50, help="population size (default 50)")
+    o.add_argument("--generations", type=int, default=20, help="generations, the first the initial one (default 20)")
+    o.add_argument("--seed", type=int, default=0, help="seed of the algorithm (default 0)")
+    o.add_argument("--road-class", choices=list("ABCDEFGH"), default="C", help="ISO 8608 class (default C)")
+    o.add_argument("--speed", type=_positive, default=20.0, help="vehicle speed [m/s] (default 20)")
+    o.add_argument("--convention", choices=["unit", "iso"], default="unit", help="white-noise convention")
+    o.add_argument("--road-seed", type=int, default=0, help="seed of the one road every design sees")
+    o.add_argument("--duration", type=_positive, default=100.0, help="road duration [s] (default 100)")
+    o.add_argument("--step", type=_positive, default=1e-3, help="communication step [s] (default 1e-3)")
+    o.add_argument("--transient", type=_finite, default=5.0, help="start-up time left out of the RMS [s]")
+    o.add_argument("--scheduler", help="Dask scheduler address (tcp://host:8786): evaluate on that cluster")
+    o.add_argument("--checkpoint", type=Path, help="checkpoint file: saved every generation, resumed if present")
+    o.add_argument("--out", default="results/optimise", help="output folder (default results/optimise)")
+    o.set_defaults(func=_optimise)
+
+    r = sub.add_parser("reproduce", help="our versions of the paper's figures and tables, in one report folder")
+    r.add_argument("--quick", action="store_true", help="a reduced version fast enough for CI")
+    r.add_argument("--workers", type=_workers, help="worker processes (default: CPUs)")
+    r.add_argument("--json", action="store_true", help="print the JSON summary")
+    r.add_argument("--out", default="results/report", help="report folder (default results/report)")
+    r.set_defaults(func=_reproduce)
     return p
 
 

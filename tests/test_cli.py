@@ -96,3 +96,19 @@ def test_bad_parameter_file_names_the_key(tmp_path):
     proc = subprocess.run([*FOSUSP, "simulate", "--params", str(params)], capture_output=True, text=True,
                           timeout=300)
     assert proc.returncode == 2 and "unknown parameter(s) ['zeta']" in proc.stderr
+
+
+@pytest.mark.parametrize("method, stem", [("ga", "ga"), ("pareto", "pareto")])
+def test_optimise_writes_history_optimum_and_plots(tmp_path, capsys, method, stem):
+    out = tmp_path / method
+    summary = run_json(capsys, "optimise", "--method", method, "--population", "4", "--generations", "2",
+                       "--duration", "3", "--transient", "1", "--workers", "2", "--out", str(out))
+    assert summary["generations"] == 2 and summary["failures"] == []
+    for suffix in ("_history.csv", "_optimum.csv", "_population.csv", "_convergence.png"):
+        assert (out / f"{stem}{suffix}").is_file(), suffix
+    designs = summary["optimum"]["designs"]
+    assert all(d["lambda_min"] <= d["lambda_max"] for d in designs)
+    if method == "ga":
+        assert (out / "table4.md").read_text().count("\n") >= 6 and len(designs) == 1
+    else:
+        assert (out / "pareto_pareto.png").is_file()
