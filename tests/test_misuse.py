@@ -8,6 +8,7 @@ corrupted states; they are not repeated):
   after initialisation, a second exitInitializationMode, doStep after terminate;
 * unknown and type-mismatched value references;
 * more corrupted serialised states, including ones with a valid checksum but bad content;
+* a step into a non-finite state (divergence), and recovering from it;
 * huge, infinite and NaN step sizes, a wrong current time, a finite input that overflows;
 * the parameter space by property (hypothesis), at and beyond every limit of the parameter table;
 * fmi2Reset followed by re-initialisation;
@@ -311,6 +312,49 @@ def _try_restore(host, blob):
 @pytest.mark.parametrize("corruption", sorted(CORRUPTIONS))
 def test_corrupted_state_is_refused_with_a_message(host, corruption):
     assert _try_restore(host, CORRUPTIONS[corruption](_blob(host)))
+
+
+def _diverge(host):
+    """An instance stepped into a non-finite state: a restored state with v1 = 1e308 m/s (finite, so the
+    state checks pass) overflows in the next step.  Returns the instance and a good saved state."""
+    fmu = host.ready(name="diverge")
+    expected = host.run(fmu, 20)
+    good = fmu.getFMUstate()
+    blob = bytes(fmu.serializeFMUstate(good))
+    fmu.setFMUstate(fmu.deSerializeFMUstate(_edit(blob, lambda s: _set(s, "car", "v1", 1e308))))
+    host.messages()
+    fmu.setReal([host.vr["x0"]], [0.0])
+    expect_discard(fmu.doStep, 20e-3, 1e-3)
+    return fmu, good, expected
+
+
+def test_divergence_is_discarded_with_a_message_and_a_saved_state_recovers(host):
+    fmu, good, _ = _diverge(host)
+    log = host.messages()
+    assert any("the state became non-finite in the step to t = 0.021" in m for m in log), log
+    expect_discard(fmu.doStep, 20e-3, 1e-3)          # and it stays refused, with the reason
+    assert any("the model cannot continue: the state became non-finite" in m for m in host.messages())
+    fmu.setFMUstate(good)                             # what the message asks for
+    reference = host.ready()
+    expected = host.run(reference, 40)
+    host.free(reference)
+    assert np.array_equal(host.run(fmu, 20, t0=20e-3), expected[20:])
+    host.free(fmu)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "FMU problem: after a divergence (doStep discarded, state non-finite) fmi2SerializedFMUstateSize / "
+    "fmi2SerializeFMUstate fail with fmi2Fatal and only pythonfmu's 'Fatal py exception ... Out of range "
+    "float values are not JSON compliant' (_fmu_state_to_bytes uses allow_nan=False), so a host that saves "
+    "the state after a refused step, a common pattern, loses the instance. Fix: keep the state finite, "
+    "i.e. make a diverged step leave the state as it was like every other discard (snapshot the car's "
+    "scalars and memory vector before the step, or step a copy), or else serialise non-finite values "
+    "(allow_nan=True) and let _set_fmu_state restore them only together with 'diverged'."))
+def test_the_state_of_a_diverged_instance_can_still_be_serialised(host):
+    fmu, _, _ = _diverge(host)
+    state = fmu.getFMUstate()
+    fmu.serializeFMUstate(state)  # fatal today: the instance is then abandoned
+    host.free(fmu)
 
 
 # --- step sizes, current time and inputs ---------------------------------------------------------------
