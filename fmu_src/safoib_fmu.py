@@ -71,7 +71,6 @@ class SAFOIBSuspension(Fmi2Slave):
         self._start_time = 0.0
         self._initialized = False
         self._terminated = False
-        self._diverged: Optional[str] = None  # why the model cannot continue, once its state is non-finite
         self._car: Optional[QuarterCar] = None
         self._cache: Optional[Outputs] = None
 
@@ -194,9 +193,6 @@ class SAFOIBSuspension(Fmi2Slave):
         if self._terminated:
             self._error("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
-        if self._diverged is not None:
-            self._error(f"the model cannot continue: {self._diverged}; restore a saved FMU state or re-instantiate")
-            return False
         if not abs(current_time - car.time) <= 1e-9 * max(1.0, abs(car.time)):  # NaN-safe
             self._error(f"doStep at current time {current_time!r} s, but the FMU is at {car.time!r} s")
             return False
@@ -206,9 +202,7 @@ class SAFOIBSuspension(Fmi2Slave):
             self._error(str(exc))
             return False
         except DivergenceError as exc:
-            self._diverged = str(exc)
-            self._cache = None
-            self._error(f"{exc}; the parameters {self._values} cannot be integrated at internal_step")
+            self._error(f"{exc}; the parameters {self._values} cannot be integrated from this state")
             return False
         self._cache = None
         return True
@@ -216,7 +210,7 @@ class SAFOIBSuspension(Fmi2Slave):
     # --- FMU state ---------------------------------------------------------------------------------
     def _get_fmu_state(self) -> Dict[str, Any]:
         return {"parameters": dict(self._values), "x0": self._x0, "start_time": self._start_time,
-                "initialized": self._initialized, "terminated": self._terminated, "diverged": self._diverged,
+                "initialized": self._initialized, "terminated": self._terminated,
                 "car": None if self._car is None else self._car.get_state()}
 
     def _set_fmu_state(self, state: Dict[str, Any]):
@@ -232,15 +226,12 @@ class SAFOIBSuspension(Fmi2Slave):
             start_time = float(state["start_time"])
             initialized = bool(state["initialized"])
             terminated = bool(state["terminated"])
-            diverged = state["diverged"]
-            if diverged is not None and not isinstance(diverged, str):
-                raise ValueError(f"diverged = {diverged!r} must be null or a message")
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
             self._error(f"FMU state refused: it is corrupted or not a state of this model ({exc!r})")
             raise ValueError("invalid FMU state") from exc
         self._values, self._car, self._x0 = values, car, x0
         self._start_time, self._initialized, self._cache = start_time, initialized, None
-        self._terminated, self._diverged = terminated, diverged
+        self._terminated = terminated
 
     @staticmethod
     def _fmu_state_to_bytes(state: Dict[str, Any]) -> bytes:

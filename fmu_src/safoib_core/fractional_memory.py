@@ -242,6 +242,23 @@ class CaputoMemory(ABC):
         self.f_last, self.secant_last, self.dt_last = scalars["f_last"], scalars["secant_last"], scalars["dt_last"]
         self._set_arrays(state)
 
+    def snapshot(self) -> tuple:
+        """A cheap copy of the state to :meth:`rollback` to (for undoing a failed step)."""
+        return (self.steps, self.f_last, self.secant_last, self.dt_last, self._snapshot_history())
+
+    def rollback(self, snapshot: tuple) -> None:
+        """Return to the state of :meth:`snapshot`."""
+        self.steps, self.f_last, self.secant_last, self.dt_last, history = snapshot
+        self._rollback_history(history)
+
+    @abstractmethod
+    def _snapshot_history(self):
+        ...
+
+    @abstractmethod
+    def _rollback_history(self, history) -> None:
+        ...
+
     @abstractmethod
     def _get_arrays(self) -> dict:
         ...
@@ -295,6 +312,12 @@ class ExactMemory(CaputoMemory):
         self._sigma[n] = sigma
         self._kappa[n] = kappa
         self._lengths[n] = dt
+
+    def _snapshot_history(self):
+        return self.time  # the arrays are append-only: rolling back the step count discards newer entries
+
+    def _rollback_history(self, history) -> None:
+        self.time = history
 
     def _get_arrays(self) -> dict:
         n = self.steps
@@ -367,6 +390,12 @@ class FastMemory(CaputoMemory):
         u = self._u
         u *= decay
         u += sigma * a + kappa * b
+
+    def _snapshot_history(self):
+        return self._u.copy()
+
+    def _rollback_history(self, history) -> None:
+        self._u = history
 
     def _get_arrays(self) -> dict:
         return {"u": self._u.tolist()}

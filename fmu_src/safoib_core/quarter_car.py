@@ -47,7 +47,7 @@ class InputError(ValueError):
 
 
 class DivergenceError(RuntimeError):
-    """The state became non-finite during a step; the model cannot continue from it."""
+    """The state would become non-finite in a step; the step is undone, the message says where."""
 
 
 @dataclass
@@ -156,8 +156,8 @@ class QuarterCar:
         """Advance by ``duration`` seconds with the road input held at ``x0``.
 
         The interval is cut into the fewest equal substeps no longer than ``internal_step``.
-        Raises :class:`InputError` (state unchanged) for a non-finite input or an unusable duration, and
-        :class:`DivergenceError` if the state becomes non-finite (the model is then unusable).
+        Raises :class:`InputError` for a non-finite input or an unusable duration, and
+        :class:`DivergenceError` if the state would become non-finite; the state is unchanged in both cases.
         """
         if not math.isfinite(x0):
             raise InputError(f"road input x0 = {x0!r} is not allowed; it must be a finite number [m]")
@@ -175,12 +175,27 @@ class QuarterCar:
         if n > 10_000_000:
             raise InputError(f"communication step size = {duration!r} s is not allowed; it would take {n} "
                              f"internal steps (more than 1e7 per call)")
+        before = self._snapshot()
         for _ in range(n):
             self._substep(x0, dt)
         self.time += duration
         if not all(map(math.isfinite, (self.x1, self.x2, self.v1, self.v2, self.frac))):
-            raise DivergenceError(f"the state became non-finite in the step to t = {self.time!r} s "
-                                  f"(x1 = {self.x1!r}, x2 = {self.x2!r}, road input x0 = {x0!r})")
+            reached = (self.time, self.x1, self.x2)
+            self._rollback(before)
+            raise DivergenceError(f"the state became non-finite in the step to t = {reached[0]!r} s "
+                                  f"(x1 = {reached[1]!r}, x2 = {reached[2]!r}, road input x0 = {x0!r}); the step "
+                                  f"was undone")
+
+    def _snapshot(self) -> tuple:
+        memory = None if self.memory is None else self.memory.snapshot()
+        return (self.time, self.x1, self.x2, self.v1, self.v2, self.frac, self.mode, self.b, self.switch_count,
+                memory)
+
+    def _rollback(self, snapshot: tuple) -> None:
+        (self.time, self.x1, self.x2, self.v1, self.v2, self.frac, self.mode, self.b, self.switch_count,
+         memory) = snapshot
+        if memory is not None:
+            self.memory.rollback(memory)
 
     def _substep(self, x0: float, dt: float) -> None:
         p = self.p
