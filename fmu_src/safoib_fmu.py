@@ -165,9 +165,10 @@ class SAFOIBSuspension(Fmi2Slave):
 
     def exit_initialization_mode(self):
         if self._initialized:
-            self._error("exitInitializationMode called again after initialisation; the state is kept "
-                        "(FMI allows it only once, in initialisation mode)")
-            raise RuntimeError("exitInitializationMode outside initialisation mode")
+            self.log(_escape(f"[{self.instance_name}] exitInitializationMode called again after "
+                             f"initialisation; ignored, the state is kept (FMI allows it only once, in "
+                             f"initialisation mode)"), Fmi2Status.warning)
+            return
         try:
             params = SuspensionParameters(**self._values)
         except ParameterError as exc:

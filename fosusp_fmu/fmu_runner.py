@@ -126,12 +126,8 @@ class FmuSession:
         unknown = sorted(set(parameters) - set(self.vr))
         if unknown:
             raise KeyError(f"the FMU has no variable(s) {unknown}; known: {sorted(self.vr)}")
-        name = f"fosusp{next(_INSTANCE_NUMBERS)}"
-        fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
-                        modelIdentifier=self.model_description.coSimulation.modelIdentifier, instanceName=name)
         self.log.clear()
-        _LOGS[name] = self.log
-        fmu.instantiate(loggingOn=True, callbacks=CALLBACKS)
+        fmu = self.new_instance()
         try:
             fmu.setupExperiment(startTime=0.0)
             fmu.enterInitializationMode()
@@ -142,6 +138,19 @@ class FmuSession:
             # any further call on the instance, fmi2FreeInstance included, and pythonfmu 0.7.0 corrupts
             # the interpreter if it is freed: the instance is abandoned.
             raise FmuError(self._message(exc)) from None
+        return fmu
+
+    def new_instance(self, name: Optional[str] = None, logging: bool = True) -> FMU2Slave:
+        """An instantiated, not yet initialised instance whose messages go to :attr:`log`.
+
+        ``name`` must be unique in the process (default: a fresh ``fosuspN``); for hosts that drive the
+        FMI calls themselves (tests of the FMU's state machine, for example).
+        """
+        name = name if name is not None else f"fosusp{next(_INSTANCE_NUMBERS)}"
+        fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
+                        modelIdentifier=self.model_description.coSimulation.modelIdentifier, instanceName=name)
+        _LOGS[name] = self.log
+        fmu.instantiate(loggingOn=logging, callbacks=CALLBACKS)
         return fmu
 
     @staticmethod

@@ -37,7 +37,6 @@ import pytest
 from fmpy.fmi2 import FMU2Slave, fmi2ModelExchange
 from hypothesis import HealthCheck, event, example, given, settings, strategies as st
 
-from fosusp_fmu import fmu_runner
 from fosusp_fmu.fmu_runner import FmuError
 from fosusp_fmu.suspension import Suspension
 from safoib_core.parameters import MAX_ROAD_INPUT, PARAMETERS
@@ -57,8 +56,8 @@ class Host:
     """A raw fmpy host: instances in any FMI state; their messages, formatted by fmpy's printf proxy as a C
     host would, in session.log.
 
-    It uses the harness's process-wide callbacks (fmpy's logger proxy keeps a single target per process)
-    and registers its instances' names in the harness's routing table, as FmuSession.instantiate does.
+    Its instances come from FmuSession.new_instance, so their messages reach the session's log through
+    the harness's process-wide logger (fmpy's logger proxy keeps a single target per process).
     """
 
     def __init__(self, session):
@@ -66,15 +65,10 @@ class Host:
         self.md = session.model_description
         self.vr = session.vr
         self.log = session.log
-        self.callbacks = fmu_runner.CALLBACKS
 
     def new(self, name="misuse", logging=True) -> FMU2Slave:
         """An instantiated (not initialised) instance."""
-        fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.session.unzip_dir,
-                        modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        fmu_runner._LOGS[name] = self.log
-        fmu.instantiate(loggingOn=logging, callbacks=self.callbacks)
-        return fmu
+        return self.session.new_instance(name, logging)
 
     def set(self, fmu, params):
         for name, value in params.items():
@@ -169,15 +163,19 @@ def test_fixed_integer_parameter_cannot_be_set_after_initialisation(host):
     host.free(fresh)
 
 
-def test_a_second_exit_initialisation_mode_is_refused_with_a_message(host):
-    """Outside initialisation mode the call is illegal: refused (fatal, pythonfmu's only route) with a
-    message, not a silent re-initialisation (which reset the state to the start time, found here)."""
+def test_a_second_exit_initialisation_mode_keeps_the_state_with_a_warning(host):
+    """Outside initialisation mode the call is illegal: the FMU warns and keeps its state, instead of the
+    silent re-initialisation to the start time found here first; the run then carries on undisturbed."""
+    reference = host.ready()
+    expected = host.run(reference, 60)
+    host.free(reference)
     fmu = host.ready()
-    host.run(fmu, 50)
+    first = host.run(fmu, 50)
     host.messages()
-    expect_fatal(fmu.exitInitializationMode)
-    assert any("exitInitializationMode called again after initialisation" in m for m in host.messages())
-    # abandoned
+    fmu.exitInitializationMode()
+    assert any("exitInitializationMode called again after initialisation; ignored" in m for m in host.messages())
+    assert np.array_equal(np.vstack([first, host.run(fmu, 10, t0=50e-3)]), expected)
+    host.free(fmu)
 
 
 def test_do_step_after_terminate_is_discarded_with_a_message(host):
@@ -328,32 +326,23 @@ def _diverge(host):
     return fmu, good, expected
 
 
-def test_divergence_is_discarded_with_a_message_and_a_saved_state_recovers(host):
+def test_divergence_is_discarded_the_step_undone_and_a_saved_state_recovers(host):
+    """A step into a non-finite state is discarded like any other refusal: the state stays as it was (so it
+    can still be read and serialised), the same step is refused again, and a saved good state recovers."""
     fmu, good, _ = _diverge(host)
     log = host.messages()
-    assert any("the state became non-finite in the step to t = 0.021" in m for m in log), log
-    expect_discard(fmu.doStep, 20e-3, 1e-3)          # and it stays refused, with the reason
-    assert any("the model cannot continue: the state became non-finite" in m for m in host.messages())
-    fmu.setFMUstate(good)                             # what the message asks for
+    assert any("the state became non-finite in the step to t = 0.021" in m and "the step was undone" in m
+               for m in log), log
+    v1 = fmu.getReal([host.vr["v1"]])[0]
+    assert v1 == 1e308                                # the (finite) state before the step
+    fmu.serializeFMUstate(fmu.getFMUstate())          # still serialisable
+    expect_discard(fmu.doStep, 20e-3, 1e-3)           # the same step diverges again, with the reason
+    assert any("the state became non-finite" in m for m in host.messages())
+    fmu.setFMUstate(good)                             # a saved good state recovers
     reference = host.ready()
     expected = host.run(reference, 40)
     host.free(reference)
     assert np.array_equal(host.run(fmu, 20, t0=20e-3), expected[20:])
-    host.free(fmu)
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "FMU problem: after a divergence (doStep discarded, state non-finite) fmi2SerializedFMUstateSize / "
-    "fmi2SerializeFMUstate fail with fmi2Fatal and only pythonfmu's 'Fatal py exception ... Out of range "
-    "float values are not JSON compliant' (_fmu_state_to_bytes uses allow_nan=False), so a host that saves "
-    "the state after a refused step, a common pattern, loses the instance. Fix: keep the state finite, "
-    "i.e. make a diverged step leave the state as it was like every other discard (snapshot the car's "
-    "scalars and memory vector before the step, or step a copy), or else serialise non-finite values "
-    "(allow_nan=True) and let _set_fmu_state restore them only together with 'diverged'."))
-def test_the_state_of_a_diverged_instance_can_still_be_serialised(host):
-    fmu, _, _ = _diverge(host)
-    state = fmu.getFMUstate()
-    fmu.serializeFMUstate(state)  # fatal today: the instance is then abandoned
     host.free(fmu)
 
 
