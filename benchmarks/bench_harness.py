@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import platform
 import time
 from pathlib import Path
@@ -38,6 +39,7 @@ def main(argv=None) -> int:
     parser.add_argument("--workers", type=int, default=default_workers(), help="worker processes for the sweep")
     args = parser.parse_args(argv)
     ensure_fmu()
+    load_start = os.getloadavg()[0]
     rows = {}
 
     sweep, wall = timed(lambda: frequency_sweep(Suspension(), np.geomspace(0.5, 20.0, 60), workers=args.workers))
@@ -51,7 +53,7 @@ def main(argv=None) -> int:
             samples = road.sample_steps(step, 100.0)
             result, wall = timed(lambda: session.run(Suspension(), samples))
             rows[label] = wall
-            rows[label.replace("_s", "_us_per_step")] = wall / (samples.time.size - 1) * 1e6
+            rows[label[:-2] + "_us_per_step"] = wall / (samples.time.size - 1) * 1e6
 
     accuracy = []
     cases = [("traditional (lambda = 0)", Suspension().traditional(), lyapunov_rms),
@@ -65,13 +67,15 @@ def main(argv=None) -> int:
         accuracy.append({"case": label, "fmu_rms_8x100s": pooled, "exact_rms": exact,
                          "relative_difference": {n: pooled[n] / exact[n] - 1.0 for n in INDICES}})
 
+    load = (round(load_start, 2), round(os.getloadavg()[0], 2))
     report = {"machine": {"python": platform.python_version(), "cpu_count": default_workers(),
-                          "platform": platform.platform()},
+                          "platform": platform.platform(), "load_average_start_end": load},
               "timings": rows, "rms_accuracy": accuracy}
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "harness.json").write_text(json.dumps(report, indent=2) + "\n")
     lines = ["# Harness benchmark", "", f"Python {platform.python_version()}, {default_workers()} CPUs, "
-             f"{platform.platform()}", "", "| measurement | value |", "|---|---|"]
+             f"{platform.platform()}; load average {load[0]} at start, {load[1]} at end (shared machine: wall "
+             f"times scale with it)", "", "| measurement | value |", "|---|---|"]
     lines += [f"| {k} | {v:.3f} |" if isinstance(v, float) else f"| {k} | {v} |" for k, v in rows.items()]
     lines += ["", "RMS on class-C roads (8 realisations of 100 s after 5 s, step 1 ms) against the exact solution:",
               "", "| case | index | FMU | exact | difference |", "|---|---|---|---|---|"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections import OrderedDict
 from typing import Any, Dict, Optional
 from xml.etree.ElementTree import Element, SubElement
 
@@ -53,6 +54,19 @@ def _escape(message: str) -> str:
     return message.replace("%", "%%").replace("#", "##")
 
 
+class _VariableTable(OrderedDict):
+    """pythonfmu's value-reference table (every get/set looks references up in it); an unknown reference
+    is reported through the FMU's log before the KeyError that pythonfmu turns into fmi2Fatal."""
+
+    def __init__(self, report):
+        super().__init__()
+        self._report = report
+
+    def __missing__(self, vr):
+        self._report(vr)
+        raise KeyError(vr)
+
+
 class SAFOIBSuspension(Fmi2Slave):
     """Semi-active fractional-order inerter-based quarter-car suspension with AVS control."""
 
@@ -66,6 +80,7 @@ class SAFOIBSuspension(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        self.vars = _VariableTable(self._unknown_reference)
         self._values: Dict[str, Any] = {spec.name: spec.default for spec in PARAMETERS}
         self._x0 = 0.0
         self._start_time = 0.0
@@ -94,46 +109,9 @@ class SAFOIBSuspension(Fmi2Slave):
     def _error(self, message: str) -> None:
         self.log(_escape(f"[{self.instance_name}] {message}"), Fmi2Status.error)
 
-    def _check_references(self, vrs) -> None:
-        """Refuse (logged, then fmi2Fatal) value references that name no variable of this FMU."""
-        unknown = [vr for vr in vrs if vr not in self.vars]
-        for vr in unknown:
-            self._error(f"value reference {vr} is not a variable of this FMU "
-                        f"(valid: 0..{len(self.vars) - 1}, see modelDescription.xml)")
-        if unknown:
-            raise KeyError(unknown)
-
-    def get_real(self, vrs):
-        self._check_references(vrs)
-        return super().get_real(vrs)
-
-    def get_integer(self, vrs):
-        self._check_references(vrs)
-        return super().get_integer(vrs)
-
-    def get_boolean(self, vrs):
-        self._check_references(vrs)
-        return super().get_boolean(vrs)
-
-    def get_string(self, vrs):
-        self._check_references(vrs)
-        return super().get_string(vrs)
-
-    def set_real(self, vrs, values):
-        self._check_references(vrs)
-        super().set_real(vrs, values)
-
-    def set_integer(self, vrs, values):
-        self._check_references(vrs)
-        super().set_integer(vrs, values)
-
-    def set_boolean(self, vrs, values):
-        self._check_references(vrs)
-        super().set_boolean(vrs, values)
-
-    def set_string(self, vrs, values):
-        self._check_references(vrs)
-        super().set_string(vrs, values)
+    def _unknown_reference(self, vr) -> None:
+        self._error(f"value reference {vr} is not a variable of this FMU "
+                    f"(valid: 0..{len(self.vars) - 1}, see modelDescription.xml)")
 
     # --- variables ---------------------------------------------------------------------------------
     def _set_parameter(self, name: str, value) -> None:
