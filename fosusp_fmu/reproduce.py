@@ -20,6 +20,7 @@ coarse grids, short roads and a small GA, for CI; the default (:data:`FULL`) the
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
 import sys
@@ -38,6 +39,7 @@ from .analytical import averaging_gains, linear_gains, random_rms, slow_flow
 from .batch import Task, default_workers, run_many
 from .design_problem import DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, Scenario, paper_objective
 from .evaluation import LocalEngine
+from .fmu_build import ensure_fmu
 from .fmu_runner import Result
 from .indices import INDICES, IndexRMS, ResonancePeaks, index_rms, psd, resonance_peaks
 from .optimisation import OptimisationResult, optimise
@@ -128,13 +130,18 @@ FULL = Settings(
                  "lambda_max": (0.025, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4),
                  "lambda_min": (0.0, 0.02, 0.04, 0.06, 0.08, 0.1)},
     road_duration=100.0, psd_segment=20.0, ga_population=50, ga_generations=20)
-"""The report's resolution: 60 frequencies over 0.5-20 Hz, 95 s random-road records, the paper's GA size
-(population 50, 20 generations, as benchmarks/bench_ga.py takes it)."""
+"""The report's resolution: 60 frequencies over 0.5-20 Hz, 95 s random-road records, a GA of population
+50 over 20 generations (the size of benchmarks/bench_ga.py).
+
+Measured on this machine (2 CPUs shared with other jobs, load average 4-5): 3078 s in all (2450 s of it
+the GA's 851 FMU runs, 370 s the SA-FOIB sweeps, 161 s the random-road runs, 86 s Figure 7), FMU
+sha256 1e42a5c5...; on an idle 2-CPU machine about 25 minutes.  ``--quick`` takes about a minute idle.
+"""
 
 QUICK = Settings(
     name="quick",
     sweep_frequencies=tuple(np.geomspace(0.5, 20.0, 12)),
-    harmonic_values={"mu": (1.5, 1.7, 2.0), "lambda_max": (0.05, 0.1, 0.2), "lambda_min": (0.0, 0.05)},
+    harmonic_values={"mu": (1.7, 2.0), "lambda_max": (0.1, 0.2), "lambda_min": (0.0, 0.05)},
     road_values={"mu": (1.3, 1.7, 2.0), "lambda_max": (0.05, 0.1, 0.2), "lambda_min": (0.0, 0.05)},
     road_duration=20.0, psd_segment=5.0, ga_population=8, ga_generations=4)
 """The CI version: 12 frequencies, 2-3 values per parameter, 15 s random-road records, a tiny GA."""
@@ -410,7 +417,8 @@ def averaging_check(ctx: Context) -> None:
         label, color, fmu = _case_label(s), f"C{i}", comparison.fmu
         curves += _sweep_curves(comparison, label, color)
         rel = {n: 100.0 * comparison.relative_difference(n) for n in INDICES}
-        harmonics = {n: 100.0 * (fmu.half_peak_to_peak[n] / np.abs(fmu.first_harmonic[n]) - 1.0) for n in INDICES}
+        harmonics = {n: 100.0 * (fmu.half_peak_to_peak[n] / np.abs(fmu.first_harmonic[n]) - 1.0)
+                     for n in INDICES}
         differences += [Curve(f"{label}: averaging / FMU - 1", fmu.frequency, rel, style="linemarkers",
                               color=color),
                         Curve(f"{label}: FMU half p-p / 1st harmonic - 1", fmu.frequency, harmonics,
@@ -426,16 +434,17 @@ def averaging_check(ctx: Context) -> None:
     gain_row = Row(curves, "frequency [Hz]", GAIN_LABELS, logx=True, logy=True, title="gains")
     diff_row = Row(differences, "frequency [Hz]", {n: "difference [%]" for n in INDICES}, logx=True,
                    title="differences", hlines={n: 0.0 for n in INDICES})
-    report.figure("fig07_averaging_vs_fmu", partial(plots.index_figure, rows=[gain_row, diff_row], title=caption),
-                  caption, SWEEP_HEADER, rows)
+    draw = partial(plots.index_figure, rows=[gain_row, diff_row], title=caption)
+    report.figure("fig07_averaging_vs_fmu", draw, caption, SWEEP_HEADER, rows)
     report.table("tab07_averaging_vs_fmu", "Averaging against the FMU first harmonic over the sweep.",
                  (("case", ""), ("index", ""), ("max abs. difference [%]", ".2f"), ("at f [Hz]", ".3g"),
                   ("mean abs. difference [%]", ".2f"), ("max higher-harmonic excess [%]", ".1f")), table)
     worst = max(table, key=lambda r: r[2])
     report.paragraph(
-        f"The averaging solution agrees with the FMU's first harmonic within {worst[2]:.1f} % everywhere",
-        f"(largest for {worst[1]} of {worst[0]} at {worst[3]:.2g} Hz). The paper shows the same kind of",
-        "agreement in its Figure 7 but its curves are not recoverable as numbers, so no paper column here.",
+        f"The averaging solution agrees with the FMU's first harmonic within {worst[2]:.1f} % at every",
+        f"sweep frequency (largest for {worst[1]} of {worst[0]} at {worst[3]:.2g} Hz). The paper's Figure 7",
+        "makes the same analytical-versus-numerical check; its curves could not be recovered as numbers,",
+        "so there is no paper column here.",
         "What remains is what averaging cannot see: the higher harmonics of the switched force and the",
         "valve's sliding regime (for μ < 2 the FMU can hold ar = 0 with an intermediate inertance).")
     slow_flow_example(ctx)
@@ -740,16 +749,35 @@ def ga_design(ctx: Context) -> OptimisationResult:
                    else math.nan) for name, value in design.items()])
     ctx.key_numbers["ga_optimum"] = {"design": design, "J": float(result.F[0, 0]),
                                      "generations": result.generations, "fmu_runs": last.simulations}
-    first = result.history[0]
-    report.paragraph(
+    _note_on_ga(report, result, quick=settings.name == "quick")
+    return result
+
+
+def _note_on_ga(report: Report, result: OptimisationResult, quick: bool) -> None:
+    """Where and why our GA optimum differs from the paper's, in words, from the run's numbers."""
+    first, last, best = result.history[0], result.history[-1], float(result.F[0, 0])
+    design = result.designs()[0]
+    papers_gain = _percent(paper_objective(PAPER_TABLE_4["GA optimum"], PAPER_TABLE_4["traditional"]), 2.0)
+    sentences = [
         "**Where and why ours differ.** Our optimum is the optimum of our model (our masses and springs,",
         "whose wheel load is less than half the paper's) under the inferred objective, on one road record;",
         "a model with a different wheel load weighs the WDL term of J differently, so the design variables",
         f"need not agree. The best J went from {first.best[0]:.4f} in generation 1 to {last.best[0]:.4f} in",
-        f"generation {last.generation}" + (
-            "; the tiny GA of the quick version is far from converged, so its optimum means little."
-            if settings.name == "quick" else "."))
-    return result
+        f"generation {last.generation}: {_percent(best, 2.0):+.2f} % against the traditional suspension's",
+        f"J = 2, where the paper's optimum claims {papers_gain:+.1f} %."]
+    if _percent(best, 2.0) > -1.0:
+        sentences.append("In our model the GA found no design that improves J by even 1 % on the traditional "
+                         "suspension.")
+    if design["mu"] < 1.2 and design["lambda_max"] - design["lambda_min"] < 0.1 * design["lambda_max"]:
+        sentences += [
+            f"The optimum has μ = {design['mu']:.3g} and λmin within 10 % of λmax: as μ approaches 1 the",
+            "inerter force b D^μ xr tends to a damper force b vr, and with λmax close to λmin the valve",
+            "hardly switches, so this design is in effect a traditional suspension with a little more damping",
+            "(DESIGN.md: the passive model's J-optimal damping, about 1340-1590 N s/m, brackets the paper's",
+            "1408.8 N s/m)."]
+    if quick:
+        sentences.append("The tiny GA of the quick version is far from converged, so its optimum means little.")
+    report.paragraph(*sentences)
 
 
 def design_comparison(ctx: Context, optimum: Suspension) -> None:
@@ -860,11 +888,16 @@ def introduction(ctx: Context) -> None:
         "c = 1500 N s/m, μ = 1.7, λmax = 0.1, λmin = 0 (DESIGN.md defaults; the paper's own parameter table",
         "could not be recovered, which is the main reason our absolute numbers differ from the paper's).",
         "Indices: body acceleration BA, suspension dynamic deflection SDD, wheel dynamic load WDL.")
+    report.paragraph(
+        "Figures 1 and 4-6 of the paper are not among the studies issue 5 lists and are not reproduced.",
+        f"Resolution: {len(settings.sweep_frequencies)} frequencies per FMU sweep,",
+        f"{settings.road_duration - TRANSIENT:g} s random-road records, a GA of population",
+        f"{settings.ga_population} over {settings.ga_generations} generations.")
     if settings.name == "quick":
         report.paragraph(
-            "**This is the quick (CI) version:** 12 sweep frequencies, 2-3 parameter values, 15 s road",
-            "records and a tiny GA. Its curves are coarse and its RMS values carry a sampling error of several",
-            "per cent; run `fosusp reproduce` without `--quick` for the report's resolution.")
+            "**This is the quick (CI) version.** Its curves are coarse, its RMS values carry a sampling error",
+            "of several per cent and its GA is far from converged; run `fosusp reproduce` without `--quick`",
+            "for the report's resolution.")
 
 
 def _timed(ctx: Context, name: str, study: Callable[[], object]):
@@ -900,13 +933,16 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
     ga = _timed(ctx, "Figure 16 (GA)", lambda: ga_design(ctx))
     _timed(ctx, "Figures 17-18, Table 4 (four suspensions)", lambda: design_comparison(ctx, ga.suspensions[0]))
     report = ctx.report
+    fmu = ensure_fmu()
     summary = {
         "out_dir": str(out_dir.resolve()), "mode": settings.name, "workers": ctx.workers,
+        "fmu": {"path": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest()},
         "report": "report.md", "figures": report.figures, "tables": report.tables, "figure_data": report.data,
         "settings": settings.describe(), "study_wall_times_s": ctx.wall_times, "key_numbers": ctx.key_numbers,
         "wall_time_s": round(time.perf_counter() - start, 2),
     }
-    report.paragraph(f"Generated in {summary['wall_time_s']:.0f} s with {ctx.workers} worker process(es).")
+    report.paragraph(f"Generated in {summary['wall_time_s']:.0f} s with {ctx.workers} worker process(es) from",
+                     f"`{fmu.name}` (SHA-256 {summary['fmu']['sha256'][:16]}...).")
     report.write(summary)
     ctx.say(f"report written to {out_dir / 'report.md'} in {summary['wall_time_s']:.1f} s")
     return summary

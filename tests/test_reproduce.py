@@ -156,6 +156,7 @@ def test_summary_json_is_the_returned_summary_and_is_consistent(report):
     out, summary = report
     assert json.loads((out / "summary.json").read_text()) == json.loads(json.dumps(summary))
     assert summary["mode"] == "quick" and summary["wall_time_s"] > 0.0
+    assert len(summary["fmu"]["sha256"]) == 64
     assert sorted(summary["figures"]) == sorted(f"{n}.png" for n in FIGURES)
     assert sorted(summary["tables"]) == sorted(f"{n}.csv" for n in TABLES)
     assert sorted(summary["figure_data"]) == sorted(f"{n}.csv" for n in FIGURES)
