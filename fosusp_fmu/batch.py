@@ -21,7 +21,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from tqdm import tqdm
 
-from .fmu_build import ensure_fmu
+from .fmu_build import process_fmu
 from .fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuError, FmuSession, Result
 from .roads import Road
 from .suspension import Suspension
@@ -106,7 +106,7 @@ def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: boo
     if not (isinstance(workers, int) and workers >= 1):
         raise ValueError(f"workers = {workers!r} is not allowed; it must be an integer >= 1")
     workers = min(workers, max(1, len(tasks)))
-    fmu_path = str(ensure_fmu())  # build once, before any worker looks for it
+    fmu_path = str(process_fmu())  # located once per process, before any worker looks for it
     bar = tqdm(total=len(tasks), desc=description, disable=not progress, unit="run")
     results: Dict[int, Any] = {}
     try:

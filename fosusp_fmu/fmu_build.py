@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import os
 from pathlib import Path
+from typing import Optional
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCE = ROOT / "fmu_src"
@@ -70,3 +71,18 @@ def ensure_fmu(dest: Path = DIST) -> Path:
     if target.is_file() and stamp.is_file() and stamp.read_text().strip() == source_digest():
         return target
     return build_fmu(dest)
+
+
+_PROCESS_FMU: Optional[Path] = None
+
+
+def process_fmu() -> Path:
+    """The FMU this process works with: :func:`ensure_fmu` the first time, the same path afterwards.
+
+    A long run (a GA, a report) must not mix two models when ``fmu_src/`` changes and ``dist/`` is
+    rebuilt meanwhile: every session and worker of the process uses the FMU located first.
+    """
+    global _PROCESS_FMU
+    if _PROCESS_FMU is None:
+        _PROCESS_FMU = ensure_fmu()
+    return _PROCESS_FMU

@@ -27,7 +27,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 from fmpy.fmi1 import calloc, free
 from fmpy.logging import addLoggerProxy
 
-from .fmu_build import ensure_fmu
+from .fmu_build import process_fmu
 from .roads import RoadSamples
 from .suspension import Suspension
 
@@ -93,7 +93,7 @@ class FmuSession:
     """
 
     def __init__(self, fmu_path: Optional[Path] = None):
-        self.fmu_path = Path(fmu_path) if fmu_path is not None else ensure_fmu()
+        self.fmu_path = Path(fmu_path) if fmu_path is not None else process_fmu()
         self.model_description = read_model_description(str(self.fmu_path))
         self.unzip_dir = extract(str(self.fmu_path))
         self.vr = {v.name: v.valueReference for v in self.model_description.modelVariables}

@@ -39,7 +39,7 @@ from .analytical import averaging_gains, linear_gains, random_rms, slow_flow
 from .batch import Task, default_workers, run_many
 from .design_problem import DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, Scenario, paper_objective
 from .evaluation import LocalEngine
-from .fmu_build import ensure_fmu
+from .fmu_build import process_fmu
 from .fmu_runner import Result
 from .indices import INDICES, IndexRMS, ResonancePeaks, index_rms, psd, resonance_peaks
 from .optimisation import OptimisationResult, optimise
@@ -933,7 +933,7 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
     ga = _timed(ctx, "Figure 16 (GA)", lambda: ga_design(ctx))
     _timed(ctx, "Figures 17-18, Table 4 (four suspensions)", lambda: design_comparison(ctx, ga.suspensions[0]))
     report = ctx.report
-    fmu = ensure_fmu()
+    fmu = process_fmu()
     summary = {
         "out_dir": str(out_dir.resolve()), "mode": settings.name, "workers": ctx.workers,
         "fmu": {"path": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest()},

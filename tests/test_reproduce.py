@@ -6,7 +6,9 @@ summary.json that agrees with the returned summary.  One run (about a minute on 
 """
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 import json
 import math
 import struct
@@ -14,7 +16,7 @@ import struct
 import pytest
 
 from fosusp_fmu.optimisation_report import PAPER_TABLE_4
-from fosusp_fmu.reproduce import reproduce
+from fosusp_fmu.cli import main
 
 SWEEP = ["case", "source", "frequency_hz", "body_acceleration_gain", "suspension_deflection_gain",
          "wheel_dynamic_load_gain"]
@@ -70,9 +72,13 @@ CAPTIONS = ("Table 2:", "Table 2b:", "Table 3:", "Table 4:", "Table 4b:", "Table
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
-    """The quick report, written once: (folder, returned summary)."""
+    """The quick report, written once through the command line (``fosusp reproduce --quick --json``):
+    (folder, the summary it printed)."""
     out = tmp_path_factory.mktemp("report")
-    return out, reproduce(out, quick=True, workers=2, progress=False)
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert main(["reproduce", "--quick", "--workers", "2", "--json", "--out", str(out)]) == 0
+    return out, json.loads(printed.getvalue())
 
 
 def _rows(path):
