@@ -171,6 +171,9 @@ def report_markdown(args, info, ga, table, timers, pareto) -> str:
         f"{timers['ga'].cpu / max(1, ga.history[-1].simulations):.2f} s CPU per FMU run; "
         f"{timers['ga'].cpu:.0f} s CPU in all; load average {timers['ga'].load_before:.1f} -> "
         f"{timers['ga'].load_after:.1f}.",
+        *([f"- Resumed from a checkpoint after generation {ga.resumed_from}: the times above cover this "
+           f"invocation only; the generations' own wall times add up to {ga.wall_time:.0f} s over all sessions."]
+          if ga.resumed_from else []),
         f"- Reference (traditional) run when the problem is made: {timers['reference'].wall:.1f} s; Table 4 rows: "
         f"{timers['table4'].wall:.1f} s.",
     ]

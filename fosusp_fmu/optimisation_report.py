@@ -146,16 +146,23 @@ def _figure(width: float, height: float):
 
 
 def plot_convergence(result: OptimisationResult, path) -> None:
-    """Best and mean objective of the feasible population per generation (one panel per objective)."""
+    """Best and mean objective of the feasible population per generation, one panel per objective; for a
+    single objective a second panel shows the best alone (its changes are small beside the mean's)."""
     from matplotlib.ticker import MaxNLocator
 
     objectives = result.objective_names
-    fig = _figure(5.0 * len(objectives), 3.6)
+    panels = len(objectives) + (len(objectives) == 1)
+    fig = _figure(5.0 * panels, 3.6)
     gens = [r.generation for r in result.history]
-    for k, objective in enumerate(objectives):
-        ax = fig.add_subplot(1, len(objectives), k + 1)
-        ax.plot(gens, [r.best[k] for r in result.history], "o-", label="best")
-        ax.plot(gens, [r.mean[k] for r in result.history], "s--", label="mean (feasible)")
+    for k in range(panels):
+        index = min(k, len(objectives) - 1)
+        objective = objectives[index]
+        ax = fig.add_subplot(1, panels, k + 1)
+        ax.plot(gens, [r.best[index] for r in result.history], "o-", label="best")
+        if k < len(objectives):
+            ax.plot(gens, [r.mean[index] for r in result.history], "s--", label="mean (feasible)")
+        else:
+            ax.set_title("best only")
         ax.set_xlabel("generation")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_ylabel(objective if objective == "J" else f"{objective} / traditional")
