@@ -15,10 +15,11 @@ normalised indices (BA, WDL, SDD).
 Writes ``<out>/<name>.json`` and ``.md``, CSV files and PNG plots (``<name>_convergence.png``, and for
 ``--pareto`` ``<name>_nsga2_pareto.png``).  ``--checkpoint DIR`` makes the runs resumable.
 
-Every generation must see the same model: the local pool locates the FMU with ``ensure_fmu()`` at each
-generation, so a rebuild of ``dist/`` during the run (someone editing ``fmu_src/``) would switch models
-or race with the workers.  For a long run pin a copy with ``FOSUSP_FMU=/path/to/copy.fmu``; the FMU used
-is recorded (path and SHA-256).
+Every generation must see the same model.  The harness keeps one FMU path per process
+(``process_fmu()``), but the local pool's workers extract the file at that path again at every
+generation, so a rebuild of ``dist/`` in place during the run (someone editing ``fmu_src/``) would still
+switch models or race with the workers.  For a long run pin a copy with
+``FOSUSP_FMU=/path/to/copy.fmu``; the FMU used is recorded (path and SHA-256).
 """
 from __future__ import annotations
 
@@ -39,7 +40,7 @@ from pymoo.algorithms.soo.nonconvex.ga import GA
 from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
                                        Scenario, paper_objective)
 from fosusp_fmu.evaluation import DaskEngine, LocalEngine
-from fosusp_fmu.fmu_build import ensure_fmu
+from fosusp_fmu.fmu_build import process_fmu
 from fosusp_fmu.indices import INDICES
 from fosusp_fmu.optimisation import jsonable, optimise
 from fosusp_fmu.optimisation_report import (PAPER_TABLE_4, rms_table, rms_table_markdown, save_result,
@@ -71,7 +72,7 @@ def parse_args(argv=None) -> argparse.Namespace:
 def machine() -> dict:
     """The machine, the package versions, the checkout and the FMU this run used."""
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    fmu = ensure_fmu()
+    fmu = process_fmu()
     try:
         commit = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True,
                                 text=True, check=True).stdout.strip()

@@ -21,7 +21,7 @@ import numpy as np
 
 from .batch import Task, run_many, run_task
 from .design_problem import Outcome, SuspensionDesignProblem
-from .fmu_build import ensure_fmu
+from .fmu_build import process_fmu
 from .fmu_runner import FmuSession
 
 
@@ -62,12 +62,12 @@ def run_on_dask_worker(task: Task, fmu_path: Optional[str]) -> Any:
     """Run one task on a Dask worker with that worker process's own FMU session.
 
     ``fmu_path`` is the client's FMU; a worker that cannot see that file (another machine) locates or
-    builds its own with :func:`~fosusp_fmu.fmu_build.ensure_fmu`.  A process lock serialises the runs of
+    builds its own with :func:`~fosusp_fmu.fmu_build.process_fmu`.  A process lock serialises the runs of
     the worker's threads: pythonfmu FMUs must not be driven from several threads of one process at once
     (with ``threads_per_worker=1``, the advice, the lock is never contended).
     """
     with _WORKER_LOCK:
-        path = fmu_path if fmu_path and Path(fmu_path).is_file() else str(ensure_fmu())
+        path = fmu_path if fmu_path and Path(fmu_path).is_file() else str(process_fmu())
         session = _WORKER_SESSIONS.get(path)
         if session is None:
             session = _WORKER_SESSIONS[path] = FmuSession(Path(path))
@@ -81,7 +81,8 @@ class DaskEngine:
     :meth:`close`) or a ``distributed.Client`` the caller owns.  Start the workers with one thread each
     (``dask worker --nthreads 1 ...`` or ``LocalCluster(threads_per_worker=1)``): the FMU runs of one
     worker process are serialised anyway.  The workers need fosusp installed (the same version);
-    ``fmu_path`` (default: this machine's up-to-date FMU) is used where the workers can see it.
+    ``fmu_path`` (default: this process's FMU, :func:`~fosusp_fmu.fmu_build.process_fmu`) is used where the
+    workers can see it.
     """
 
     def __init__(self, scheduler: Union[str, "distributed.Client"], fmu_path: Optional[Path] = None):  # noqa: F821
@@ -91,7 +92,7 @@ class DaskEngine:
             self.client, self._owns_client = scheduler, False
         else:
             self.client, self._owns_client = Client(scheduler), True
-        self.fmu_path = str(fmu_path if fmu_path is not None else ensure_fmu())
+        self.fmu_path = str(fmu_path if fmu_path is not None else process_fmu())
 
     def run(self, tasks: Sequence[Task]) -> List[Any]:
         futures = self.client.map(run_on_dask_worker, list(tasks), fmu_path=self.fmu_path, pure=False)
