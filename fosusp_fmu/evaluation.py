@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import threading
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Protocol, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Protocol, Sequence, Union
 
 import numpy as np
 
@@ -24,6 +24,9 @@ from .design_problem import Outcome, SuspensionDesignProblem
 from .fmu_build import process_fmu
 from .fmu_runner import FmuSession
 
+if TYPE_CHECKING:
+    from distributed import Client
+
 
 class Engine(Protocol):
     """Runs FMU tasks somewhere and returns their results (or TaskFailures) in task order."""
@@ -31,23 +34,30 @@ class Engine(Protocol):
     def run(self, tasks: Sequence[Task]) -> List[Any]: ...
 
 
-class LocalEngine:
-    """A local pool of ``workers`` processes (default: one per CPU; 1 runs in this process)."""
+class _ClosingEngine:
+    """``close()`` (nothing to release by default) and use as a context manager that closes on exit."""
+
+    def close(self) -> None:
+        """Release what the engine holds."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class LocalEngine(_ClosingEngine):
+    """A local pool of ``workers`` processes (default: one per CPU; 1 runs in this process).
+
+    A pool lives for one ``run`` (one generation), so there is nothing to close.
+    """
 
     def __init__(self, workers: Optional[int] = None):
         self.workers = workers
 
     def run(self, tasks: Sequence[Task]) -> List[Any]:
         return run_many(tasks, workers=self.workers, progress=False, errors="return")
-
-    def close(self) -> None:
-        """Nothing to release (a pool lives for one ``run``)."""
-
-    def __enter__(self) -> "LocalEngine":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
     def __repr__(self) -> str:
         return f"LocalEngine(workers={self.workers!r})"
@@ -74,7 +84,7 @@ def run_on_dask_worker(task: Task, fmu_path: Optional[str]) -> Any:
         return run_task(task, session, errors="return")
 
 
-class DaskEngine:
+class DaskEngine(_ClosingEngine):
     """The workers of a Dask distributed cluster.
 
     ``scheduler`` is the scheduler's address (``"tcp://host:8786"``; a client is connected and closed by
@@ -85,7 +95,7 @@ class DaskEngine:
     workers can see it.
     """
 
-    def __init__(self, scheduler: Union[str, "distributed.Client"], fmu_path: Optional[Path] = None):  # noqa: F821
+    def __init__(self, scheduler: Union[str, "Client"], fmu_path: Optional[Path] = None):
         from distributed import Client
 
         if isinstance(scheduler, Client):
@@ -102,12 +112,6 @@ class DaskEngine:
         """Close the client if this engine connected it."""
         if self._owns_client:
             self.client.close()
-
-    def __enter__(self) -> "DaskEngine":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
     def __repr__(self) -> str:
         return f"DaskEngine({self.client.scheduler.address!r})"
