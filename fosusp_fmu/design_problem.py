@@ -77,7 +77,6 @@ PAPER_OPTIMUM: Dict[str, float] = {"c": 1408.8, "lambda_max": 0.0407, "lambda_mi
 CONSTRAINTS = ("lambda_min - lambda_max", "evaluation failed")
 """The meaning of the two columns of G (each must be <= 0)."""
 
-
 PAPER_OBJECTIVE_TERMS = ("body_acceleration", "wheel_dynamic_load")
 """The indices whose normalised RMS the paper's objective J adds up."""
 
