@@ -6,8 +6,11 @@ rebuilds exactly when the FMU is missing or the sources changed.
 """
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Optional
 
@@ -43,14 +46,17 @@ def build_fmu(dest: Path = DIST) -> Path:
                            f"(pip install -e .) from a checkout")
     dest.mkdir(parents=True, exist_ok=True)
     target = dest / FMU_NAME
-    FmuBuilder.build_FMU(
-        SOURCE / "safoib_fmu.py", dest=target, project_files=[SOURCE / "safoib_core"],
-        documentation_folder=SOURCE / "documentation",
-        canGetAndSetFMUstate=True, canSerializeFMUstate=True, canHandleVariableCommunicationStepSize=True)
-    problems = validate_fmu(str(target))
-    if problems:
-        target.unlink()
-        raise RuntimeError(f"fmpy validation of {target} reported {len(problems)} problem(s):\n" + "\n".join(problems))
+    with tempfile.TemporaryDirectory(dir=dest, prefix=".build-") as scratch:
+        built = Path(scratch) / FMU_NAME
+        FmuBuilder.build_FMU(
+            SOURCE / "safoib_fmu.py", dest=built, project_files=[SOURCE / "safoib_core"],
+            documentation_folder=SOURCE / "documentation",
+            canGetAndSetFMUstate=True, canSerializeFMUstate=True, canHandleVariableCommunicationStepSize=True)
+        problems = validate_fmu(str(built))
+        if problems:
+            raise RuntimeError(f"fmpy validation of the FMU built from {SOURCE} reported {len(problems)} "
+                               f"problem(s):\n" + "\n".join(problems))
+        os.replace(built, target)  # atomic: a reader sees the old FMU or the new one, never half of one
     (dest / (FMU_NAME + ".sha256")).write_text(source_digest() + "\n")
     return target
 
@@ -77,12 +83,14 @@ _PROCESS_FMU: Optional[Path] = None
 
 
 def process_fmu() -> Path:
-    """The FMU this process works with: :func:`ensure_fmu` the first time, the same path afterwards.
+    """The FMU this process works with: a private copy of :func:`ensure_fmu`'s, made on the first call.
 
     A long run (a GA, a report) must not mix two models when ``fmu_src/`` changes and ``dist/`` is
-    rebuilt meanwhile: every session and worker of the process uses the FMU located first.
+    rebuilt meanwhile: every session and worker of the process (and its forked workers) uses the copy.
     """
     global _PROCESS_FMU
     if _PROCESS_FMU is None:
-        _PROCESS_FMU = ensure_fmu()
+        folder = Path(tempfile.mkdtemp(prefix="fosusp-fmu-"))
+        atexit.register(shutil.rmtree, folder, True)
+        _PROCESS_FMU = Path(shutil.copy2(ensure_fmu(), folder / FMU_NAME))
     return _PROCESS_FMU
