@@ -12,8 +12,10 @@ number of workers: each run is deterministic.
 """
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
+import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,9 +60,18 @@ def _open_session(fmu_path: Optional[str]) -> FmuSession:
     return _SESSION
 
 
+def _end_with_parent() -> None:
+    """Linux: have the kernel end this worker when its parent dies, so a killed run leaves no orphans."""
+    try:
+        ctypes.CDLL(None).prctl(1, signal.SIGTERM)  # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux: the pool's own shutdown is all there is
+        pass
+
+
 def _worker_init(fmu_path: str) -> None:
     """A forked worker gets its own session (the parent's, if any, stays the parent's)."""
     global _SESSION
+    _end_with_parent()
     _SESSION = FmuSession(Path(fmu_path))
 
 

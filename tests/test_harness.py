@@ -127,3 +127,43 @@ def test_fmu_is_built_when_missing_and_rebuilt_only_when_sources_change(tmp_path
     assert ensure_fmu(tmp_path).stat().st_mtime_ns == stamp      # up to date: not rebuilt
     (tmp_path / (FMU_NAME + ".sha256")).write_text("stale\n")      # as if fmu_src/ had changed
     assert ensure_fmu(tmp_path).stat().st_mtime_ns != stamp
+
+
+KILLED_RUN = """
+import sys
+from fosusp_fmu.batch import Task, run_many
+from fosusp_fmu.roads import RandomRoad
+from fosusp_fmu.suspension import Suspension
+import os
+print(os.getpid(), flush=True)
+run_many([Task(Suspension(), RandomRoad("C", seed=s), 1e-3, 600.0, outputs=("x1",)) for s in range(2)],
+         workers=2, progress=False)
+"""
+
+
+def test_killing_a_parallel_run_leaves_no_worker_behind(tmp_path):
+    """SIGKILL the parent of a 2-worker run: its workers end with it (checked within 10 s)."""
+    import os, signal, subprocess, sys, time
+    script = tmp_path / "run.py"
+    script.write_text(KILLED_RUN)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    parent = int(proc.stdout.readline())
+
+    def children():
+        out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(parent)], capture_output=True, text=True).stdout
+        return [int(p) for p in out.split()]
+
+    deadline = time.time() + 30
+    while len(children()) < 2 and time.time() < deadline:
+        time.sleep(0.2)
+    workers = children()
+    assert len(workers) >= 2, "the workers did not start"
+    os.kill(parent, signal.SIGKILL)
+    proc.wait()
+    deadline = time.time() + 10
+    alive = workers
+    while alive and time.time() < deadline:
+        time.sleep(0.2)
+        alive = [w for w in workers if os.path.exists(f"/proc/{w}") and
+                 open(f"/proc/{w}/stat").read().split()[2] != "Z"]
+    assert not alive, f"workers {alive} outlived their parent"
