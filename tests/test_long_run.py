@@ -185,6 +185,19 @@ def test_fmu_resident_memory_and_state_stay_bounded_over_a_long_run(session):
     assert max(sizes) < 10_000, sizes  # the fast memory's state: 84 exponentials, under 10 kB serialised
 
 
+def traced_growth(run, steps: int) -> int:
+    """Bytes of Python allocations still alive after ``steps`` more steps (tracemalloc, after a collection)."""
+    gc.collect()
+    tracemalloc.start()
+    try:
+        base = tracemalloc.get_traced_memory()[0]
+        run.steps(steps)
+        gc.collect()
+        return tracemalloc.get_traced_memory()[0] - base
+    finally:
+        tracemalloc.stop()
+
+
 def test_fmu_python_allocations_do_not_grow_per_step(session):
     """tracemalloc over 2e4 steps (after 1e3 of warm-up): under 2 B per step net.
 
@@ -193,15 +206,7 @@ def test_fmu_python_allocations_do_not_grow_per_step(session):
     run = Stepper(session, fractional_memory=0)
     try:
         run.steps(1000)
-        gc.collect()
-        tracemalloc.start()
-        try:
-            base = tracemalloc.get_traced_memory()[0]
-            run.steps(20_000)
-            gc.collect()
-            growth = tracemalloc.get_traced_memory()[0] - base
-        finally:
-            tracemalloc.stop()
+        growth = traced_growth(run, 20_000)
     finally:
         run.close()
     assert growth < 2 * 20_000, f"traced allocations grew by {growth} B over 2e4 steps"
@@ -213,15 +218,7 @@ def test_the_measures_see_the_exact_memory_grow(session):
     try:
         run.steps(1000)
         size_1000 = run.state_size()
-        gc.collect()
-        tracemalloc.start()
-        try:
-            base = tracemalloc.get_traced_memory()[0]
-            run.steps(2000)
-            gc.collect()
-            growth = tracemalloc.get_traced_memory()[0] - base
-        finally:
-            tracemalloc.stop()
+        growth = traced_growth(run, 2000)
         size_3000 = run.state_size()
     finally:
         run.close()
