@@ -1,7 +1,9 @@
 """Build, validate and locate the SAFOIBSuspension FMU.
 
 The FMU is built from ``fmu_src/`` of this checkout (the package is installed in editable mode) into
-``dist/SAFOIBSuspension.fmu``.  A digest of the sources is written beside it, so :func:`ensure_fmu`
+``dist/SAFOIBSuspension.fmu``.  The model's time-stepping kernel (``fmu_src/safoib_core/kernel.c``) is
+compiled first, with the C compiler ``cc`` (or ``$CC``), into ``_kernel.so`` beside its source; the FMU
+carries both.  A digest of the sources is written beside it, so :func:`ensure_fmu`
 rebuilds exactly when the FMU is missing or the sources changed.
 """
 from __future__ import annotations
@@ -27,12 +29,16 @@ FMU_NAME = "SAFOIBSuspension.fmu"
 PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "documentation")
 
 
+KERNEL_SOURCE = SOURCE / "safoib_core" / "kernel.c"
+KERNEL_LIBRARY = KERNEL_SOURCE.with_name("_kernel.so")
+
+
 def digest_files(files: Iterable[Path], root: Path) -> str:
     """SHA-256 over the paths (relative to ``root``) and contents of ``files`` and of every file under
-    the folders among them (``__pycache__`` left out)."""
+    the folders among them (``__pycache__`` and compiled libraries, which derive from sources, left out)."""
     digest = hashlib.sha256()
     found = [p for f in files for p in ([f] if f.is_file() else f.rglob("*"))]
-    for path in sorted(p for p in found if p.is_file() and "__pycache__" not in p.parts):
+    for path in sorted(p for p in found if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".so"):
         digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()
 
@@ -93,14 +99,44 @@ def is_current(target: Path, digest: str) -> bool:
     return target.is_file() and stamp.is_file() and stamp.read_text().strip() == digest
 
 
+def compile_kernel() -> Path:
+    """Compile the model's kernel into ``_kernel.so`` unless it was compiled from the current source.
+
+    The library embeds the SHA-256 of the source it was compiled from (the loader refuses any other);
+    a stamp beside it records the same digest for this check.  IEEE arithmetic: no fast-math, no
+    contraction into fused multiply-adds, so results do not depend on the compiler's choices.
+    Raises RuntimeError with the compiler's message when compiling fails.
+    """
+    digest = hashlib.sha256(KERNEL_SOURCE.read_bytes()).hexdigest()
+    stamp = KERNEL_LIBRARY.with_name(KERNEL_LIBRARY.name + ".sha256")
+    if KERNEL_LIBRARY.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
+        return KERNEL_LIBRARY
+    compiler = os.environ.get("CC", "cc")
+    scratch = KERNEL_LIBRARY.with_name(f".{KERNEL_LIBRARY.name}.{os.getpid()}")
+    command = [compiler, "-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
+               f'-DFOSUSP_KERNEL_SOURCE="{digest}"', "-o", str(scratch), str(KERNEL_SOURCE), "-lm"]
+    try:
+        proc = subprocess.run(command, capture_output=True, text=True)
+    except FileNotFoundError:
+        raise RuntimeError(f"no C compiler {compiler!r} found: building the FMU compiles its kernel "
+                           f"{KERNEL_SOURCE}; install one (e.g. apt-get install gcc) or name it in $CC") from None
+    if proc.returncode != 0:
+        scratch.unlink(missing_ok=True)
+        raise RuntimeError(f"compiling {KERNEL_SOURCE} failed ({' '.join(command)}):\n{proc.stderr.strip()}")
+    os.replace(scratch, KERNEL_LIBRARY)   # atomic: a process that loaded the old library keeps its copy
+    stamp.write_text(digest + "\n")
+    return KERNEL_LIBRARY
+
+
 def build_fmu(dest: Path = DIST) -> Path:
-    """Build the FMU into ``dest``, validate it with fmpy and return its path.
+    """Compile the kernel, build the FMU into ``dest``, validate it with fmpy and return its path.
 
     Raises RuntimeError listing the validator's problems if there are any.
     """
     if not (SOURCE / "safoib_fmu.py").exists():
         raise RuntimeError(f"FMU sources not found under {SOURCE}; install fosusp in editable mode "
                            f"(pip install -e .) from a checkout")
+    compile_kernel()
     return build_validated(
         SOURCE / "safoib_fmu.py", dest / FMU_NAME, [SOURCE / "safoib_core", SOURCE / "fmi_description.py"],
         source_digest(),

@@ -1,4 +1,5 @@
-"""Shared fixtures: the model core on sys.path (it is tested without FMI) and one extracted FMU per test session."""
+"""Shared fixtures: the model core on sys.path (it is tested without FMI; its kernel compiled first) and one
+extracted FMU per test session."""
 from __future__ import annotations
 
 import sys
@@ -6,8 +7,11 @@ from pathlib import Path
 
 import pytest
 
+from fosusp_fmu.fmu_build import compile_kernel
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src"))
+compile_kernel()   # the core's compiled kernel, as the FMU build makes it
 
 
 @pytest.fixture(scope="session")

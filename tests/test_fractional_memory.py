@@ -28,27 +28,22 @@ def reference(mu: float, t: float) -> float:
     return value / math.gamma(1.0 - alpha)
 
 
-def feed(memory: AccelerationMemory, starts, ends, step: float, block: int) -> np.ndarray:
-    """Feed substeps (start and end value of g on each) in blocks; return I^beta g at every node."""
+def feed(memory: AccelerationMemory, starts, ends, step: float) -> np.ndarray:
+    """Feed substeps (start and end value of g on each); return I^beta g at every node."""
     w_start, w_end = memory.weights(step)
     out = []
-    for first in range(0, len(ends), block):
-        s, e = starts[first:first + block], ends[first:first + block]
-        hist, c_start, c_end = memory.begin(step, len(s))
-        for j in range(len(s)):
-            value = w_end * e[j] + w_start * s[j] + hist[j]
-            value += sum(c_start[k] * s[j - k] + c_end[k] * e[j - k] for k in range(1, j + 1))
-            out.append(value)
-        memory.commit(step, list(s), list(e))
+    for s, e in zip(starts, ends):
+        out.append(w_end * e + w_start * s + memory.history(step))
+        memory.push(step, s, e)
     return np.array(out)
 
 
-def run(memory, step: float, duration: float, every: int = 20, block: int = 2):
+def run(memory, step: float, duration: float, every: int = 20):
     """Feed g = xr'' of the test signal on a uniform grid; return times and values every ``every`` steps."""
     n = int(round(duration / step))
     t = step * np.arange(n + 1)
     g = OMEGA ** 2 * np.cos(OMEGA * t)
-    values = feed(memory, g[:-1], g[1:], step, block)
+    values = feed(memory, g[:-1], g[1:], step)
     return t[1:][every - 1::every], values[every - 1::every]
 
 
@@ -110,18 +105,8 @@ def test_jumps_and_ramps_are_integrated_exactly(mu):
     exact = (np.maximum(tt - 0.01, 0.0) ** beta / math.gamma(1.0 + beta)
              + 50.0 * np.maximum(tt - 0.02, 0.0) ** (1.0 + beta) / math.gamma(2.0 + beta))
     for memory, limit in ((ExactMemory(mu - 1.0), 1e-10), (fast(mu, step), 1e-8)):
-        values = feed(memory, starts, ends, step, block=3)
+        values = feed(memory, starts, ends, step)
         assert np.max(np.abs(values - exact)) < limit * np.max(np.abs(exact))
-
-
-@pytest.mark.parametrize("make", [lambda: fast(1.8, 1e-3), lambda: ExactMemory(0.8)])
-def test_block_length_does_not_change_the_values(make):
-    """The same substeps fed in blocks of 1, 5 and 16 give the same values (1e-12 relative)."""
-    rng = np.random.default_rng(1)
-    g = rng.standard_normal(200)
-    results = [feed(make(), g[:-1], g[1:], 1e-3, block) for block in (1, 5, AccelerationMemory.BLOCK)]
-    for other in results[1:]:
-        assert np.allclose(other, results[0], rtol=1e-12, atol=1e-12 * np.max(np.abs(results[0])))
 
 
 @pytest.mark.parametrize("alpha", [0.05, 0.5, 0.99])
@@ -154,7 +139,7 @@ def test_interval_moments_far_from_the_singularity_are_precise():
 
 
 def test_non_uniform_grid_keeps_the_accuracy():
-    """Blocks alternating between 1 ms and 0.4 ms substeps: the scheme is written for any grid."""
+    """Pairs of substeps alternating between 1 ms and 0.4 ms: the scheme is written for any grid."""
     mu = 1.7
     worst = []
     for memory in (fast(mu, 1e-3), ExactMemory(mu - 1.0)):
@@ -163,7 +148,7 @@ def test_non_uniform_grid_keeps_the_accuracy():
             step = 1e-3 if i % 2 == 0 else 4e-4
             times = t + step * np.arange(3)
             g = OMEGA ** 2 * np.cos(OMEGA * times)
-            values = feed(memory, g[:-1], g[1:], step, block=2)
+            values = feed(memory, g[:-1], g[1:], step)
             t = times[-1]
             if i % 25 == 24:
                 ref = reference(mu, t)
@@ -190,6 +175,4 @@ def test_invalid_construction_is_refused_with_the_value():
         SoeKernel.build(0.5, 1e-3, 10.0, 0.5)
     memory = fast(1.5, 1e-3)
     with pytest.raises(ValueError, match="shorter than"):
-        memory.begin(1e-7, 1)
-    with pytest.raises(ValueError, match="block of 17 substeps"):
-        memory.begin(1e-3, 17)
+        memory.history(1e-7)

@@ -1,7 +1,7 @@
 """Long runs: a million steps of the fast memory without drift, and bounded memory of the FMU over long runs.
 
 1. The model core's FastMemory (no FMI), fed the relative acceleration g = (2 pi)^2 cos(2 pi t) at
-   h = 1 ms for 1e6 steps (1000 s) in blocks of two substeps (as the FMU at its default steps), gives
+   h = 1 ms for 1e6 steps (1000 s), one interval at a time as the FMU steps it, gives
    I^(2-mu) g = D^mu (1 - cos 2 pi t).  Its error against the analytic derivative is the same in the last
    period as in the tenth second (the scheme's periodic discretisation error, no drift), and it stays
    equal to the exact method's (full history, evaluated at checkpoints from a synthesised history)
@@ -73,8 +73,7 @@ def exact_method(alpha: float, g: np.ndarray, step: int) -> float:
     memory.set_state({"steps": n, "time": ends[-1], "ends": ends, "sigma": 0.5 * (g[:n] + g[1:n + 1]),
                       "kappa": np.diff(g[:n + 1]) / STEP, "lengths": np.full(n, STEP)})
     w_start, w_end = memory.weights(STEP)
-    hist, _, _ = memory.begin(STEP, 1)
-    return w_end * g[step] + w_start * g[step - 1] + hist[0]
+    return w_end * g[step] + w_start * g[step - 1] + memory.history(STEP)
 
 
 @pytest.mark.parametrize("mu", [1.5, 1.99])
@@ -91,17 +90,12 @@ def test_fast_memory_does_not_drift_over_a_million_steps(mu):
     g = OMEGA ** 2 * np.cos(OMEGA * STEP * np.arange(N_STEPS + 1))
     values = {}
     w_start, w_end = memory.weights(STEP)
-    begin, commit = memory.begin, memory.commit
-    for i in range(1, N_STEPS + 1, 2):
-        hist, c_start, c_end = begin(STEP, 2)
-        s0, e0, e1 = g[i - 1], g[i], g[i + 1]
-        first = w_end * e0 + w_start * s0 + hist[0]
-        second = w_end * e1 + w_start * e0 + hist[1] + c_start[1] * s0 + c_end[1] * e0
+    history, push = memory.history, memory.push
+    for i in range(1, N_STEPS + 1):
+        start, end = g[i - 1], g[i]
         if i in wanted:
-            values[i] = first
-        if i + 1 in wanted:
-            values[i + 1] = second
-        commit(STEP, (s0, e0), (e0, e1))
+            values[i] = w_end * end + w_start * start + history(STEP)
+        push(STEP, start, end)
 
     worst = {}
     for start in WINDOWS:

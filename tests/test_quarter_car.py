@@ -87,11 +87,11 @@ def test_without_damping_the_passive_inerter_conserves_energy_and_avs_removes_it
         e0 = _energy(car, 0.0)
         for _ in range(4000):
             car.advance(0.0, 5e-4)
-        energy = _energy(car, 0.0) + 0.5 * car.valve.b * (car.v1 - car.v2) ** 2
+        energy = _energy(car, 0.0) + 0.5 * car.b * (car.v1 - car.v2) ** 2
         if control == 0:
             assert energy == pytest.approx(e0, rel=1e-9)
         else:
-            assert energy < 0.9 * e0 and car.valve.switch_count > 4
+            assert energy < 0.9 * e0 and car.switch_count > 4
 
 
 def _substep_matrix(params: SuspensionParameters, step: float) -> np.ndarray:
@@ -183,11 +183,11 @@ def test_valve_mode_changes_per_cycle_are_a_property_of_the_motion(mu, lambda_ma
         start = {}
         for k in range(5000):
             if k == 3000:
-                start = {"transitions": car.valve.transitions, "events": car.valve.switch_count}
+                start = {"transitions": car.transitions, "events": car.switch_count}
             car.advance(0.01 * math.cos(2 * math.pi * 3.0 * (k + 0.5) * 1e-3), 1e-3)
         cycles = 2.0 * 3.0
-        counts[h] = ((car.valve.transitions - start["transitions"]) / cycles,
-                     (car.valve.switch_count - start["events"]) / cycles)
+        counts[h] = ((car.transitions - start["transitions"]) / cycles,
+                     (car.switch_count - start["events"]) / cycles)
     (coarse, coarse_events), (fine, fine_events) = counts[5e-4], counts[1.25e-4]
     assert 1 / 1.5 < fine / coarse < 1.5, counts
     assert coarse_events == pytest.approx(4.0, abs=0.5) and fine_events == pytest.approx(4.0, abs=0.5), counts

@@ -17,27 +17,28 @@ interval is integrated against the exact kernel; the newest one gives the weight
 :meth:`AccelerationMemory.weights` (``w_end = dt^beta / Gamma(2 + beta)``, which tends to 1 as
 ``beta -> 0``), so the caller treats the inerter implicitly.  Second order for smooth ``g``.
 
-Steps come in *blocks* of equal length (a communication step cut into substeps): :meth:`begin` returns,
-for every substep of the block, the contribution of everything committed before the block, and the
-coefficients by which the block's own earlier substeps act on later ones; :meth:`commit` absorbs the
-block.  The history before the block is summed
+Every substep asks :meth:`AccelerationMemory.history` for the contribution of all committed intervals
+at its end and then commits its own with :meth:`AccelerationMemory.push`.  The committed past is summed
 
-* exactly, by :class:`ExactMemory` (cost and storage grow linearly with the step count), or
+* exactly, by :class:`ExactMemory` (cost and storage grow linearly with the step count; a reference), or
 * through a sum-of-exponentials kernel ``K(tau) ~ sum_i w_i exp(-s_i tau)`` by :class:`FastMemory`,
-  whose cost per block and state size are fixed (a few dozen exponentials, two small matrix products
-  per block whatever its length).
+  whose cost per substep and state size are fixed (a few dozen exponentials: one recursion each,
+  evaluated by the compiled kernel, :mod:`kernel`, which the quarter car steps with).
 
 mu = 2 (beta = 0) is the ordinary inerter and needs no memory (see :mod:`quarter_car`).
 """
 from __future__ import annotations
 
+import ctypes
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, Tuple
 
 import numpy as np
 from scipy import special
+
+from .kernel import LIB
 
 #: largest number of distinct step sizes whose coefficients a memory keeps cached
 _CACHE_LIMIT = 32
@@ -181,23 +182,15 @@ class SoeKernel:
 class AccelerationMemory(ABC):
     """Step-by-step fractional integral ``I^beta g`` (``beta = 1 - alpha``) of a piecewise-linear signal.
 
-    Use per block of ``n`` equal substeps ``dt``::
+    Use per substep of length ``dt`` on which ``g`` goes linearly from ``s`` to ``e``::
 
         w_start, w_end = memory.weights(dt)
-        hist, c_start, c_end = memory.begin(dt, n)
-        # at the end of substep j:  I^beta g = w_end e_j + w_start s_j + hist[j]
-        #                                      + sum_{k=1..j} (c_start[k] s_(j-k) + c_end[k] e_(j-k))
-        memory.commit(dt, starts, ends)
-
-    where ``s_j``, ``e_j`` are the start and end values of ``g`` on substep ``j``.
+        value = w_end * e + w_start * s + memory.history(dt)    # I^beta g at the substep's end
+        memory.push(dt, s, e)
     """
-
-    #: longest block :meth:`begin` accepts (callers cut longer runs of substeps into blocks)
-    BLOCK = 16
 
     def __init__(self, alpha: float):
         self.alpha = _check_alpha(alpha)
-        self.steps = 0          # number of committed intervals
         self._weights: Dict[float, Tuple[float, float]] = {}
 
     def weights(self, dt: float) -> Tuple[float, float]:
@@ -211,46 +204,21 @@ class AccelerationMemory(ABC):
             self._weights[dt] = coef
         return coef
 
-    def _check_block(self, dt: float, n: int) -> None:
-        if not 1 <= n <= self.BLOCK:
-            raise ValueError(f"block of {n} substeps; allowed: 1 .. {self.BLOCK}")
+    @abstractmethod
+    def history(self, dt: float) -> float:
+        """Contribution of every committed interval to ``I^beta g`` at ``dt`` after the last one."""
 
     @abstractmethod
-    def begin(self, dt: float, n: int) -> Tuple[List[float], List[float], List[float]]:
-        """``(hist, c_start, c_end)`` for a block of ``n`` substeps of length ``dt`` (lists of length n)."""
+    def push(self, dt: float, start: float, end: float) -> None:
+        """Commit an interval of length ``dt`` on which ``g`` goes linearly from ``start`` to ``end``."""
 
     @abstractmethod
-    def commit(self, dt: float, starts: Sequence[float], ends: Sequence[float]) -> None:
-        """Absorb a block: ``starts[j]``, ``ends[j]`` are the values of ``g`` on its substep ``j``."""
-
-    # --- state -------------------------------------------------------------------------------------
     def get_state(self) -> dict:
         """A self-contained copy of the memory state (plain floats, ints and lists)."""
-        return {"steps": self.steps, **self._get_arrays()}
 
+    @abstractmethod
     def set_state(self, state: dict) -> None:
         """Restore a state produced by :meth:`get_state` of a memory with the same configuration."""
-        steps = int(state["steps"])
-        if steps < 0:
-            raise ValueError(f"memory state is invalid: steps = {steps}")
-        self.steps = steps
-        self._set_arrays(state)
-
-    @abstractmethod
-    def snapshot(self, blocks: int = 1):
-        """A cheap copy of the state to :meth:`rollback` to, valid while at most ``blocks`` blocks follow."""
-
-    @abstractmethod
-    def rollback(self, snapshot) -> None:
-        """Return to the state of :meth:`snapshot`."""
-
-    @abstractmethod
-    def _get_arrays(self) -> dict:
-        ...
-
-    @abstractmethod
-    def _set_arrays(self, state: dict) -> None:
-        ...
 
     @property
     @abstractmethod
@@ -266,6 +234,7 @@ class ExactMemory(AccelerationMemory):
 
     def __init__(self, alpha: float):
         super().__init__(alpha)
+        self.steps = 0
         self._capacity = 1024
         self._ends = np.zeros(self._capacity)     # t_k relative to the time origin of the memory
         self._sigma = np.zeros(self._capacity)    # mean of g on the interval
@@ -273,54 +242,46 @@ class ExactMemory(AccelerationMemory):
         self._lengths = np.zeros(self._capacity)
         self.time = 0.0
 
-    def begin(self, dt: float, n: int):
-        self._check_block(dt, n)
+    def history(self, dt: float) -> float:
         m = self.steps
-        if m:
-            near = (self.time + dt * np.arange(1, n + 1))[:, None] - self._ends[:m][None, :]
-            i0, i1 = interval_moments(self.alpha, near, near + self._lengths[:m][None, :])
-            hist = (i0 @ self._sigma[:m] + i1 @ self._kappa[:m]).tolist()
-        else:
-            hist = [0.0] * n
-        lags = dt * np.arange(n, dtype=float)
-        i0, i1 = interval_moments(self.alpha, lags, lags + dt)
-        c_start = (0.5 * i0 - i1 / dt).tolist()
-        c_end = (0.5 * i0 + i1 / dt).tolist()
-        c_start[0] = c_end[0] = 0.0  # lag 0 is the newest interval: weights() covers it
-        return hist, c_start, c_end
+        if not m:
+            return 0.0
+        near = (self.time + dt) - self._ends[:m]
+        i0, i1 = interval_moments(self.alpha, near, near + self._lengths[:m])
+        return float(i0 @ self._sigma[:m] + i1 @ self._kappa[:m])
 
-    def commit(self, dt: float, starts, ends) -> None:
-        n = len(starts)
+    def push(self, dt: float, start: float, end: float) -> None:
         m = self.steps
-        while m + n > self._capacity:
+        if m == self._capacity:
             self._capacity *= 2
             for name in ("_ends", "_sigma", "_kappa", "_lengths"):
                 old = getattr(self, name)
                 new = np.zeros(self._capacity)
                 new[:m] = old[:m]
                 setattr(self, name, new)
-        s = np.asarray(starts, dtype=float)
-        e = np.asarray(ends, dtype=float)
-        self._ends[m:m + n] = self.time + dt * np.arange(1, n + 1)
-        self._sigma[m:m + n] = 0.5 * (s + e)
-        self._kappa[m:m + n] = (e - s) / dt
-        self._lengths[m:m + n] = dt
-        self.time = float(self._ends[m + n - 1])
-        self.steps = m + n
+        self.time += dt
+        self._ends[m] = self.time
+        self._sigma[m] = 0.5 * (start + end)
+        self._kappa[m] = (end - start) / dt
+        self._lengths[m] = dt
+        self.steps = m + 1
 
-    def snapshot(self, blocks: int = 1):
-        return self.steps, self.time  # the arrays are append-only: rolling back the count discards newer entries
+    def snapshot(self) -> tuple:
+        """A copy of the state to :meth:`rollback` to (the arrays are append-only: the count suffices)."""
+        return self.steps, self.time
 
-    def rollback(self, snapshot) -> None:
+    def rollback(self, snapshot: tuple) -> None:
         self.steps, self.time = snapshot
 
-    def _get_arrays(self) -> dict:
+    def get_state(self) -> dict:
         n = self.steps
-        return {"time": self.time, "ends": self._ends[:n].tolist(), "sigma": self._sigma[:n].tolist(),
+        return {"steps": n, "time": self.time, "ends": self._ends[:n].tolist(), "sigma": self._sigma[:n].tolist(),
                 "kappa": self._kappa[:n].tolist(), "lengths": self._lengths[:n].tolist()}
 
-    def _set_arrays(self, state: dict) -> None:
-        n = self.steps
+    def set_state(self, state: dict) -> None:
+        n = int(state["steps"])
+        if n < 0:
+            raise ValueError(f"memory state is invalid: steps = {n}")
         arrays = [_finite_array(state[k], k) for k in ("ends", "sigma", "kappa", "lengths")]
         if any(a.shape != (n,) for a in arrays):
             raise ValueError(f"exact-memory state is inconsistent: {n} steps but arrays of other length")
@@ -332,50 +293,26 @@ class ExactMemory(AccelerationMemory):
             buf = np.zeros(self._capacity)
             buf[:n] = a
             setattr(self, name, buf)
-        self.time = time
+        self.steps, self.time = n, time
 
     @property
     def state_bytes(self) -> int:
         return 4 * 8 * self.steps
 
 
-@dataclass(frozen=True)
-class _BlockMatrices:
-    """What a block of ``n`` substeps of length ``dt`` needs from the sum-of-exponentials history."""
-
-    history: np.ndarray   # (n, N): row j maps the history vector to its contribution at the end of substep j
-    c_start: List[float]  # within-block coefficients by lag k (k = 0 unused)
-    c_end: List[float]
-    decay: np.ndarray     # (N,): exp(-s_i n dt)
-    inject: np.ndarray    # (N, 2n): maps [starts, ends] of the block into the history vector
-    fused: np.ndarray     # (N + n, N + 2n): [u, starts, ends] of this block -> [new u, history of the next]
+def _pointer(array: np.ndarray):
+    return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
 
 
-class FastMemory(AccelerationMemory):
-    """Sum-of-exponentials history: fixed cost and storage per block.
+class SoeCoefficients:
+    """What one substep length ``dt`` needs of a sum-of-exponentials kernel, as arrays the compiled kernel reads.
 
-    The history is ``sum_i w_i exp(-s_i tau) U_i`` where ``U_i`` collects the committed intervals
-    integrated against ``exp(-s_i (t_last - s))``.  For a block shape ``(dt, n)`` the maps from ``U`` to
-    the contributions at the block's substeps and from the block's values to the new ``U`` are cached
-    matrices (the substep written in matrix form).  A committed block is absorbed when the next one
-    begins, so consecutive blocks of one shape cost one small matrix product each.  Accuracy is set by
-    the kernel (:class:`SoeKernel`): relative ``tolerance`` on ``[tau_min, tau_max]``.
+    ``decay = exp(-s dt)``; ``p``, ``q``: weights of an interval's start and end values in the history
+    vector (exact integrals of the linear interpolant against ``exp(-s (t_end - u))``); ``wdecay = w decay``.
     """
 
-    def __init__(self, kernel: SoeKernel):
-        super().__init__(kernel.alpha)
-        self.kernel = kernel
-        self._size = size = kernel.size
-        # Two buffers [u, pending block's starts and ends]; a block is absorbed into the other buffer when the
-        # next one begins, so the buffer a snapshot names stays intact until the step after.
-        self._buffers = (np.zeros(size + 2 * self.BLOCK), np.zeros(size + 2 * self.BLOCK))
-        self._current = 0
-        self._pending: Optional[_BlockMatrices] = None   # committed block whose values wait in the buffer
-        self._blocks: Dict[Tuple[float, int], _BlockMatrices] = {}
-
-    def _interval_weights(self, dt: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(exp(-s dt), P, Q)``: one interval's decay and the weights of its start and end values."""
-        z = self.kernel.rates * dt
+    def __init__(self, kernel: "SoeKernel", dt: float):
+        z = kernel.rates * dt
         decay = np.exp(-z)
         a = dt * np.where(z > 0.0, -np.expm1(-z) / np.where(z > 0.0, z, 1.0), 1.0)
         # g(z) = int_0^1 (1/2 - v) e^(-z v) dv, series for small z (the closed form cancels there)
@@ -389,97 +326,57 @@ class FastMemory(AccelerationMemory):
         zc = np.where(small, 1.0, z)
         closed = 0.5 * (-np.expm1(-zc)) / zc - (1.0 - np.exp(-zc) * (1.0 + zc)) / zc ** 2
         b = dt * np.where(small, series, closed)   # int (dt/2 - u) e^(-s u) du / dt
-        return decay, 0.5 * a - b, 0.5 * a + b
+        self.arrays = tuple(np.ascontiguousarray(v) for v in (decay, 0.5 * a - b, 0.5 * a + b, kernel.weights * decay))
+        self.decay, self.p, self.q, self.wdecay = (_pointer(v) for v in self.arrays)
 
-    def _block(self, dt: float, n: int) -> _BlockMatrices:
-        key = (dt, n)
-        block = self._blocks.get(key)
-        if block is None:
-            self._check_block(dt, n)
+
+class FastMemory(AccelerationMemory):
+    """Sum-of-exponentials history: fixed cost and storage per substep.
+
+    The history is ``sum_i w_i exp(-s_i tau) u_i`` where ``u_i`` collects the committed intervals
+    integrated against ``exp(-s_i (t_last - s))``; committing an interval is one recursion per
+    exponential.  Accuracy is set by the kernel (:class:`SoeKernel`): relative ``tolerance`` on
+    ``[tau_min, tau_max]``.  The arrays are shared with the compiled kernel, which updates them in place.
+    """
+
+    def __init__(self, kernel: SoeKernel):
+        super().__init__(kernel.alpha)
+        self.kernel = kernel
+        self.u = np.zeros(kernel.size)
+        self.backup = np.zeros(kernel.size)   # the kernel's scratch for undoing a diverged step
+        self.u_pointer, self.backup_pointer = _pointer(self.u), _pointer(self.backup)
+        self._coefficients: Dict[float, SoeCoefficients] = {}
+
+    def coefficients(self, dt: float) -> SoeCoefficients:
+        """The kernel's arrays for substeps of length ``dt`` (cached)."""
+        coef = self._coefficients.get(dt)
+        if coef is None:
             if dt < self.kernel.tau_min * (1.0 - 1e-12):
                 raise ValueError(f"step {dt!r} s is shorter than the fractional memory's smallest supported "
                                  f"step {self.kernel.tau_min!r} s")
-            decay, p, q = self._interval_weights(dt)
-            powers = decay[None, :] ** np.arange(n + 1)[:, None]          # (n+1, N): decay^k
-            weighted = self.kernel.weights[None, :] * powers               # w decay^k
-            c_start = (weighted @ p).tolist()
-            c_end = (weighted @ q).tolist()
-            c_start[0] = c_end[0] = 0.0
-            back = powers[n - 1::-1]                                      # decay^(n-1-m), m = 0..n-1
-            inject = np.concatenate(((back * p).T, (back * q).T), axis=1)
-            absorb = np.concatenate((np.diag(powers[n]), inject), axis=1)  # [u, values] -> new u
-            fused = np.concatenate((absorb, weighted[1:] @ absorb), axis=0)
-            block = _BlockMatrices(weighted[1:], c_start, c_end, powers[n], inject, fused)
-            if len(self._blocks) >= _CACHE_LIMIT:
-                self._blocks.clear()
-            self._blocks[key] = block
-        return block
+            if len(self._coefficients) >= _CACHE_LIMIT:
+                self._coefficients.clear()
+            coef = self._coefficients[dt] = SoeCoefficients(self.kernel, dt)
+        return coef
 
-    @property
-    def _u(self) -> np.ndarray:
-        """The history vector (without a pending block)."""
-        return self._buffers[self._current][:self._size]
+    def history(self, dt: float) -> float:
+        return LIB.fosusp_soe_history(self.kernel.size, self.coefficients(dt).wdecay, self.u_pointer)
 
-    def _absorb(self) -> None:
-        """Fold the pending block into the history vector, in the other buffer."""
-        block, size = self._pending, self._size
-        source = self._buffers[self._current]
-        target = self._buffers[1 - self._current]
-        n2 = block.inject.shape[1]
-        target[:size] = block.decay * source[:size] + block.inject @ source[size:size + n2]
-        self._current = 1 - self._current
-        self._pending = None
+    def push(self, dt: float, start: float, end: float) -> None:
+        c = self.coefficients(dt)
+        LIB.fosusp_soe_push(self.kernel.size, c.decay, c.p, c.q, self.u_pointer, start, end)
 
-    def begin(self, dt: float, n: int):
-        block = self._block(dt, n)
-        size = self._size
-        if self._pending is block:
-            source = self._buffers[self._current]
-            target = self._buffers[1 - self._current]
-            np.matmul(block.fused, source[:size + 2 * n], out=target[:size + n])
-            self._current = 1 - self._current
-            self._pending = None
-            return target[size:size + n].tolist(), block.c_start, block.c_end
-        if self._pending is not None:
-            self._absorb()
-        return (block.history @ self._u).tolist(), block.c_start, block.c_end
+    def get_state(self) -> dict:
+        return {"u": self.u.tolist()}
 
-    def commit(self, dt: float, starts, ends) -> None:
-        if self._pending is not None:
-            self._absorb()
-        n = len(starts)
-        block = self._block(dt, n)
-        size = self._size
-        buffer = self._buffers[self._current]
-        buffer[size:size + n] = starts
-        buffer[size + n:size + 2 * n] = ends
-        self._pending = block
-        self.steps += n
-
-    def snapshot(self, blocks: int = 1):
-        # the buffer a snapshot names is not written during the next block: copy it only for longer steps
-        copy = self._buffers[self._current].copy() if blocks > 1 else None
-        return self.steps, self._current, self._pending, copy
-
-    def rollback(self, snapshot) -> None:
-        self.steps, self._current, self._pending, copy = snapshot
-        if copy is not None:
-            self._buffers[self._current][:] = copy
-
-    def _get_arrays(self) -> dict:
-        if self._pending is not None:
-            self._absorb()   # so that this memory and a restored copy continue by the same arithmetic
-        return {"u": self._u.tolist()}
-
-    def _set_arrays(self, state: dict) -> None:
+    def set_state(self, state: dict) -> None:
         u = _finite_array(state["u"], "u")
         if u.shape != (self.kernel.size,):
             raise ValueError(f"fast-memory state has {u.size} exponentials, this memory has {self.kernel.size}")
-        self._buffers[self._current][:u.size] = u
-        self._pending = None
+        self.u[:] = u   # in place: the compiled kernel holds the array's address
 
     @property
     def state_bytes(self) -> int:
-        # the two history buffers and the kernel (rates, weights); the cached block matrices derive from
-        # the kernel and the step (up to 32 shapes, about 60 kB each at 85 exponentials) and are not state
-        return 8 * (2 * self._buffers[0].size + 2 * self._size)
+        # the history vector, its backup and the kernel (rates, weights); the cached coefficient arrays
+        # derive from the kernel and the step (four arrays per step length) and are not state
+        return 8 * 4 * self.kernel.size

@@ -20,17 +20,57 @@ jump of ``ar`` entering ``I^(2-mu) ar`` with the implicit weight ``w_end`` of th
 mean of the fractional integral of a unit step over the substep).  That is the exact added-mass jump at
 mu = 2 and tends to the exact right limit (a continuous inerter force) as the substep shrinks for mu < 2.
 
-The valve (control = 1) is in :mod:`valve`; this module asks it at every substep start which inertance
-to hold (or, with a valve time constant, where the inertance goes over the substep).
+The valve (control = 1) is decided at every substep start; see the section on it below.
+
+The valve: passive, ideal acceleration-velocity switch (AVS), or AVS with a valve time constant.
+The AVS law commands ``b_max`` while the inerter absorbs energy and ``b_min`` while it would give it back::
+
+    b = b_max  if ar * vr >= 0  else  b_min          (ar = x1'' - x2'', vr = x1' - x2')
+
+Ideal valve (``valve_time_constant = 0``, the switch of the reference model).  ``ar`` itself depends on
+``b`` (a switch makes the inerter force, and so ``ar``, jump), so the law is read as a Filippov system and
+decided at every substep start on the right-limit accelerations of both candidates
+(:meth:`QuarterCar.right_limit`), whose relative acceleration has the sign of ``N - b * base``:
+
+* b_max is consistent if ``ar(b_max) vr >= 0``, b_min if ``ar(b_min) vr < 0``;
+* exactly one consistent: take it; both: keep the current mode;
+* neither (possible for mu < 2, where the inerter's history keeps ``base`` away from zero): the valve is
+  in its *sliding regime*, the limit of infinitely fast switching.  The relative motion is then rigid
+  (``ar = 0``) and the valve supplies the equivalent inertance ``b_eq = N / base`` in ``[b_min, b_max]``;
+  the regime lasts while ``b_eq`` stays admissible and ends on the side it leaves.
+
+A valve event is a direct switch between b_max and b_min, or entering the sliding regime (the usual way
+from b_max to b_min at mu < 2: the valve closes progressively while ar = 0); ``switch_count`` counts
+events, ``transitions`` every change of mode (leaving the sliding regime included).  At mu = 2 ``base``
+vanishes, the sign of ``ar`` does not depend on ``b`` and there is never a sliding regime.
+
+Real valve (``valve_time_constant = tau > 0``).  The inertance follows the AVS command as a first-order lag,
+``tau b' = b_command - b``, like an electro-hydraulic or magnetorheological valve.  ``b`` is then a
+continuous state: the command is decided at every substep start from the accelerations there and held
+over the substep, where ``b`` relaxes exactly towards it.  There is no sliding regime; where the law
+would slide, the command alternates and ``b`` follows its mean.
+
+The road the valve senses.  A master holds each input value over its communication step, so the held
+road is a staircase whose jumps would make the sensed accelerations zigzag around zero and the valve
+chatter however small the internal step.  The valve therefore senses the staircase's piecewise-linear
+reconstruction: through the middle of each jump, with the slope of the last stair, for as long as that
+stair lasted (so that a regularly sampled road is rebuilt to second order whatever the master's sampling
+phase), then back to the held value over as long again (a held constant stays a constant).  It depends on
+when the input changes, not on how a held value is cut into steps.
+
+The stepping itself is compiled (:mod:`kernel`, ``kernel.c``); this class owns its state record and
+buffers, validates inputs, and turns the record into outputs and states.
 """
 from __future__ import annotations
 
+import ctypes
 import math
-from typing import Dict, List, Optional
+from typing import Dict, Optional, Tuple
 
+from . import kernel
 from .fractional_memory import AccelerationMemory, ExactMemory, FastMemory, SoeKernel
+from .kernel import LIB, MAX, MIN, SLIDING
 from .parameters import EXACT, MAX_ROAD_INPUT, MIN_STEP_DIVISOR, SuspensionParameters
-from .valve import MAX, SLIDING, Valve, build_valve
 
 
 class InputError(ValueError):
@@ -45,6 +85,7 @@ class DivergenceError(RuntimeError):
 OUTPUT_NAMES = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
                 "relative_velocity", "relative_acceleration", "inerter_force", "inertance", "inertance_command",
                 "inertance_state", "valve_sliding", "switch_count")
+_FIRST_INTEGER = OUTPUT_NAMES.index("inertance_state")
 
 
 def build_memory(p: SuspensionParameters) -> Optional[AccelerationMemory]:
@@ -58,28 +99,57 @@ def build_memory(p: SuspensionParameters) -> Optional[AccelerationMemory]:
     return FastMemory(kernel)
 
 
+class _Field:
+    """An attribute of :class:`QuarterCar` stored in its kernel record."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def __get__(self, car, owner=None):
+        return getattr(car.record, self.name)
+
+    def __set__(self, car, value):
+        setattr(car.record, self.name, value)
+        car._output_cache = None
+
+
 class QuarterCar:
     """State and time stepping of the quarter car for one validated parameter set."""
+
+    #: the dynamic state: node values, the road input they were computed with, the last substep length,
+    #: the held input's last change (for the sensed road) and the valve
+    _SCALARS = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt", "stair", "stair_before",
+                "stair_start", "stair_length")
+    _VALVE = ("mode", "b", "command", "switch_count", "transitions")
 
     def __init__(self, params: SuspensionParameters):
         self.p = params
         self.memory = build_memory(params)
-        self.valve: Valve = build_valve(params)
-        self.time = 0.0
-        self.x1 = self.x2 = self.v1 = self.v2 = 0.0
-        self.a1 = self.a2 = 0.0   # accelerations at the current node (left limits)
-        self.frac = 0.0           # I^(2-mu) ar = D^mu xr at the current node
-        self.x0 = 0.0             # road input the current node was computed with
-        # the road the valve senses is rebuilt from the input's changes (see sensed_road)
-        self.stair = 0.0          # input value held since the last change
-        self.stair_before = 0.0   # value before it
-        self.stair_start = 0.0    # time of the last change
-        self.stair_length = 0.0   # duration of the stair before the last change (0: none yet)
-        self.dt = params.internal_step  # length of the last substep (sets the jump weight for outputs)
-        m1, m2 = params.m1, params.m2
-        self._reduced = m1 * m2 / (m1 + m2)
+        record = self.record = kernel.Car(m1=params.m1, m2=params.m2, c=params.c, k1=params.k1, kt=params.kt,
+                                          b_max=params.b_max, b_min=params.b_min)
+        if params.control == 0:
+            record.valve = kernel.PASSIVE
+        else:
+            record.valve = kernel.LAGGED if params.valve_time_constant > 0.0 else kernel.IDEAL
+        record.mode, record.b, record.command = MAX, params.b_max, params.b_max
+        record.dt = params.internal_step
+        self._pointer = ctypes.pointer(record)
+        self._reference = ctypes.byref(record)
+        self._limit = (ctypes.c_double * 3)()
+        self._outputs = (ctypes.c_double * len(OUTPUT_NAMES))()
         self._output_cache: Optional[tuple] = None
-        self._plans: Dict[float, tuple] = {}
+        self._plans: Dict[float, Tuple[int, float]] = {}
+        self._step_dt: Optional[float] = None   # substep length whose coefficients the record holds
+        self._keep = None                        # what the record points into for that length
+        self._exact_error: Optional[list] = None  # exact memory: the exception a callback met
+        if isinstance(self.memory, FastMemory):
+            record.soe_size = self.memory.kernel.size
+            record.soe_u, record.soe_backup = self.memory.u_pointer, self.memory.backup_pointer
+        elif isinstance(self.memory, ExactMemory):
+            self._exact_error = [None]
+            record.history, record.push = self._exact_callbacks()
+        self._use_step(params.internal_step)
+        record.w_node = record.w_end
 
     # --- physics at one time point -----------------------------------------------------------------
     def jump_weight(self, dt: float) -> float:
@@ -92,38 +162,18 @@ class QuarterCar:
         Solves the node equation with ``F = b (frac + weight (ar_new - ar_node))``; with no jump this
         returns the node values.
         """
-        p = self.p
-        fs = p.c * (self.v1 - self.v2) + p.k1 * (self.x1 - self.x2)
-        ft = p.kt * (self.x2 - x0)
-        base = self.frac - weight * (self.a1 - self.a2)
-        ar = (ft * self._reduced / p.m2 - fs - b * base) / (self._reduced + b * weight)
-        force = b * (base + weight * ar)
-        a1 = -(fs + force) / p.m1
-        return a1, a1 - ar, force
-
-    def sliding_limit(self, x0: float):
-        """Accelerations ``(a1, a2, F)`` with the relative motion rigid (ar = 0, the valve sliding)."""
-        p = self.p
-        fs = p.c * (self.v1 - self.v2) + p.k1 * (self.x1 - self.x2)
-        a = -p.kt * (self.x2 - x0) / (p.m1 + p.m2)
-        return a, a, -fs - p.m1 * a
+        LIB.fosusp_right_limit(self._pointer, x0, b, weight, self._limit)
+        return tuple(self._limit)
 
     def output_values(self, x0: float) -> tuple:
         """Outputs (in the order of :data:`OUTPUT_NAMES`) at the current state with the input ``x0`` as set."""
         cache = self._output_cache
         if cache is not None and cache[0] == x0:
             return cache[1]
-        valve = self.valve
-        if x0 == self.x0:
-            a1, a2 = self.a1, self.a2
-            force = -self.p.m1 * a1 - self.p.c * (self.v1 - self.v2) - self.p.k1 * (self.x1 - self.x2)
-        elif valve.mode == SLIDING:
-            a1, a2, force = self.sliding_limit(x0)
-        else:
-            a1, a2, force = self.right_limit(x0, valve.b, self.jump_weight(self.dt))
-        values = (a1, self.x1 - self.x2, self.p.kt * (self.x2 - x0), self.x1, self.x2, self.v1, self.v2,
-                  self.v1 - self.v2, a1 - a2, force, valve.b, valve.command, int(valve.mode == MAX),
-                  int(valve.mode == SLIDING), valve.switch_count)
+        out = self._outputs
+        self.record.output_x0 = x0
+        LIB.fosusp_outputs(self._reference, out)
+        values = tuple(out[:_FIRST_INTEGER] + [int(v) for v in out[_FIRST_INTEGER:]])
         self._output_cache = (x0, values)
         return values
 
@@ -139,28 +189,38 @@ class QuarterCar:
             if not math.isfinite(x0):
                 raise InputError(f"road input x0 = {x0!r} is not allowed; it must be a finite number [m]")
             raise InputError(f"road input x0 = {x0!r} is not allowed; allowed: |x0| <= {MAX_ROAD_INPUT:g} m")
-        plan = self._plans.get(duration)
-        if plan is None:
-            plan = self._plan(duration)
-        n, dt = plan
-        block = AccelerationMemory.BLOCK
-        before = self._snapshot(-(-n // block))
-        # the road the valve senses: the held inputs' piecewise-linear reconstruction (see valve.py)
-        if x0 != self.stair:
-            self.stair_length = self.time - self.stair_start
-            self.stair_before, self.stair, self.stair_start = self.stair, x0, self.time
-        done = 0
-        while done < n:
-            self._block(x0, dt, min(n - done, block), self.time + done * dt - self.stair_start)
-            done += block
-        self.time += duration
+        record = self.record
+        if duration != record.duration:   # the record keeps the last step's plan
+            n, dt = self._plans.get(duration) or self._plan(duration)
+            if dt != self._step_dt:
+                self._use_step(dt)
+            record.substeps, record.substep, record.duration = n, dt, duration
+        record.input_x0 = x0
         self._output_cache = None
-        if not math.isfinite(self.x1 + self.x2 + self.v1 + self.v2 + self.a1 + self.a2 + self.frac):
-            reached = (self.time, self.x1, self.x2)
-            self._rollback(before)
-            raise DivergenceError(f"the state became non-finite in the step to t = {reached[0]!r} s "
-                                  f"(x1 = {reached[1]!r}, x2 = {reached[2]!r}, road input x0 = {x0!r}); the step "
-                                  f"was undone")
+        if self._exact_error is None:
+            status = LIB.fosusp_advance(self._reference)
+        else:
+            status = self._advance_exact()
+        if status != kernel.OK:
+            self._refuse(status, x0)
+
+    def _advance_exact(self) -> int:
+        """The kernel's step with the exact memory, whose arrays this side rolls back on failure."""
+        before = self.memory.snapshot()
+        status = LIB.fosusp_advance(self._reference)
+        if status != kernel.OK:
+            self.memory.rollback(before)
+        return status
+
+    def _refuse(self, status: int, x0: float) -> None:
+        record = self.record
+        if status == kernel.HISTORY_FAILED:
+            error, self._exact_error[0] = self._exact_error[0], None
+            raise RuntimeError(f"the exact fractional memory failed in the step from t = {record.time!r} s; "
+                               f"the step was undone") from error
+        raise DivergenceError(f"the state became non-finite in the step to t = {record.failed_time!r} s "
+                              f"(x1 = {record.failed_x1!r}, x2 = {record.failed_x2!r}, road input x0 = {x0!r}); "
+                              f"the step was undone")
 
     def _plan(self, duration: float) -> tuple:
         """``(substeps, substep length)`` for a communication step, or :class:`InputError` naming the value."""
@@ -181,122 +241,49 @@ class QuarterCar:
         self._plans[duration] = (n, dt)
         return n, dt
 
-    def sensed_road(self, since_change: float) -> float:
-        """The road the valve senses, ``since_change`` seconds after the input last changed.
-
-        A master holds each input value over its communication step, so the held road is a staircase
-        whose jumps would make the sensed accelerations zigzag around zero and the valve chatter however
-        small the internal step.  The valve therefore senses the staircase's piecewise-linear
-        reconstruction: through the middle of each jump, with the slope of the last stair, for as long as
-        that stair lasted (so that a regularly sampled road is rebuilt to second order whatever the
-        master's sampling phase), then back to the held value over as long again (a held constant stays
-        a constant).  It depends on when the input changes, not on how a held value is cut into steps.
-        """
-        length = self.stair_length
-        if length <= 0.0:
-            return self.stair
-        jump = self.stair - self.stair_before
-        ratio = since_change / length
-        if ratio <= 1.0:
-            return self.stair + jump * (ratio - 0.5)
-        return self.stair + 0.5 * jump * max(0.0, 2.0 - ratio)
-
-    def _block(self, x0: float, dt: float, n: int, since_change: float) -> None:
-        """``n`` substeps of length ``dt`` with the input held at ``x0`` (one memory block).
-
-        ``since_change``: time from the input's last change to the block start (for the sensed road).
-        """
-        p = self.p
-        memory = self.memory
-        if memory is None:
-            w_start, w_end = 0.0, 1.0
-            hist = c_start = c_end = None
+    def _use_step(self, dt: float) -> None:
+        """Give the kernel record the coefficients of substeps of length ``dt``."""
+        record = self.record
+        if self.memory is None:
+            record.w_start, record.w_end = 0.0, 1.0
         else:
-            w_start, w_end = memory.weights(dt)
-            hist, c_start, c_end = memory.begin(dt, n)
-        valve = self.valve
-        switching = valve.switching
-        sensed = self.sensed_road
-        m1, m2, c, k1, kt = p.m1, p.m2, p.c, p.k1, p.kt
-        half = 0.5 * dt
-        quarter = 0.25 * dt * dt
-        sigma_fixed = half * c + quarter * k1
-        starts: List[float] = []
-        ends: List[float] = []
-        rigid = False
-        b = b_end = valve.b
-        for j in range(n):
-            # accelerations at the substep start: the node values unless the input or the valve jumps
-            if switching:
-                b, b_end, rigid = valve.select(self, sensed(since_change + j * dt), w_end, dt)
-            if rigid:
-                a1, a2, _ = self.sliding_limit(x0)
-            elif x0 != self.x0 or b != valve.b:
-                a1, a2, _ = self.right_limit(x0, b, w_end)
-            else:
-                a1, a2 = self.a1, self.a2
-            ar_start = a1 - a2
-            known = w_start * ar_start
-            if hist is not None:
-                known += hist[j]
-                for k in range(1, j + 1):
-                    known += c_start[k] * starts[j - k] + c_end[k] * ends[j - k]
-            # predictors: x_new = xs + quarter a_new, v_new = vs + half a_new
-            v1, v2 = self.v1, self.v2
-            vs1 = v1 + half * a1
-            vs2 = v2 + half * a2
-            xs1 = self.x1 + dt * v1 + quarter * a1
-            xs2 = self.x2 + dt * v2 + quarter * a2
-            if rigid:
-                # sliding valve: ar = 0 over the substep, the car moves as one mass on the tyre spring
-                n1 = n2 = -kt * (xs2 - x0) / (m1 + m2 + quarter * kt)
-                frac = known
-            else:
-                fs = c * (vs1 - vs2) + k1 * (xs1 - xs2) + b_end * known
-                r2 = fs - kt * (xs2 - x0)
-                sigma = sigma_fixed + b_end * w_end
-                s11 = m1 + sigma
-                s22 = m2 + sigma + quarter * kt
-                det = s11 * s22 - sigma * sigma
-                n1 = (sigma * r2 - s22 * fs) / det
-                n2 = (s11 * r2 - sigma * fs) / det
-                frac = w_end * (n1 - n2) + known
-            self.x1 = xs1 + quarter * n1
-            self.x2 = xs2 + quarter * n2
-            self.v1 = vs1 + half * n1
-            self.v2 = vs2 + half * n2
-            self.a1, self.a2, self.frac, self.x0 = n1, n2, frac, x0
-            if rigid:
-                valve.settle_sliding(self)
-            else:
-                valve.b = b_end
-            starts.append(ar_start)
-            ends.append(n1 - n2)
-        self.dt = dt
-        if memory is not None:
-            memory.commit(dt, starts, ends)
+            record.w_start, record.w_end = self.memory.weights(dt)
+        if isinstance(self.memory, FastMemory):
+            coef = self._keep = self.memory.coefficients(dt)
+            record.soe_decay, record.soe_p, record.soe_q, record.soe_wdecay = coef.decay, coef.p, coef.q, coef.wdecay
+        if self.p.valve_time_constant > 0.0:
+            record.valve_decay = math.exp(-dt / self.p.valve_time_constant)
+        self._step_dt = dt
+
+    def _exact_callbacks(self):
+        """The kernel's callbacks into the exact memory; an exception is kept for :meth:`_refuse`."""
+        memory, error = self.memory, self._exact_error
+
+        def history(dt, out):
+            try:
+                out[0] = memory.history(dt)
+                return 0
+            except Exception as exc:  # handed back to the caller of advance, never lost in C
+                error[0] = exc
+                return 1
+
+        def push(dt, start, end):
+            try:
+                memory.push(dt, start, end)
+                return 0
+            except Exception as exc:
+                error[0] = exc
+                return 1
+
+        self._callbacks = (kernel.HISTORY_FN(history), kernel.PUSH_FN(push))   # kept alive with the car
+        return self._callbacks
 
     # --- state -------------------------------------------------------------------------------------
-    _SCALARS = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt", "stair", "stair_before",
-                "stair_start", "stair_length")
-
-    def _snapshot(self, blocks: int) -> tuple:
-        memory = None if self.memory is None else self.memory.snapshot(blocks)
-        return ((self.time, self.x1, self.x2, self.v1, self.v2, self.a1, self.a2, self.frac, self.x0, self.dt,
-                 self.stair, self.stair_before, self.stair_start, self.stair_length), self.valve.snapshot(), memory)
-
-    def _rollback(self, snapshot: tuple) -> None:
-        scalars, valve, memory = snapshot
-        for k, v in zip(self._SCALARS, scalars):
-            setattr(self, k, v)
-        self.valve.rollback(valve)
-        if memory is not None:
-            self.memory.rollback(memory)
-        self._output_cache = None
-
     def get_state(self) -> Dict:
         """A self-contained copy of the dynamic state (including the fractional memory and the valve)."""
-        return {**{k: getattr(self, k) for k in self._SCALARS}, "valve": self.valve.get_state(),
+        record = self.record
+        return {**{k: getattr(record, k) for k in self._SCALARS},
+                "valve": {k: getattr(record, k) for k in self._VALVE},
                 "memory": None if self.memory is None else self.memory.get_state()}
 
     def set_state(self, state: Dict) -> None:
@@ -309,9 +296,26 @@ class QuarterCar:
                              f"{values['stair_length']!r} (>= 0) are out of range")
         if (state["memory"] is None) != (self.memory is None):
             raise ValueError("state's fractional memory does not match this model's order mu")
-        self.valve.set_state(state["valve"])
+        valve = state["valve"]
+        mode = int(valve["mode"])
+        if mode not in (MIN, MAX, SLIDING):
+            raise ValueError(f"state's valve mode {mode!r} is not one of {MIN}, {MAX}, {SLIDING}")
+        b, command = float(valve["b"]), float(valve["command"])
+        if not (math.isfinite(b) and math.isfinite(command)):
+            raise ValueError(f"state's valve inertance b = {b!r}, command = {command!r} must be finite")
+        counts = int(valve["switch_count"]), int(valve["transitions"])
+        if min(counts) < 0:
+            raise ValueError(f"state's valve counters {counts} must be >= 0")
         if self.memory is not None:
             self.memory.set_state(state["memory"])
+        record = self.record
         for k, v in values.items():
-            setattr(self, k, v)
+            setattr(record, k, v)
+        record.mode, record.b, record.command = mode, b, command
+        record.switch_count, record.transitions = counts
+        record.w_node = self.jump_weight(values["dt"])
         self._output_cache = None
+
+
+for _name in QuarterCar._SCALARS + QuarterCar._VALVE:
+    setattr(QuarterCar, _name, _Field(_name))
