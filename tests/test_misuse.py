@@ -285,7 +285,8 @@ CORRUPTIONS = {
 }
 CORRUPTIONS.update({  # valid checksum, bad content the FMU once accepted (found here)
     "NaN in the fractional memory": lambda b: _edit(b, lambda s: s["car"]["memory"]["u"].__setitem__(0, float("nan"))),
-    "negative step count": lambda b: _edit(b, lambda s: _set(s, "car", "memory", "steps", -5)),
+    "unknown entry in the fractional memory": lambda b: _edit(b, lambda s: _set(s, "car", "memory", "steps", -5)),
+    "unknown entry in the state": lambda b: _edit(b, lambda s: _set(s, "car", "spare", 1.0)),
     "not JSON": lambda b: _seal(b"{not json"),
     "not UTF-8": lambda b: _seal(b"\xff\xfe"),
 })

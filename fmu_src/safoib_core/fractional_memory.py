@@ -50,6 +50,13 @@ def _check_alpha(alpha: float) -> float:
     return float(alpha)
 
 
+def _check_keys(state: dict, expected: set, what: str) -> None:
+    """ValueError unless the state dict ``state`` has exactly the ``expected`` keys."""
+    if not isinstance(state, dict) or set(state) != expected:
+        found = sorted(state) if isinstance(state, dict) else type(state).__name__
+        raise ValueError(f"{what} state must have exactly the entries {sorted(expected)}; it has {found}")
+
+
 def _finite_array(values, name: str) -> np.ndarray:
     """A 1-D float array of finite values from a state, or ValueError naming the entry."""
     array = np.asarray(values, dtype=float)
@@ -279,6 +286,7 @@ class ExactMemory(AccelerationMemory):
                 "kappa": self._kappa[:n].tolist(), "lengths": self._lengths[:n].tolist()}
 
     def set_state(self, state: dict) -> None:
+        _check_keys(state, {"steps", "time", "ends", "sigma", "kappa", "lengths"}, "exact-memory")
         n = int(state["steps"])
         if n < 0:
             raise ValueError(f"memory state is invalid: steps = {n}")
@@ -370,6 +378,7 @@ class FastMemory(AccelerationMemory):
         return {"u": self.u.tolist()}
 
     def set_state(self, state: dict) -> None:
+        _check_keys(state, {"u"}, "fast-memory")
         u = _finite_array(state["u"], "u")
         if u.shape != (self.kernel.size,):
             raise ValueError(f"fast-memory state has {u.size} exponentials, this memory has {self.kernel.size}")

@@ -288,6 +288,10 @@ class QuarterCar:
 
     def set_state(self, state: Dict) -> None:
         """Restore a state from :meth:`get_state` taken with the same parameters."""
+        expected = set(self._SCALARS) | {"valve", "memory"}
+        if set(state) != expected or not isinstance(state["valve"], dict) or set(state["valve"]) != set(self._VALVE):
+            raise ValueError(f"state must have exactly the entries {sorted(expected)} and valve entries "
+                             f"{sorted(self._VALVE)}; it has {sorted(state)}")
         values = {k: float(state[k]) for k in self._SCALARS}
         if not all(math.isfinite(v) for v in values.values()):
             raise ValueError(f"state holds non-finite values: {values}")
