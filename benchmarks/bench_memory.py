@@ -1,25 +1,33 @@
 """Fractional-memory benchmark: the fast (sum-of-exponentials) memory against the exact (full-history) one.
 
 Signal: the relative acceleration g = (2 pi)^2 cos(2 pi t) at h = 1 ms, so that the memory's I^(2-mu) g is
-D^mu (1 - cos 2 pi t), which has an analytic form.  The substeps are fed in blocks of two (begin, then
-commit), as the FMU feeds them at its default steps (communication step twice the internal step), and
-the kernel is the FMU's at internal_step = 1 ms (on [h/64, 3600 s], memory_tolerance 1e-10).
+D^mu (1 - cos 2 pi t), which has an analytic form.  Every step is one interval on which g goes linearly
+from g(t_(i-1)) to g(t_i), fed as the quarter car feeds its substeps: the value at the interval's end is
+``w_end * e + w_start * s + history(h)``, then ``push(h, s, e)`` commits the interval.  The kernel is the
+FMU's at internal_step = 1 ms (on [h/64, 3600 s], memory_tolerance 1e-10).
 
 Measured in one run of this script, for each mu:
 
 * fast memory: one run of 1e6 steps, its state saved at n = 1e4, 1e5 and 1e6; the cost per step
-  (begin + commit of a block of two substeps, the memory calls the quarter car makes, halved) of 1000
-  steps from each saved state, the three interleaved over 7 rounds (median), so that the load of a
-  shared machine falls alike on all three; its state in bytes (history vector, kernel, and the block
-  matrices it caches for one block shape, counted apart because they are rebuilt from the configuration
-  and not part of a saved state); its error against the analytic derivative over the period (1000
-  steps) up to step n, relative to the steady amplitude (2 pi)^mu;
+  (history + push of one interval, the memory calls the quarter car makes per substep) of 1000 steps
+  from each saved state, the three interleaved over 7 rounds (median), so that the load of a shared
+  machine falls alike on all three; its state in bytes (history vector, its backup, kernel, and the
+  coefficient arrays it caches per step length, counted apart because they are rebuilt from the kernel
+  and the step and are not part of a saved state); its error against the analytic derivative over the
+  period (1000 steps) up to step n, relative to the steady amplitude (2 pi)^mu;
+* the call overhead: the same two foreign calls with no exponentials (so the compiled loops do nothing),
+  timed alike;
 * exact memory (only for the mu in --exact-mu): the cost per step at history length n, measured over
-  a few blocks (--exact-steps steps) after a history of n intervals has been filled in at once from the
+  a few steps (--exact-steps) after a history of n intervals has been filled in at once from the
   same signal (what stepping there would store: interval ends, lengths, means and slopes of g; O(n) to
   build instead of the O(n^2) of stepping); its error at those steps; its state bytes (32 B per
   interval, as stored);
 * the ratio exact / fast cost per step at each n, and the targets below.
+
+The fast memory's history and push run in the compiled kernel (kernel.c), called here through ctypes
+once each per step.  In the FMU the kernel makes these calls inside C, without ctypes; the Python-level
+cost measured here includes the ctypes call overhead of about 1 us per call (two calls per step; the
+overhead is measured and reported beside it) and is an upper bound on the memory's own cost.
 
 Targets: fast cost per step within 1.3x from 1e4 to 1e6 steps (the cost does not grow with the history);
 exact / fast at least 20x at 1e6 steps; fast state (history vector and kernel) under 10 kB; fast error
@@ -28,8 +36,8 @@ its error on this signal is about (w h)^2 / 12 = 3.3e-6 at h = 1 ms, the same as
 trapezoidal rule; the kernel's 1e-10 accuracy adds far less.  1e-5 leaves room for that error with a
 factor of three, and a first-order slip (error of order w h / 2 = 3e-3) would fail it plainly.
 
-Cost is the CPU time of this thread (time.thread_time): on a shared machine the wall time of a block
-also counts the time other processes held the CPU (measured here: 2x swings between blocks at a load
+Cost is the CPU time of this thread (time.thread_time): on a shared machine the wall time of a run of
+steps also counts the time other processes held the CPU (measured here: 2x swings between runs at a load
 average of 5 on 2 CPUs), the thread's CPU time does not.  BLAS runs single-threaded
 (OPENBLAS_NUM_THREADS etc. = 1 unless set): the FMU's own numpy work is single-threaded, and on a shared
 machine a multi-threaded BLAS made the exact memory's cost vary 30-fold between runs.
@@ -59,11 +67,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src"))
 
 from safoib_core.fractional_memory import ExactMemory, FastMemory, SoeKernel  # noqa: E402
+from safoib_core.kernel import LIB  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 OMEGA = 2.0 * math.pi
 STEP = 1e-3
-TIMED = 1000                # steps timed from each checkpoint's saved state per round (500 blocks of two)
+TIMED = 1000                # steps timed from each checkpoint's saved state per round
 ROUNDS = 7                  # interleaved rounds; the median is reported
 CLOCK = time.thread_time   # CPU time of this thread (see the module docstring)
 TARGETS = {"fast_cost_growth_1e4_to_1e6_max": 1.3, "exact_over_fast_at_1e6_min": 20.0,
@@ -97,23 +106,12 @@ def signal(n_steps: int) -> list:
 
 
 def fast_bytes(memory: FastMemory) -> dict:
-    """Bytes of the numpy arrays a fast memory holds, split into state, kernel and cached block matrices."""
-    state = int(memory._u.nbytes)
-    buffers = int(sum(b.nbytes for b in memory._buffers))
-    kernel = int(memory.kernel.rates.nbytes + memory.kernel.weights.nbytes)
-    cache = int(sum(a.nbytes for block in memory._blocks.values()
-                    for a in (block.history, block.decay, block.inject, block.fused))
-                + 8 * sum(len(block.c_start) + len(block.c_end) for block in memory._blocks.values()))
-    return {"history_vector_bytes": state, "buffers_bytes": buffers, "kernel_bytes": kernel,
-            "block_cache_bytes": cache, "block_shapes_cached": len(memory._blocks)}
-
-
-def pair(w_start: float, w_end: float, hist, c_start, c_end, g: list, i: int) -> tuple:
-    """I^beta g at the ends of the block's two substeps [t_(i-1), t_i], [t_i, t_(i+1)]."""
-    s0, e0, e1 = g[i - 1], g[i], g[i + 1]
-    first = w_end * e0 + w_start * s0 + hist[0]
-    second = w_end * e1 + w_start * e0 + hist[1] + c_start[1] * s0 + c_end[1] * e0
-    return first, second
+    """Bytes of the numpy arrays a fast memory holds, split into state, backup, kernel and cached coefficients."""
+    cached = memory._coefficients.values()
+    return {"history_vector_bytes": int(memory.u.nbytes), "backup_bytes": int(memory.backup.nbytes),
+            "kernel_bytes": int(memory.kernel.rates.nbytes + memory.kernel.weights.nbytes),
+            "coefficient_cache_bytes": int(sum(a.nbytes for c in cached for a in c.arrays)),
+            "step_lengths_cached": len(memory._coefficients)}
 
 
 def fast_run(mu: float, n_steps: int, checkpoints, g: list):
@@ -126,34 +124,33 @@ def fast_run(mu: float, n_steps: int, checkpoints, g: list):
     kernel = SoeKernel.build(mu - 1.0, STEP / 64, 3600.0, 1e-10)
     memory = FastMemory(kernel)
     w_start, w_end = memory.weights(STEP)
-    begin, commit = memory.begin, memory.commit
+    history, push = memory.history, memory.push
     recorded, saved = {}, {}
     wanted = set()
     for n in checkpoints:
         wanted.update(range(n - 999, n + 1))
     start = time.perf_counter()
-    for i in range(1, n_steps + 1, 2):
-        hist, c_start, c_end = begin(STEP, 2)
-        first, second = pair(w_start, w_end, hist, c_start, c_end, g, i)
+    for i in range(1, n_steps + 1):
+        s, e = g[i - 1], g[i]
+        value = w_end * e + w_start * s + history(STEP)
         if i in wanted:
-            recorded[i] = first
-            recorded[i + 1] = second
-        commit(STEP, (g[i - 1], g[i]), (g[i], g[i + 1]))
-        if i + 1 in checkpoints:
-            saved[i + 1] = memory.get_state()
+            recorded[i] = value
+        push(STEP, s, e)
+        if i in checkpoints:
+            saved[i] = memory.get_state()
     total = time.perf_counter() - start
 
     probes = {n: FastMemory(kernel) for n in checkpoints}
     timed = {n: [] for n in checkpoints}
-    for r in range(ROUNDS + 1):           # round 0 fills each probe's block-matrix cache: not timed
+    for r in range(ROUNDS + 1):           # round 0 fills each probe's coefficient cache: not timed
         for n in checkpoints:
             probe = probes[n]
             probe.set_state(saved[n])
-            begin, commit = probe.begin, probe.commit
+            history, push = probe.history, probe.push
             clock = CLOCK()
-            for i in range(n + 1, n + 1 + TIMED, 2):
-                begin(STEP, 2)
-                commit(STEP, (g[i - 1], g[i]), (g[i], g[i + 1]))
+            for i in range(n + 1, n + 1 + TIMED):
+                history(STEP)
+                push(STEP, g[i - 1], g[i])
             if r:
                 timed[n].append((CLOCK() - clock) / TIMED)
     amplitude = OMEGA ** mu
@@ -171,6 +168,26 @@ def fast_run(mu: float, n_steps: int, checkpoints, g: list):
     return rows, state, total / n_steps * 1e6
 
 
+def call_overhead(g: list) -> dict:
+    """Thread CPU time per step of the two foreign calls a fast step makes, with no exponentials to loop over.
+
+    The same ctypes functions with the same argument types as FastMemory.history and .push, called
+    directly (without the Python method around them), size 0: what is left is the cost of the calls.
+    """
+    memory = FastMemory(SoeKernel.build(0.5, STEP / 64, 3600.0, 1e-10))
+    c = memory.coefficients(STEP)
+    soe_history, soe_push, u = LIB.fosusp_soe_history, LIB.fosusp_soe_push, memory.u_pointer
+    timed = []
+    for r in range(ROUNDS + 1):
+        clock = CLOCK()
+        for i in range(1, 1 + TIMED):
+            soe_history(0, c.wdecay, u)
+            soe_push(0, c.decay, c.p, c.q, u, g[i - 1], g[i])
+        if r:
+            timed.append((CLOCK() - clock) / TIMED)
+    return {"us_per_step_two_calls": float(np.median(timed) * 1e6), "us_rounds": [round(x * 1e6, 3) for x in timed]}
+
+
 def exact_at(mu: float, g: list, n: int, steps: int):
     """The exact memory's cost per step and error for ``steps`` steps after a history of n intervals."""
     memory = ExactMemory(mu - 1.0)
@@ -180,12 +197,13 @@ def exact_at(mu: float, g: list, n: int, steps: int):
                       "kappa": np.diff(nodes) / STEP, "lengths": np.full(n, STEP)})
     w_start, w_end = memory.weights(STEP)
     values, times = [], []
-    for i in range(n + 1, n + 1 + steps, 2):
+    for i in range(n + 1, n + 1 + steps):
+        s, e = g[i - 1], g[i]
         clock = CLOCK()
-        hist, c_start, c_end = memory.begin(STEP, 2)
-        memory.commit(STEP, (g[i - 1], g[i]), (g[i], g[i + 1]))
-        times.append((CLOCK() - clock) / 2)
-        values.extend(pair(w_start, w_end, hist, c_start, c_end, g, i))
+        hist = memory.history(STEP)
+        memory.push(STEP, s, e)
+        times.append(CLOCK() - clock)
+        values.append(w_end * e + w_start * s + hist)
     t = np.arange(n + 1, n + 1 + steps) * STEP
     error = float(np.max(np.abs(np.array(values) - analytic(mu, t))) / OMEGA ** mu)
     return {"cost_us_per_step": float(np.median(times) * 1e6), "steps_timed": steps, "error_rel": error,
@@ -206,27 +224,31 @@ def main(argv=None) -> int:
     parser.add_argument("--mu", type=float, nargs="+", default=[1.05, 1.2, 1.5, 1.7, 1.9, 1.99])
     parser.add_argument("--exact-mu", type=float, nargs="+", default=[1.7])
     parser.add_argument("--steps", type=int, default=1_000_000, help="length of the fast runs (checkpoints "
-                                                                     "at 1e4, 1e5 and this; even, at least 2000)")
+                                                                     "at 1e4, 1e5 and this; at least 1000)")
     parser.add_argument("--exact-steps", type=int, nargs=3, default=[400, 100, 20],
-                        help="steps timed for the exact memory at the three checkpoints (even numbers)")
+                        help="steps timed for the exact memory at the three checkpoints (at least 1 each)")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
-    if args.steps < 2000 or args.steps % 2:
-        parser.error(f"--steps {args.steps}: allowed is an even number of at least 2000 (blocks of two substeps, "
-                     "one period of 1000 steps before the checkpoint)")
-    if any(s < 2 or s % 2 for s in args.exact_steps):
-        parser.error(f"--exact-steps {args.exact_steps}: allowed are even numbers of at least 2 (blocks of two)")
+    if args.steps < 1000:
+        parser.error(f"--steps {args.steps}: allowed is at least 1000 (the error is taken over the period of "
+                     "1000 steps up to each checkpoint)")
+    if any(s < 1 for s in args.exact_steps):
+        parser.error(f"--exact-steps {args.exact_steps}: allowed are numbers of at least 1")
     checkpoints = [n for n in (10_000, 100_000) if n < args.steps] + [args.steps]
     g = signal(args.steps + max(TIMED, *args.exact_steps) + 1)
     info = machine()
     results = {"machine": info, "step_s": STEP,
-               "signal": "g = (2 pi)^2 cos(2 pi t) in blocks of two substeps, I^(2-mu) g = D^mu (1 - cos 2 pi t)",
+               "signal": "g = (2 pi)^2 cos(2 pi t), linear on every step, I^(2-mu) g = D^mu (1 - cos 2 pi t)",
                "fast_config": "SoeKernel(alpha = mu - 1, tau_min = h/64, tau_max = 3600 s, tolerance 1e-10)",
-               "timing": f"thread CPU time of begin + commit over {TIMED} steps ({TIMED // 2} blocks of two) from "
-                         f"the state saved at each checkpoint, the checkpoints interleaved over {ROUNDS} rounds, median",
+               "timing": f"thread CPU time of history + push (one interval each) over {TIMED} steps from the state "
+                         f"saved at each checkpoint, the checkpoints interleaved over {ROUNDS} rounds, median; "
+                         "fast: includes the ctypes call overhead of the two foreign calls per step",
                "error": "max |value - analytic| / (2 pi)^mu over the 1000 steps up to the checkpoint "
                         "(exact: over the timed steps after it)",
                "checkpoints": checkpoints, "fast": {}, "exact": {}, "targets": TARGETS}
+    results["call_overhead"] = call_overhead(g)
+    print(f"ctypes call overhead: {results['call_overhead']['us_per_step_two_calls']:.2f} us per step (two calls)",
+          flush=True)
     for mu in args.mu:
         started = time.perf_counter()
         rows, state, mean_us = fast_run(mu, args.steps, checkpoints, g)
@@ -260,10 +282,10 @@ def summary(results, checkpoints) -> dict:
     ratio = {mu: {n: results["exact"][mu][n]["cost_us_per_step"] / results["fast"][mu]["checkpoints"][n]["cost_us_per_step"]
                   for n in results["exact"][mu]} for mu in results["exact"]}
     state = max(r["state"]["state_and_kernel_bytes"] for r in results["fast"].values())
-    cache = max(r["state"]["block_cache_bytes"] for r in results["fast"].values())
+    cache = max(r["state"]["coefficient_cache_bytes"] for r in results["fast"].values())
     error = max(c["error_rel"] for r in results["fast"].values() for c in r["checkpoints"].values())
     return {"fast_cost_growth_first_to_last": growth, "exact_over_fast": ratio,
-            "fast_state_and_kernel_bytes_max": state, "fast_block_cache_bytes_max": cache, "fast_error_max": error,
+            "fast_state_and_kernel_bytes_max": state, "fast_coefficient_cache_bytes_max": cache, "fast_error_max": error,
             "targets_met": {
                 "fast_cost_growth_1e4_to_1e6_max": max(growth.values()) <= TARGETS["fast_cost_growth_1e4_to_1e6_max"],
                 "exact_over_fast_at_1e6_min": all(r[last] >= TARGETS["exact_over_fast_at_1e6_min"]
@@ -280,8 +302,12 @@ def report(results, checkpoints) -> str:
              f"{results['machine']['load_average_start'][0]:.2f} at start, "
              f"{results['machine']['load_average_end'][0]:.2f} at end (shared machine).",
              f"Signal {results['signal']}, h = 1 ms. Cost: {results['timing']}. Error: {results['error']}.",
-             "Exact memory: cost measured over a few blocks after a history of n intervals was filled in at once "
-             "from the same signal.", ""]
+             "Exact memory: cost measured over a few steps after a history of n intervals was filled in at once "
+             "from the same signal.",
+             f"The fast memory's history and push are compiled (kernel.c) and called here through ctypes; the "
+             f"two calls alone (no exponentials) cost {results['call_overhead']['us_per_step_two_calls']:.2f} us "
+             "per step, included in the fast cost below, which is thus an upper bound on the memory's own cost "
+             "(in the FMU the kernel makes these calls inside C).", ""]
     for mu in results["exact"]:
         lines += [f"## mu = {mu}", "",
                   "| steps n | fast us/step | exact us/step | exact / fast | fast state B | exact state B | fast error | exact error |",
@@ -294,10 +320,11 @@ def report(results, checkpoints) -> str:
                          f"{er['state_bytes_model']} | {fr['error_rel']:.2e} | {er['error_rel']:.2e} |")
         lines.append("")
     lines += ["## Fast memory for every mu", "",
-              "State B: history vector + kernel (rates, weights) / the memory's own `state_bytes` / serialised "
-              "state (JSON); block cache B: the matrices cached for the one block shape used (rebuilt from the "
-              "configuration, not part of a saved state).", "",
-              "| mu | exponentials | state B | block cache B | "
+              "State B: history vector + kernel (rates, weights) / the memory's own `state_bytes` (which also "
+              "counts the history vector's backup) / serialised state (JSON); coefficient cache B: the four "
+              "coefficient arrays cached per step length (rebuilt from the kernel and the step, not part of a "
+              "saved state), with the number of step lengths cached.", "",
+              "| mu | exponentials | state B | coefficient cache B (step lengths) | "
               + " | ".join(f"us/step at {n:.0e}" for n in checkpoints) + " | cost growth | "
               + " | ".join(f"error at {n:.0e}" for n in checkpoints) + " |",
               "|---:|---:|---:|---:|" + "---:|" * len(checkpoints) + "---:|" + "---:|" * len(checkpoints)]
@@ -306,7 +333,7 @@ def report(results, checkpoints) -> str:
         s = r["state"]
         growth = results["summary"]["fast_cost_growth_first_to_last"][mu]
         lines.append(f"| {mu} | {s['kernel_exponentials']} | {s['state_and_kernel_bytes']} / {s['state_bytes_property']} / "
-                     f"{s['serialised_state_bytes']} | {s['block_cache_bytes']} | "
+                     f"{s['serialised_state_bytes']} | {s['coefficient_cache_bytes']} ({s['step_lengths_cached']}) | "
                      + " | ".join(f"{c[str(n)]['cost_us_per_step']:.2f}" for n in checkpoints)
                      + f" | {growth:.2f} | " + " | ".join(f"{c[str(n)]['error_rel']:.2e}" for n in checkpoints) + " |")
     s = results["summary"]
@@ -323,8 +350,8 @@ def report(results, checkpoints) -> str:
               + ", ".join(f"mu {mu}: {r[last]:.0f}x" for mu, r in s["exact_over_fast"].items())
               + f" -> {verdict('exact_over_fast_at_1e6_min') if s['exact_over_fast'] else 'not measured'}",
               f"- fast state (history vector + kernel) under 10 kB: {s['fast_state_and_kernel_bytes_max']} B -> "
-              f"{verdict('fast_state_bytes_max')} (block-matrix cache beside it: up to {s['fast_block_cache_bytes_max']} B "
-              "per block shape)",
+              f"{verdict('fast_state_bytes_max')} (coefficient cache beside it: up to {s['fast_coefficient_cache_bytes_max']} B "
+              "per step length)",
               f"- fast error under 1e-5 relative (mu up to 1.99, 1 ms; the second-order scheme's own error on this "
               f"signal is about (w h)^2 / 12 = 3.3e-6): worst {s['fast_error_max']:.2e} -> {verdict('fast_error_max')}"]
     return "\n".join(lines)
