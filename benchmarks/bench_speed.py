@@ -1,22 +1,27 @@
-"""Speed of the SAFOIBSuspension FMU against a trivial pythonfmu FMU, the current model beside the first release.
+"""Speed of the SAFOIBSuspension FMU against a trivial pythonfmu FMU: the current model beside earlier ones.
 
-Measured in one run of this script, the first release and the current model each in a process of its
-own (two builds of one pythonfmu model cannot share a process), each beside the trivial FMU in that
-process, interleaved so that the load of a shared machine falls alike on every probe:
+Measured in one run of this script, each model in a process of its own (two builds of one pythonfmu
+model cannot share a process), each beside the trivial FMU in that process, interleaved so that the load
+of a shared machine falls alike on every probe.  Models: the first release and the pure-Python core
+before the compiled kernel (built by this script from their fmu_src/ in git, ``--earlier 7a2eedc 2bf6ae8``)
+and the current FMU (dist/, its time stepping compiled: one foreign call per doStep).
 
 * the host loop of a co-simulation master: per communication step of 1 ms, fmi2SetReal(x0), fmi2DoStep,
   fmi2GetReal(three outputs), through fmpy's wrappers, 1e5 steps in blocks; for a trivial pythonfmu FMU
-  (one input copied to one output, read three times), the first release's FMU (built by this script from
-  the release's fmu_src/ in git, default ``--before 7a2eedc``) and the current FMU (dist/), each at the
-  defaults (mu 1.7, AVS between lambda 0.1 and 0) and in the optimiser's corner (mu 1.95, lambda 0.5/0.2),
-  internal step 0.5 ms (two substeps per step);
-* a 100 s class-C road run through the harness (``FmuSession.run``, every output recorded) for both models.
+  (one input copied to one output, read three times) and each model at the defaults (mu 1.7, AVS between
+  lambda 0.1 and 0) and in the optimiser's corner (mu 1.95, lambda 0.5/0.2), internal step 0.5 ms (two
+  substeps per step);
+* a 100 s class-C road run through the harness (``FmuSession.run``) for each model, recording every
+  output (fmi2SetReal, fmi2GetReal, fmi2GetInteger, fmi2SetReal, fmi2DoStep per step), the Real outputs
+  only (no fmi2GetInteger), and the three index outputs the optimiser and the sweeps read;
+* the cost of each FMI call alone on the trivial FMU and on the current model, which shows the floor:
+  pythonfmu's own cost per call (its C++ wrapper calling into Python), which no model can go below.
 
 Costs are the CPU time of the measuring thread (the FMUs' Python code runs in it), medians over rounds; the
 ratios to the trivial loop of the same process are what the numbers are for.  Prints a table and writes benchmarks/results/speed.json
 and speed.md.
 
-Usage:  python benchmarks/bench_speed.py [--steps 100000] [--rounds 5] [--before 7a2eedc]
+Usage:  python benchmarks/bench_speed.py [--steps 100000] [--rounds 5] [--earlier 7a2eedc 2bf6ae8]
 """
 from __future__ import annotations
 
@@ -60,6 +65,7 @@ DESIGNS = {"defaults (mu 1.7, lambda 0.1/0)": {},
 def build_release(revision: str, folder: Path) -> Path:
     """Build the FMU of an earlier revision from its fmu_src/ in git (the builder of this checkout)."""
     from pythonfmu import FmuBuilder
+    folder.mkdir(parents=True, exist_ok=True)
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", "--format=tar", revision, "fmu_src"],
                              check=True, capture_output=True).stdout
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
@@ -96,10 +102,15 @@ class _Parameters:
         return self.values
 
 
-def harness_run(path: Path, suspension: Suspension, road) -> float:
-    """CPU seconds of one FmuSession.run over ``road`` with every output the FMU has."""
+#: output sets of the harness runs: label -> the outputs recorded (those an FMU lacks are left out)
+HARNESS_OUTPUTS = {"every output": OUTPUT_NAMES + INTEGER_OUTPUT_NAMES, "Real outputs": OUTPUT_NAMES,
+                   "three index outputs": THREE}
+
+
+def harness_run(path: Path, suspension: Suspension, road, outputs) -> float:
+    """CPU seconds of one FmuSession.run over ``road`` recording ``outputs`` (those the FMU has)."""
     session = FmuSession(path)
-    outputs = [o for o in OUTPUT_NAMES + INTEGER_OUTPUT_NAMES if o in session.vr]
+    outputs = [o for o in outputs if o in session.vr]
     params = _Parameters({k: v for k, v in suspension.as_dict().items() if k in session.vr})
     begin = CLOCK()
     result = session.run(params, road, outputs=outputs)
@@ -109,8 +120,39 @@ def harness_run(path: Path, suspension: Suspension, road) -> float:
     return cost
 
 
+def call_costs(fmu, vr: dict, outputs, calls: int) -> dict:
+    """CPU microseconds of each FMI call of the host loop alone (fmi2GetReal after a doStep and a change of x0)."""
+    set_real, get_real, do_step, c = fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2DoStep, fmu.component
+    x0_vr = (ctypes.c_uint * 1)(vr["x0"])
+    x0 = (ctypes.c_double * 1)()
+    out_vr = (ctypes.c_uint * len(outputs))(*[vr[o] for o in outputs])
+    out = (ctypes.c_double * len(outputs))()
+    spent = {"fmi2SetReal": 0.0, "fmi2DoStep": 0.0, "fmi2GetReal": 0.0}
+    for k in range(calls):
+        x0[0] = 0.01 * math.sin(2 * math.pi * 1.5 * (k + 0.5) * STEP)
+        t0 = CLOCK()
+        set_real(c, x0_vr, 1, x0)
+        t1 = CLOCK()
+        do_step(c, (START_STEP + k) * STEP, STEP, 1)
+        t2 = CLOCK()
+        get_real(c, out_vr, len(outputs), out)
+        t3 = CLOCK()
+        spent["fmi2SetReal"] += t1 - t0
+        spent["fmi2DoStep"] += t2 - t1
+        spent["fmi2GetReal"] += t3 - t2
+    clock = CLOCK()
+    for _ in range(calls):
+        CLOCK()
+    own = (CLOCK() - clock) / calls   # one clock reading, subtracted from each interval
+    return {name: (total / calls - own) * 1e6 for name, total in spent.items()}
+
+
+START_STEP = 10_000_000   # the call-cost probes step from here (after the host loop's steps)
+
+
 def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
-    """In this process: the trivial FMU and ``model`` (both designs) interleaved, then the harness run."""
+    """In this process: the trivial FMU and ``model`` (both designs) interleaved, then the call costs and the
+    harness runs."""
     folder = Path(tempfile.mkdtemp(prefix="bench_speed_trivial_"))
     trivial, ours = Loaded(build_trivial(folder)), Loaded(path)
     probes = [("trivial", trivial, trivial.instance(), ("y", "y", "y"))]
@@ -126,20 +168,27 @@ def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
                 costs[label].append(cost * 1e6)
         print(f"{model}: host loop round {r} of {rounds} done", file=sys.stderr, flush=True)
     trivial_us = float(np.median(costs["trivial"]))
+    calls = {"trivial": call_costs(probes[0][2], trivial.vr, ("y", "y", "y"), per_round),
+             "model (defaults)": call_costs(probes[1][2], ours.vr, THREE, per_round)}
     road = RandomRoad("C", speed=20.0, seed=1).sample_steps(STEP, 100.0)
-    cpu = harness_run(path, Suspension(), road)
+    harness = {}
+    for label, outputs in HARNESS_OUTPUTS.items():
+        cpu = harness_run(path, Suspension(), road, outputs)
+        harness[label] = {"cpu_s": cpu, "ratio_to_trivial_loop": cpu / (trivial_us * 1e-6 * road.midpoint.size)}
+        print(f"{model}: harness run ({label}) done", file=sys.stderr, flush=True)
     return {"trivial_us_per_step": trivial_us, "trivial_us_rounds": costs["trivial"],
             "designs": {label: {"us_per_step": float(np.median(v)), "ratio_to_trivial": float(np.median(v)) / trivial_us,
                                 "us_rounds": v} for label, v in costs.items() if label != "trivial"},
-            "harness_100s_class_c": {"cpu_s": cpu, "ratio_to_trivial_loop": cpu / (trivial_us * 1e-6 * road.midpoint.size)},
-            "steps": per_round * rounds}
+            "call_us": calls, "harness_100s_class_c": harness, "steps": per_round * rounds}
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=100_000, help="host-loop steps per probe")
     parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds (the steps split over them)")
-    parser.add_argument("--before", default="7a2eedc", help="git revision of the release to compare with")
+    parser.add_argument("--earlier", nargs="*", default=["7a2eedc", "2bf6ae8"],
+                        help="git revisions of earlier models to compare with (default: the first release and the "
+                             "pure-Python core)")
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("--measure", nargs=2, metavar=("MODEL", "FMU"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -149,7 +198,8 @@ def main(argv=None) -> int:
     machine = {"platform": platform.platform(), "cpus": os.cpu_count(), "python": platform.python_version(),
                "numpy": np.__version__, "load_average_start": os.getloadavg()}
     folder = Path(tempfile.mkdtemp(prefix="bench_speed_"))
-    paths = {"before": build_release(args.before, folder), "after": ensure_fmu()}
+    paths = {f"git {rev}": build_release(rev, folder / rev) for rev in args.earlier}
+    paths["current (compiled kernel)"] = ensure_fmu()
     models = {}
     for model, path in paths.items():
         child = subprocess.run([sys.executable, __file__, "--steps", str(args.steps), "--rounds", str(args.rounds),
@@ -157,7 +207,7 @@ def main(argv=None) -> int:
         models[model] = json.loads(child.stdout)
         print(f"{model}: measured", flush=True)
     machine["load_average_end"] = os.getloadavg()
-    results = {"machine": machine, "before_revision": args.before, "models": models,
+    results = {"machine": machine, "earlier_revisions": args.earlier, "models": models,
                "note": "thread CPU time; each model beside the trivial FMU in its own process"}
     text = report(results)
     print(text)
@@ -169,24 +219,39 @@ def main(argv=None) -> int:
 
 def report(results: dict) -> str:
     m = results["machine"]
-    lines = ["# Speed against a trivial pythonfmu FMU: the current model beside the first release", "",
+    models = results["models"]
+    lines = ["# Speed against a trivial pythonfmu FMU: the current model beside earlier ones", "",
              f"Machine: {m['platform']}, {m['cpus']} CPUs, Python {m['python']}, numpy {m['numpy']}; load average "
-             f"{m['load_average_start'][0]:.2f} at start, {m['load_average_end'][0]:.2f} at end. First release: "
-             f"git {results['before_revision']}.", "",
+             f"{m['load_average_start'][0]:.2f} at start, {m['load_average_end'][0]:.2f} at end. Earlier models built "
+             f"from git {', '.join(results['earlier_revisions'])} (the first release; the pure-Python core before "
+             f"the compiled kernel).", "",
              "Host loop: 1 ms step, set x0, doStep (two 0.5 ms substeps), get three outputs; thread CPU time, median "
-             "of interleaved rounds, each model beside the trivial FMU in its own process.", "",
+             "of interleaved rounds, each model beside the trivial FMU in its own process. Target: at most 2x "
+             "the trivial FMU.", "",
              "| model | design | us / step | trivial us / step | ratio to trivial |", "|---|---|---:|---:|---:|"]
-    for model, r in results["models"].items():
+    for model, r in models.items():
         for label, row in r["designs"].items():
             lines.append(f"| {model} | {label} | {row['us_per_step']:.2f} | {r['trivial_us_per_step']:.2f} | "
                          f"{row['ratio_to_trivial']:.2f} |")
-    lines += ["", "100 s class-C road at 1 ms through the harness (FmuSession.run, every output: two fmi2SetReal, "
-              "fmi2DoStep, fmi2GetReal and fmi2GetInteger per step), default SA-FOIB; both models driven by the "
-              "current harness:", "",
-              "| model | CPU s | ratio to the trivial loop over as many steps |", "|---|---:|---:|"]
-    for model, r in results["models"].items():
+    current = list(models)[-1]
+    calls = models[current]["call_us"]
+    names = list(calls["trivial"])
+    lines += ["", f"Each call alone (CPU us, {current}; fmi2GetReal of three outputs after a doStep): pythonfmu's "
+              "own cost per call is the trivial FMU's, a floor no model goes below.", "",
+              "| FMU | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
+    for fmu, row in calls.items():
+        lines.append(f"| {fmu} | " + " | ".join(f"{row[n]:.2f}" for n in names) + " |")
+    labels = list(HARNESS_OUTPUTS)
+    lines += ["", "100 s class-C road at 1 ms through the harness (FmuSession.run, default SA-FOIB; every model driven "
+              "by the current harness). Every output: fmi2SetReal(x0 at t_k), fmi2GetReal, fmi2GetInteger, "
+              "fmi2SetReal(x0 held over the step), fmi2DoStep per step; Real outputs: no fmi2GetInteger; three "
+              "index outputs: what the optimiser and the sweeps record. CPU s, and in brackets the ratio to the "
+              "trivial loop over as many steps (target: at most 1.5x).", "",
+              "| model | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
+    for model, r in models.items():
         row = r["harness_100s_class_c"]
-        lines.append(f"| {model} | {row['cpu_s']:.2f} | {row['ratio_to_trivial_loop']:.2f} |")
+        lines.append(f"| {model} | " + " | ".join(f"{row[k]['cpu_s']:.2f} ({row[k]['ratio_to_trivial_loop']:.2f}x)"
+                                                  for k in labels) + " |")
     return "\n".join(lines)
 
 

@@ -89,7 +89,7 @@ class SAFOIBSuspension(Fmi2Slave):
         self._initialized = False
         self._terminated = False
         self._car: Optional[QuarterCar] = None
-        self._cache: Optional[tuple] = None
+        self._cache: Optional[list] = None
 
         for spec in PARAMETERS:
             kind = Integer if spec.integer else Real
@@ -154,7 +154,7 @@ class SAFOIBSuspension(Fmi2Slave):
         except KeyError:  # a parameter, the input, a wrong type or an unknown reference: the generic path
             return [values[index[vr]] if vr in index else fallback([vr])[0] for vr in vrs]
 
-    def _outputs(self) -> tuple:
+    def _outputs(self) -> list:
         if self._cache is None:
             car = self._car
             if car is None:  # before initialisation: the rest state of the parameters as set so far
@@ -194,14 +194,14 @@ class SAFOIBSuspension(Fmi2Slave):
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         car = self._car
-        if not self._initialized or car is None:
-            self._error("doStep called before initialisation finished (call exitInitializationMode first)")
+        if car is None or self._terminated or not self._initialized:
+            self._error("doStep called before initialisation finished (call exitInitializationMode first)"
+                        if car is None or not self._initialized else
+                        "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
-        if self._terminated:
-            self._error("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
-            return False
-        if not abs(current_time - car.time) <= 1e-9 * max(1.0, abs(car.time)):  # NaN-safe
-            self._error(f"doStep at current time {current_time!r} s, but the FMU is at {car.time!r} s")
+        now = car.time
+        if not abs(current_time - now) <= 1e-9 * max(1.0, abs(now)):  # NaN-safe
+            self._error(f"doStep at current time {current_time!r} s, but the FMU is at {now!r} s")
             return False
         try:
             car.advance(self._x0, step_size)

@@ -301,8 +301,8 @@ int fosusp_advance(Car *car)
 }
 
 /* Outputs at the current node with the input car->output_x0 as set, in the order of
-   quarter_car.OUTPUT_NAMES (the integer outputs as doubles). */
-void fosusp_outputs(const Car *car, double *out)
+   quarter_car.OUTPUT_NAMES: the Real ones into out, the Integer ones (the last three) into counts. */
+void fosusp_outputs(const Car *car, double *out, long long *counts)
 {
     double x0 = car->output_x0;
     double limit[3];
@@ -327,7 +327,7 @@ void fosusp_outputs(const Car *car, double *out)
     out[9] = limit[2];
     out[10] = car->b;
     out[11] = car->command;
-    out[12] = car->mode == MODE_MAX;
-    out[13] = car->mode == MODE_SLIDING;
-    out[14] = (double)car->switch_count;
+    counts[0] = car->mode == MODE_MAX;
+    counts[1] = car->mode == MODE_SLIDING;
+    counts[2] = car->switch_count;
 }

@@ -63,7 +63,7 @@ def _load() -> ctypes.CDLL:
         raise ImportError(f"the compiled kernel {LIBRARY} was built from another kernel.c (digest {built_from[:12]}, "
                           f"source {source_digest()[:12]}); {build_hint}")
     car_p = ctypes.POINTER(Car)
-    # fosusp_advance(Car *) and fosusp_outputs(Car *, double *) read their arguments from the record and
+    # fosusp_advance(Car *) and fosusp_outputs(Car *, double *, long long *) read their arguments from the record and
     # are called with ready ctypes objects and no declared argument types: measured 0.25 us a call
     # against 1.1 us with declared types, which convert every argument
     lib.fosusp_advance.restype = ctypes.c_int

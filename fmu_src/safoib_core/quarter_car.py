@@ -136,8 +136,10 @@ class QuarterCar:
         self._pointer = ctypes.pointer(record)
         self._reference = ctypes.byref(record)
         self._limit = (ctypes.c_double * 3)()
-        self._outputs = (ctypes.c_double * len(OUTPUT_NAMES))()
-        self._output_cache: Optional[tuple] = None
+        self._reals = (ctypes.c_double * _FIRST_INTEGER)()
+        self._counts = (ctypes.c_longlong * (len(OUTPUT_NAMES) - _FIRST_INTEGER))()
+        self._advance, self._evaluate = LIB.fosusp_advance, LIB.fosusp_outputs
+        self._output_cache: Optional[tuple] = None   # (x0, outputs)
         self._plans: Dict[float, Tuple[int, float]] = {}
         self._step_dt: Optional[float] = None   # substep length whose coefficients the record holds
         self._keep = None                        # what the record points into for that length
@@ -165,15 +167,17 @@ class QuarterCar:
         LIB.fosusp_right_limit(self._pointer, x0, b, weight, self._limit)
         return tuple(self._limit)
 
-    def output_values(self, x0: float) -> tuple:
-        """Outputs (in the order of :data:`OUTPUT_NAMES`) at the current state with the input ``x0`` as set."""
+    def output_values(self, x0: float) -> list:
+        """Outputs (in the order of :data:`OUTPUT_NAMES`) at the current state with the input ``x0`` as set.
+
+        The list is cached until the state or the input changes: callers must not modify it.
+        """
         cache = self._output_cache
         if cache is not None and cache[0] == x0:
             return cache[1]
-        out = self._outputs
         self.record.output_x0 = x0
-        LIB.fosusp_outputs(self._reference, out)
-        values = tuple(out[:_FIRST_INTEGER] + [int(v) for v in out[_FIRST_INTEGER:]])
+        self._evaluate(self._reference, self._reals, self._counts)
+        values = self._reals[:] + self._counts[:]
         self._output_cache = (x0, values)
         return values
 
@@ -197,11 +201,8 @@ class QuarterCar:
             record.substeps, record.substep, record.duration = n, dt, duration
         record.input_x0 = x0
         self._output_cache = None
-        if self._exact_error is None:
-            status = LIB.fosusp_advance(self._reference)
-        else:
-            status = self._advance_exact()
-        if status != kernel.OK:
+        status = self._advance(self._reference) if self._exact_error is None else self._advance_exact()
+        if status:   # kernel.OK is 0
             self._refuse(status, x0)
 
     def _advance_exact(self) -> int:
