@@ -136,7 +136,8 @@ class SAFOIBSuspension(Fmi2Slave):
     def set_real(self, vrs, values):
         """The road input alone (the host loop's every step) without the generic lookup."""
         if len(vrs) == 1 and vrs[0] == self._x0_reference:
-            self._set_input(values[0])
+            self._x0 = float(values[0])   # as _set_input, inlined for the host loop
+            self._cache = None
         else:
             super().set_real(vrs, values)
 
@@ -148,7 +149,7 @@ class SAFOIBSuspension(Fmi2Slave):
         return self._get_batch(vrs, self._integer_outputs, super().get_integer)
 
     def _get_batch(self, vrs, index, fallback):
-        values = self._outputs()
+        values = self._cache if self._cache is not None else self._outputs()
         try:
             return [values[index[vr]] for vr in vrs]
         except KeyError:  # a parameter, the input, a wrong type or an unknown reference: the generic path
