@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -191,3 +192,53 @@ def test_valve_mode_changes_per_cycle_are_a_property_of_the_motion(mu, lambda_ma
     (coarse, coarse_events), (fine, fine_events) = counts[5e-4], counts[1.25e-4]
     assert 1 / 1.5 < fine / coarse < 1.5, counts
     assert coarse_events == pytest.approx(4.0, abs=0.5) and fine_events == pytest.approx(4.0, abs=0.5), counts
+
+
+@pytest.mark.parametrize("memory", [0, 1])
+def test_a_diverging_step_is_undone_with_its_memory(memory):
+    """A step into a non-finite state raises DivergenceError and leaves everything as it was: the node
+    values, the valve and the fractional memory (the fast memory's vector is restored by the kernel, the
+    exact memory's intervals by the car), exactly."""
+    from safoib_core.quarter_car import DivergenceError
+
+    car = QuarterCar(SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05, fractional_memory=memory))
+    for k in range(40):
+        car.advance(0.01 * math.sin(0.3 * k), 1e-3)
+    car.v1 = 1e308   # finite, but the next step overflows
+    before = car.get_state()
+    with pytest.raises(DivergenceError, match="non-finite in the step to t = 0.041"):
+        car.advance(0.0, 1e-3)
+    assert car.get_state() == before
+
+
+def test_a_failing_exact_memory_leaves_the_state_unchanged_and_says_why(monkeypatch):
+    """An exception inside the exact memory (called back from the compiled kernel) is not lost in C: the step
+    is undone and the caller gets the error with the memory's exception as its cause."""
+    car = QuarterCar(SuspensionParameters(fractional_memory=1))
+    for k in range(10):
+        car.advance(0.001 * k, 1e-3)
+    before = car.get_state()
+    monkeypatch.setattr(car.memory, "push", lambda dt, s, e: (_ for _ in ()).throw(MemoryError("no room")))
+    with pytest.raises(RuntimeError, match="exact fractional memory failed") as info:
+        car.advance(0.01, 1e-3)
+    assert isinstance(info.value.__cause__, MemoryError)
+    assert car.get_state() == before
+
+
+def test_a_kernel_compiled_from_another_source_is_refused(tmp_path):
+    """The library records the digest of the kernel.c it was compiled from; a changed source with the old
+    library (a stale build) is refused at import with what to do, never run."""
+    import shutil
+    import subprocess
+    import sys
+
+    import safoib_core
+
+    package = tmp_path / "safoib_core"
+    shutil.copytree(Path(safoib_core.__file__).parent, package, ignore=shutil.ignore_patterns("__pycache__"))
+    with open(package / "kernel.c", "a") as source:
+        source.write("\n/* edited after the build */\n")
+    proc = subprocess.run([sys.executable, "-c", "import safoib_core.quarter_car"], cwd=tmp_path,
+                          capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "was built from another kernel.c" in proc.stderr and "fosusp build" in proc.stderr, proc.stderr

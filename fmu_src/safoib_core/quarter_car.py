@@ -20,9 +20,8 @@ jump of ``ar`` entering ``I^(2-mu) ar`` with the implicit weight ``w_end`` of th
 mean of the fractional integral of a unit step over the substep).  That is the exact added-mass jump at
 mu = 2 and tends to the exact right limit (a continuous inerter force) as the substep shrinks for mu < 2.
 
-The valve (control = 1) is decided at every substep start; see the section on it below.
-
-The valve: passive, ideal acceleration-velocity switch (AVS), or AVS with a valve time constant.
+The valve is decided at every substep start: passive (control = 0), ideal acceleration-velocity switch
+(AVS), or AVS with a valve time constant.
 The AVS law commands ``b_max`` while the inerter absorbs energy and ``b_min`` while it would give it back::
 
     b = b_max  if ar * vr >= 0  else  b_min          (ar = x1'' - x2'', vr = x1' - x2')
