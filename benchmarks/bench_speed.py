@@ -49,7 +49,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_fmu_step import Loaded, build_trivial  # noqa: E402
-from fosusp_fmu.fmu_build import ensure_fmu  # noqa: E402
+from fosusp_fmu.fmu_build import ensure_fmu, run_builder  # noqa: E402
 from fosusp_fmu.fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuSession  # noqa: E402
 from fosusp_fmu.roads import RandomRoad  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
@@ -63,16 +63,19 @@ DESIGNS = {"defaults (mu 1.7, lambda 0.1/0)": {},
 
 
 def build_release(revision: str, folder: Path) -> Path:
-    """Build the FMU of an earlier revision from its fmu_src/ in git (the builder of this checkout)."""
-    from pythonfmu import FmuBuilder
+    """Build the FMU of an earlier revision from its fmu_src/ in git, with pythonfmu in a fresh interpreter
+    (the builder imports the model's script, and a second build in one process would import the first
+    build's modules)."""
     folder.mkdir(parents=True, exist_ok=True)
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", "--format=tar", revision, "fmu_src"],
                              check=True, capture_output=True).stdout
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         tar.extractall(folder, filter="data")
     source = folder / "fmu_src"
-    extras = [source / "safoib_core"] + ([source / "documentation"] if (source / "documentation").is_dir() else [])
-    return Path(FmuBuilder.build_FMU(source / "safoib_fmu.py", dest=folder, project_files=extras))
+    extras = [source / name for name in ("safoib_core", "fmi_description.py", "documentation") if (source / name).exists()]
+    target = folder / "SAFOIBSuspension.fmu"
+    run_builder(source / "safoib_fmu.py", target, extras, {})
+    return target
 
 
 def host_loop(fmu, vr: dict, outputs, steps: int, start: int) -> float:
@@ -120,8 +123,9 @@ def harness_run(path: Path, suspension: Suspension, road, outputs) -> float:
     return cost
 
 
-def call_costs(fmu, vr: dict, outputs, calls: int) -> dict:
-    """CPU microseconds of each FMI call of the host loop alone (fmi2GetReal after a doStep and a change of x0)."""
+def call_costs(fmu, vr: dict, outputs, calls: int, start: int) -> dict:
+    """CPU microseconds of each FMI call of the host loop alone over ``calls`` steps from step ``start``
+    (fmi2GetReal after a doStep)."""
     set_real, get_real, do_step, c = fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2DoStep, fmu.component
     x0_vr = (ctypes.c_uint * 1)(vr["x0"])
     x0 = (ctypes.c_double * 1)()
@@ -133,7 +137,7 @@ def call_costs(fmu, vr: dict, outputs, calls: int) -> dict:
         t0 = CLOCK()
         set_real(c, x0_vr, 1, x0)
         t1 = CLOCK()
-        do_step(c, (START_STEP + k) * STEP, STEP, 1)
+        do_step(c, (start + k) * STEP, STEP, 1)
         t2 = CLOCK()
         get_real(c, out_vr, len(outputs), out)
         t3 = CLOCK()
@@ -145,9 +149,6 @@ def call_costs(fmu, vr: dict, outputs, calls: int) -> dict:
         CLOCK()
     own = (CLOCK() - clock) / calls   # one clock reading, subtracted from each interval
     return {name: (total / calls - own) * 1e6 for name, total in spent.items()}
-
-
-START_STEP = 10_000_000   # the call-cost probes step from here (after the host loop's steps)
 
 
 def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
@@ -168,8 +169,9 @@ def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
                 costs[label].append(cost * 1e6)
         print(f"{model}: host loop round {r} of {rounds} done", file=sys.stderr, flush=True)
     trivial_us = float(np.median(costs["trivial"]))
-    calls = {"trivial": call_costs(probes[0][2], trivial.vr, ("y", "y", "y"), per_round),
-             "model (defaults)": call_costs(probes[1][2], ours.vr, THREE, per_round)}
+    done = (rounds + 1) * per_round   # the steps every probe has made
+    calls = {"trivial": call_costs(probes[0][2], trivial.vr, ("y", "y", "y"), per_round, done),
+             "model (defaults)": call_costs(probes[1][2], ours.vr, THREE, per_round, done)}
     road = RandomRoad("C", speed=20.0, seed=1).sample_steps(STEP, 100.0)
     harness = {}
     for label, outputs in HARNESS_OUTPUTS.items():

@@ -59,7 +59,7 @@ def build_validated(script: Path, target: Path, project_files: Iterable[Path], d
     target.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=".build-") as scratch:
         built = Path(scratch) / target.name
-        _run_builder(script, built, project_files, options)
+        run_builder(script, built, project_files, options)
         problems = validate_fmu(str(built))
         if problems:
             raise RuntimeError(f"fmpy validation of the FMU built from {script} reported {len(problems)} "
@@ -73,7 +73,7 @@ _BUILDER = ("import json, sys; from pythonfmu import FmuBuilder; a = json.loads(
             "FmuBuilder.build_FMU(a['script'], dest=a['dest'], project_files=a['project_files'], **a['options'])")
 
 
-def _run_builder(script: Path, built: Path, project_files: Iterable[Path], options: dict) -> None:
+def run_builder(script: Path, built: Path, project_files: Iterable[Path], options: dict) -> None:
     """pythonfmu's ``FmuBuilder.build_FMU`` in a fresh interpreter of this environment.
 
     A process that has loaded a pythonfmu FMU may resolve ``pythonfmu`` to the runtime copy inside that
