@@ -10,7 +10,8 @@ and the current FMU (dist/, its time stepping compiled: one foreign call per doS
   fmi2GetReal(three outputs), through fmpy's wrappers, 1e5 steps in blocks; for a trivial pythonfmu FMU
   (one input copied to one output, read three times) and each model at the defaults (mu 1.7, AVS between
   lambda 0.1 and 0) and in the optimiser's corner (mu 1.95, lambda 0.5/0.2), internal step 0.5 ms (two
-  substeps per step);
+  substeps per step); and the trivial FMU's loop once more with the FMI functions called as the harness
+  calls them (no fmpy wrapper, no declared argument types), which shows how much of a loop is the caller's;
 * a 100 s class-C road run through the harness (``FmuSession.run``) for each model, recording every
   output (fmi2SetReal, fmi2GetReal, fmi2GetInteger, fmi2SetReal, fmi2DoStep per step), the Real outputs
   only (no fmi2GetInteger), and the three index outputs the optimiser and the sweeps read;
@@ -50,7 +51,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_fmu_step import Loaded, build_trivial  # noqa: E402
 from fosusp_fmu.fmu_build import ensure_fmu, run_builder  # noqa: E402
-from fosusp_fmu.fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuSession  # noqa: E402
+from fosusp_fmu.fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuSession, undeclared_functions  # noqa: E402
 from fosusp_fmu.roads import RandomRoad  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
 
@@ -58,6 +59,7 @@ RESULTS = Path(__file__).resolve().parent / "results"
 CLOCK = time.thread_time
 STEP = 1e-3
 THREE = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load")
+UNDECLARED = "trivial, called as the harness calls"
 DESIGNS = {"defaults (mu 1.7, lambda 0.1/0)": {},
            "corner (mu 1.95, lambda 0.5/0.2)": {"mu": 1.95, "lambda_max": 0.5, "lambda_min": 0.2}}
 
@@ -79,7 +81,8 @@ def build_release(revision: str, folder: Path) -> Path:
 
 
 def host_loop(fmu, vr: dict, outputs, steps: int, start: int) -> float:
-    """CPU seconds per step of set x0 / doStep / get ``outputs`` over ``steps`` steps from step ``start``."""
+    """CPU seconds per step of set x0 / doStep / get ``outputs`` over ``steps`` steps from step ``start``,
+    through fmpy's wrappers (what a Python master written with fmpy does)."""
     set_real, get_real, do_step, c = fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2DoStep, fmu.component
     x0_vr = (ctypes.c_uint * 1)(vr["x0"])
     x0 = (ctypes.c_double * 1)()
@@ -91,6 +94,26 @@ def host_loop(fmu, vr: dict, outputs, steps: int, start: int) -> float:
         x0[0] = 0.01 * math.sin(2 * math.pi * 1.5 * (k + 0.5) * STEP)
         set_real(c, x0_vr, 1, x0)
         do_step(c, k * STEP, STEP, 1)
+        get_real(c, out_vr, n, out)
+    return (CLOCK() - begin) / steps
+
+
+def host_loop_undeclared(fmu, vr: dict, outputs, steps: int, start: int) -> float:
+    """:func:`host_loop` with the library's functions called as the harness calls them (no fmpy wrapper, no
+    declared argument types, ready ctypes arguments): the share of the host loop that is the caller's."""
+    set_real, get_real, do_step = undeclared_functions(fmu, "fmi2SetReal", "fmi2GetReal", "fmi2DoStep")
+    c, one, n = ctypes.c_void_p(fmu.component), ctypes.c_size_t(1), ctypes.c_size_t(len(outputs))
+    x0_vr = (ctypes.c_uint * 1)(vr["x0"])
+    x0 = (ctypes.c_double * 1)()
+    out_vr = (ctypes.c_uint * len(outputs))(*[vr[o] for o in outputs])
+    out = (ctypes.c_double * len(outputs))()
+    now, step = ctypes.c_double(), ctypes.c_double(STEP)
+    begin = CLOCK()
+    for k in range(start, start + steps):
+        x0[0] = 0.01 * math.sin(2 * math.pi * 1.5 * (k + 0.5) * STEP)
+        now.value = k * STEP
+        set_real(c, x0_vr, one, x0)
+        do_step(c, now, step, 1)
         get_real(c, out_vr, n, out)
     return (CLOCK() - begin) / steps
 
@@ -156,22 +179,23 @@ def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
     harness runs."""
     folder = Path(tempfile.mkdtemp(prefix="bench_speed_trivial_"))
     trivial, ours = Loaded(build_trivial(folder)), Loaded(path)
-    probes = [("trivial", trivial, trivial.instance(), ("y", "y", "y"))]
+    probes = [("trivial", trivial, trivial.instance(), ("y", "y", "y"), host_loop),
+              (UNDECLARED, trivial, trivial.instance(), ("y", "y", "y"), host_loop_undeclared)]
     for label, change in DESIGNS.items():
         params = {**Suspension().as_dict(), **change, "internal_step": 5e-4}
-        probes.append((label, ours, ours.instance({k: v for k, v in params.items() if k in ours.vr}), THREE))
+        probes.append((label, ours, ours.instance({k: v for k, v in params.items() if k in ours.vr}), THREE, host_loop))
     per_round = max(1, steps // rounds)
     costs = {label: [] for label, *_ in probes}
     for r in range(rounds + 1):   # round 0 warms up
-        for label, ld, fmu, outputs in probes:
-            cost = host_loop(fmu, ld.vr, outputs, per_round, r * per_round)
+        for label, ld, fmu, outputs, loop in probes:
+            cost = loop(fmu, ld.vr, outputs, per_round, r * per_round)
             if r:
                 costs[label].append(cost * 1e6)
         print(f"{model}: host loop round {r} of {rounds} done", file=sys.stderr, flush=True)
     trivial_us = float(np.median(costs["trivial"]))
     done = (rounds + 1) * per_round   # the steps every probe has made
     calls = {"trivial": call_costs(probes[0][2], trivial.vr, ("y", "y", "y"), per_round, done),
-             "model (defaults)": call_costs(probes[1][2], ours.vr, THREE, per_round, done)}
+             "model (defaults)": call_costs(probes[2][2], ours.vr, THREE, per_round, done)}
     road = RandomRoad("C", speed=20.0, seed=1).sample_steps(STEP, 100.0)
     harness = {}
     for label, outputs in HARNESS_OUTPUTS.items():
@@ -179,8 +203,10 @@ def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
         harness[label] = {"cpu_s": cpu, "ratio_to_trivial_loop": cpu / (trivial_us * 1e-6 * road.midpoint.size)}
         print(f"{model}: harness run ({label}) done", file=sys.stderr, flush=True)
     return {"trivial_us_per_step": trivial_us, "trivial_us_rounds": costs["trivial"],
+            "trivial_undeclared_us_per_step": float(np.median(costs[UNDECLARED])),
+            "trivial_undeclared_us_rounds": costs[UNDECLARED],
             "designs": {label: {"us_per_step": float(np.median(v)), "ratio_to_trivial": float(np.median(v)) / trivial_us,
-                                "us_rounds": v} for label, v in costs.items() if label != "trivial"},
+                                "us_rounds": v} for label, v in costs.items() if label not in ("trivial", UNDECLARED)},
             "call_us": calls, "harness_100s_class_c": harness, "steps": per_round * rounds}
 
 
@@ -243,8 +269,12 @@ def report(results: dict) -> str:
               "| FMU | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
     for fmu, row in calls.items():
         lines.append(f"| {fmu} | " + " | ".join(f"{row[n]:.2f}" for n in names) + " |")
+    lines += ["", "The trivial FMU's loop called as the harness calls the FMI functions (no fmpy wrapper, no declared "
+              "argument types): " + ", ".join(f"{r['trivial_undeclared_us_per_step']:.2f} us against "
+                                              f"{r['trivial_us_per_step']:.2f} us ({model} process)"
+                                              for model, r in models.items()) + ".", ""]
     labels = list(HARNESS_OUTPUTS)
-    lines += ["", "100 s class-C road at 1 ms through the harness (FmuSession.run, default SA-FOIB; every model driven "
+    lines += ["100 s class-C road at 1 ms through the harness (FmuSession.run, default SA-FOIB; every model driven "
               "by the current harness). Every output: fmi2SetReal(x0 at t_k), fmi2GetReal, fmi2GetInteger, "
               "fmi2SetReal(x0 held over the step), fmi2DoStep per step; Real outputs: no fmi2GetInteger; three "
               "index outputs: what the optimiser and the sweeps record. CPU s, and in brackets the ratio to the "

@@ -88,6 +88,12 @@ CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
 addLoggerProxy(ctypes.byref(CALLBACKS))
 
 
+def undeclared_functions(fmu: FMU2Slave, *names: str):
+    """The functions ``names`` of ``fmu``'s shared library with no declared argument types (status as int)."""
+    library = ctypes.CDLL(fmu.dll._name)   # the same loaded library; its function objects are its own
+    return tuple(getattr(library, name) for name in names)
+
+
 class FmuSession:
     """An extracted FMU with its shared library loaded once, ready for many runs in this process.
 
@@ -215,17 +221,22 @@ class FmuSession:
             real_first = ctypes.c_double.from_buffer(real_buf) if reals else ctypes.c_double()
             int_first = ctypes.c_int.from_buffer(int_buf) if ints else ctypes.c_int()
             byref = ctypes.byref
-            # the FMI functions as fmpy loaded them (argument types set), called without fmpy's per-call
-            # wrapper: the loop checks the status codes itself (fmi2OK = 0, fmi2Warning = 1)
-            set_real, get_real, get_int, do_step = (getattr(fmu.dll, f) for f in (
-                "fmi2SetReal", "fmi2GetReal", "fmi2GetInteger", "fmi2DoStep"))
-            component = fmu.component
-            n_reals, n_ints = len(reals), len(ints)
+            # The FMI functions of the library fmpy loaded, called without fmpy's per-call wrapper and
+            # without declared argument types (converting declared arguments cost about 0.25 us each,
+            # measured: a third of this loop's own time): every argument is a ready ctypes object of the
+            # FMI type (pointer-sized component, size_t counts, doubles) or a small Python int (an
+            # fmi2Boolean).  The loop checks the status codes itself (fmi2OK = 0, fmi2Warning = 1).
+            set_real, get_real, get_int, do_step = undeclared_functions(
+                fmu, "fmi2SetReal", "fmi2GetReal", "fmi2GetInteger", "fmi2DoStep")
+            component = ctypes.c_void_p(fmu.component)
+            one = ctypes.c_size_t(1)
+            now, step_size = ctypes.c_double(0.0), ctypes.c_double(step)
+            n_reals, n_ints = ctypes.c_size_t(len(reals)), ctypes.c_size_t(len(ints))
             points, held = x0_points.tolist(), x0_held.tolist()
             t = 0.0
             for k in range(n + 1):
                 x0_value[0] = points[k]
-                status = (set_real(component, x0_vr, 1, x0_value)
+                status = (set_real(component, x0_vr, one, x0_value)
                           | get_real(component, real_vrs, n_reals, byref(real_first, k * real_row)))
                 if ints:
                     status |= get_int(component, int_vrs, n_ints, byref(int_first, k * int_row))
@@ -235,7 +246,8 @@ class FmuSession:
                 if k == n:
                     break
                 x0_value[0] = held[k]
-                status = set_real(component, x0_vr, 1, x0_value) | do_step(component, t, step, 1)
+                now.value = t
+                status = set_real(component, x0_vr, one, x0_value) | do_step(component, now, step_size, 1)
                 if status > 1:
                     raise FmuError(f"doStep at t = {t} s failed: {self._message(f'status {status}')}")
                 t = (k + 1) * step
