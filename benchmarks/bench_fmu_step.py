@@ -1,8 +1,8 @@
 """FMU step benchmark: SAFOIBSuspension's cost per internal step through fmpy against a trivial pythonfmu FMU,
 and a 1e6-step FMU run (cost per step at 1e4, 1e5 and 1e6 steps, resident memory, state size).
 
-Measured in one run of this script, in this process, with the same host loop for both FMUs (the
-harness's loop: set x0, fmi2DoStep, get one output, through fmpy's ctypes wrappers):
+Measured in one run of this script, in this process, with the same host loop for both FMUs (a Python
+master's loop: set x0, fmi2DoStep, get one output, through fmpy's ctypes wrappers):
 
 * a trivial pythonfmu FMU, built by this script into a temporary folder from a slave class with one
   input and one output whose do_step only copies one to the other: the floor that pythonfmu and fmpy
@@ -10,8 +10,8 @@ harness's loop: set x0, fmi2DoStep, get one output, through fmpy's ctypes wrappe
 * SAFOIBSuspension at 1, 2, 20 and 200 internal steps per communication step (internal_step 1 ms and
   the default 0.5 ms), for the default SA-FOIB (AVS, mu = 1.7, fast memory), passive, and mu = 2
   (no fractional memory); a straight-line fit of the cost per call against the substep count splits
-  it roughly into a per-call part and a per-substep part (only roughly: the substeps of a call share
-  their fractional-memory work in blocks of up to 16, so the cost per substep falls with their number);
+  it into a per-call part and a per-substep part (the compiled kernel's work per substep, the same
+  for every substep);
 * the model core alone (QuarterCar.advance without FMI) for the same configurations;
 * a run of 1e6 communication steps of 1 ms (internal_step 1 ms, default parameters, harmonic road).
 

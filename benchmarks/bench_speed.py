@@ -59,6 +59,7 @@ RESULTS = Path(__file__).resolve().parent / "results"
 CLOCK = time.thread_time
 STEP = 1e-3
 THREE = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load")
+HARNESS_ROUNDS = 3   # harness runs per output set, each followed by the trivial loop over as many steps
 UNDECLARED = "trivial, called as the harness calls"
 DESIGNS = {"defaults (mu 1.7, lambda 0.1/0)": {},
            "corner (mu 1.95, lambda 0.5/0.2)": {"mu": 1.95, "lambda_max": 0.5, "lambda_min": 0.2}}
@@ -197,11 +198,20 @@ def measure(model: str, path: Path, steps: int, rounds: int) -> dict:
     calls = {"trivial": call_costs(probes[0][2], trivial.vr, ("y", "y", "y"), per_round, done),
              "model (defaults)": call_costs(probes[2][2], ours.vr, THREE, per_round, done)}
     road = RandomRoad("C", speed=20.0, seed=1).sample_steps(STEP, 100.0)
-    harness = {}
-    for label, outputs in HARNESS_OUTPUTS.items():
-        cpu = harness_run(path, Suspension(), road, outputs)
-        harness[label] = {"cpu_s": cpu, "ratio_to_trivial_loop": cpu / (trivial_us * 1e-6 * road.midpoint.size)}
-        print(f"{model}: harness run ({label}) done", file=sys.stderr, flush=True)
+    steps_run = road.midpoint.size
+    runs = {label: [] for label in HARNESS_OUTPUTS}
+    loop, position = probes[0][2], done + per_round   # the trivial instance and the step it is at
+    for r in range(HARNESS_ROUNDS):
+        for label, outputs in HARNESS_OUTPUTS.items():
+            cpu = harness_run(path, Suspension(), road, outputs)
+            # the trivial loop over as many steps right after the run, so that both see the same load
+            trivial_s = host_loop(loop, trivial.vr, ("y", "y", "y"), steps_run, position)
+            position += steps_run
+            runs[label].append((cpu, cpu / (trivial_s * steps_run)))
+        print(f"{model}: harness round {r + 1} of {HARNESS_ROUNDS} done", file=sys.stderr, flush=True)
+    harness = {label: {"cpu_s": float(np.median([c for c, _ in v])),
+                       "ratio_to_trivial_loop": float(np.median([q for _, q in v])),
+                       "rounds": [{"cpu_s": c, "ratio": q} for c, q in v]} for label, v in runs.items()}
     return {"trivial_us_per_step": trivial_us, "trivial_us_rounds": costs["trivial"],
             "trivial_undeclared_us_per_step": float(np.median(costs[UNDECLARED])),
             "trivial_undeclared_us_rounds": costs[UNDECLARED],
@@ -278,7 +288,7 @@ def report(results: dict) -> str:
               "by the current harness). Every output: fmi2SetReal(x0 at t_k), fmi2GetReal, fmi2GetInteger, "
               "fmi2SetReal(x0 held over the step), fmi2DoStep per step; Real outputs: no fmi2GetInteger; three "
               "index outputs: what the optimiser and the sweeps record. CPU s, and in brackets the ratio to the "
-              "trivial loop over as many steps (target: at most 1.5x).", "",
+              "trivial loop over as many steps timed right after each run (medians of three rounds; target: at most 1.5x).", "",
               "| model | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
     for model, r in models.items():
         row = r["harness_100s_class_c"]

@@ -143,17 +143,25 @@ class SAFOIBSuspension(Fmi2Slave):
 
     def get_real(self, vrs):
         """All requested Reals in one call: outputs come from one evaluation of the model's output tuple."""
-        return self._get_batch(vrs, self._real_outputs, super().get_real)
-
-    def get_integer(self, vrs):
-        return self._get_batch(vrs, self._integer_outputs, super().get_integer)
-
-    def _get_batch(self, vrs, index, fallback):
         values = self._cache if self._cache is not None else self._outputs()
+        index = self._real_outputs
         try:
             return [values[index[vr]] for vr in vrs]
         except KeyError:  # a parameter, the input, a wrong type or an unknown reference: the generic path
-            return [values[index[vr]] if vr in index else fallback([vr])[0] for vr in vrs]
+            return self._get_mixed(vrs, index, super().get_real)
+
+    def get_integer(self, vrs):
+        values = self._cache if self._cache is not None else self._outputs()
+        index = self._integer_outputs
+        try:
+            return [values[index[vr]] for vr in vrs]
+        except KeyError:
+            return self._get_mixed(vrs, index, super().get_integer)
+
+    def _get_mixed(self, vrs, index, generic):
+        """Outputs from the output tuple, anything else through pythonfmu's generic getter ``generic``."""
+        values = self._outputs()
+        return [values[index[vr]] if vr in index else generic([vr])[0] for vr in vrs]
 
     def _outputs(self) -> list:
         if self._cache is None:
