@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import operator
 from collections import OrderedDict
 from typing import Any, Dict, Optional
 from xml.etree.ElementTree import Element, SubElement
@@ -110,6 +111,9 @@ class SAFOIBSuspension(Fmi2Slave):
         references = {var.name: vr for vr, var in self.vars.items()}
         self._real_outputs = {references[n]: OUTPUT_NAMES.index(n) for n, *_ in OUTPUTS if n not in INTEGER_OUTPUTS}
         self._integer_outputs = {references[n]: OUTPUT_NAMES.index(n) for n in INTEGER_OUTPUTS}
+        # requested references -> how to pick them from the output list (see _picker), per type
+        self._real_pickers: Dict[tuple, Any] = {}
+        self._integer_pickers: Dict[tuple, Any] = {}
         self._x0_reference = references["x0"]
 
     # --- logging -----------------------------------------------------------------------------------
@@ -142,26 +146,37 @@ class SAFOIBSuspension(Fmi2Slave):
             super().set_real(vrs, values)
 
     def get_real(self, vrs):
-        """All requested Reals in one call: outputs come from one evaluation of the model's output tuple."""
-        values = self._cache if self._cache is not None else self._outputs()
-        index = self._real_outputs
-        try:
-            return [values[index[vr]] for vr in vrs]
-        except KeyError:  # a parameter, the input, a wrong type or an unknown reference: the generic path
-            return self._get_mixed(vrs, index, super().get_real)
+        """All requested Reals in one call: outputs come from one evaluation of the model's output list."""
+        pick = self._real_pickers.get(tuple(vrs))
+        if pick is None:
+            pick = self._picker(vrs, self._real_outputs, self._real_pickers, super().get_real)
+        return pick(self._cache if self._cache is not None else self._outputs())
 
     def get_integer(self, vrs):
-        values = self._cache if self._cache is not None else self._outputs()
-        index = self._integer_outputs
-        try:
-            return [values[index[vr]] for vr in vrs]
-        except KeyError:
-            return self._get_mixed(vrs, index, super().get_integer)
+        pick = self._integer_pickers.get(tuple(vrs))
+        if pick is None:
+            pick = self._picker(vrs, self._integer_outputs, self._integer_pickers, super().get_integer)
+        return pick(self._cache if self._cache is not None else self._outputs())
 
-    def _get_mixed(self, vrs, index, generic):
-        """Outputs from the output tuple, anything else through pythonfmu's generic getter ``generic``."""
-        values = self._outputs()
-        return [values[index[vr]] if vr in index else generic([vr])[0] for vr in vrs]
+    @staticmethod
+    def _picker(vrs, index, cache, generic):
+        """A function from the output list to the values of ``vrs`` (a host asks for the same references at
+        every step: cached in ``cache`` per request).  References that are not outputs of this type (a parameter, the
+        input, a wrong type, an unknown reference) go through pythonfmu's generic getter ``generic``."""
+        vrs = tuple(vrs)
+        if all(vr in index for vr in vrs):
+            positions = [index[vr] for vr in vrs]
+            if len(positions) == 1:
+                position = positions[0]
+                pick = lambda values: [values[position]]  # noqa: E731
+            else:
+                getter = operator.itemgetter(*positions)
+                pick = lambda values: list(getter(values))  # noqa: E731
+            if len(cache) >= 64:
+                cache.clear()
+            cache[vrs] = pick
+            return pick
+        return lambda values: [values[index[vr]] if vr in index else generic([vr])[0] for vr in vrs]
 
     def _outputs(self) -> list:
         if self._cache is None:
@@ -208,7 +223,7 @@ class SAFOIBSuspension(Fmi2Slave):
                         if car is None or not self._initialized else
                         "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
-        now = car.time
+        now = car.record.time
         if not abs(current_time - now) <= 1e-9 * max(1.0, abs(now)):  # NaN-safe
             self._error(f"doStep at current time {current_time!r} s, but the FMU is at {now!r} s")
             return False
