@@ -166,7 +166,9 @@ class SAFOIBSuspension(Fmi2Slave):
         vrs = tuple(vrs)
         if all(vr in index for vr in vrs):
             positions = [index[vr] for vr in vrs]
-            if len(positions) == 1:
+            if not positions:   # a call with no references (nvr = 0)
+                pick = lambda values: []  # noqa: E731
+            elif len(positions) == 1:
                 position = positions[0]
                 pick = lambda values: [values[position]]  # noqa: E731
             else:

@@ -95,7 +95,7 @@ def interrupted(argv, cwd: Path, delay: Optional[float] = None, stage: Optional[
                                     dict(stage="SA-FOIB:", after=1.0), dict(stage="traditional:", after=0.3)],
                          ids=["starting", "first-run-start", "first-run", "baseline-run"])
 def test_simulate_interrupted_exits_130_and_writes_nothing(tmp_path, fmu_path, moment):
-    last = interrupted(["simulate", "--duration", "60", "--out", "out"], tmp_path, **moment)
+    last = interrupted(["simulate", "--duration", "300", "--out", "out"], tmp_path, **moment)
     assert "nothing written" in last
     if moment.get("after", 0.0) > 0.0:  # well inside a run: stopped between two steps, and says where
         assert " at t = " in last
@@ -105,7 +105,7 @@ def test_an_interrupted_run_leaves_the_previous_result_whole(tmp_path, fmu_path)
     assert subprocess.run([*FOSUSP, "simulate", "--duration", "2", "--transient", "0.5", "--out", "out",
                            "--json"], cwd=tmp_path, capture_output=True, timeout=300).returncode == 0
     before = {p.name: p.read_bytes() for p in (tmp_path / "out").iterdir()}
-    command = Command(["simulate", "--duration", "60", "--out", "out"], tmp_path)
+    command = Command(["simulate", "--duration", "300", "--out", "out"], tmp_path)
     command.wait_for("SA-FOIB:")
     time.sleep(0.5)
     assert command.interrupt() == 130 and command.group_is_empty()
@@ -116,7 +116,7 @@ def test_an_interrupted_run_leaves_the_previous_result_whole(tmp_path, fmu_path)
 @pytest.mark.parametrize("moment", [dict(delay=0.5), dict(stage="frequency sweep", after=1.0)],
                          ids=["starting", "workers-running"])
 def test_sweep_with_two_workers_interrupted_leaves_no_worker(tmp_path, fmu_path, moment):
-    interrupted(["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "12", "--workers", "2", "--out", "out"],
+    interrupted(["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "24", "--workers", "2", "--out", "out"],
                 tmp_path, **moment)
 
 

@@ -757,3 +757,24 @@ def test_two_sessions_in_one_process_keep_their_messages(tmp_path):
     script.write_text(TWO_SESSIONS)
     proc = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0 and "OK" in proc.stdout, f"exit status {proc.returncode}\n{proc.stderr[-3000:]}"
+
+
+def test_getters_answer_any_request_the_same_way_every_time(host):
+    """The getters cache how to answer a request (a host asks for the same references at every step):
+    an empty request, outputs in any order, outputs mixed with parameters and the input, repeated, give
+    the values of the variables asked for, and an Integer output asked for as Real (or the reverse) is
+    still refused."""
+    fmu = host.ready()
+    host.run(fmu, 30)
+    vr = host.vr
+    outputs = ["x2", "body_acceleration", "x1"]
+    for _ in range(3):
+        assert fmu.getReal([]) == [] and fmu.getInteger([]) == []
+        values = fmu.getReal([vr[o] for o in outputs])
+        mixed = fmu.getReal([vr["mu"], vr["x1"], vr["x0"], vr["x2"]])
+        assert mixed[0] == 1.7 and mixed[1] == values[2] and mixed[3] == values[0]
+        assert mixed[2] == fmu.getReal([vr["x0"]])[0]
+        ints = fmu.getInteger([vr["switch_count"], vr["control"], vr["inertance_state"]])
+        assert ints[1] == 1 and ints[0] >= 0 and ints[2] in (0, 1)
+    with pytest.raises(Exception):
+        fmu.getInteger([vr["x1"]])
