@@ -132,7 +132,6 @@ class QuarterCar:
             record.valve = kernel.LAGGED if params.valve_time_constant > 0.0 else kernel.IDEAL
         record.mode, record.b, record.command = MAX, params.b_max, params.b_max
         record.dt = params.internal_step
-        self._pointer = ctypes.pointer(record)
         self._reference = ctypes.byref(record)
         self._limit = (ctypes.c_double * 3)()
         self._reals = (ctypes.c_double * _FIRST_INTEGER)()
@@ -140,7 +139,6 @@ class QuarterCar:
         self._advance, self._evaluate = LIB.fosusp_advance, LIB.fosusp_outputs
         self._output_cache: Optional[tuple] = None   # (x0, outputs)
         self._plans: Dict[float, Tuple[int, float]] = {}
-        self._step_dt: Optional[float] = None   # substep length whose coefficients the record holds
         self._keep = None                        # what the record points into for that length
         self._exact_error: Optional[list] = None  # exact memory: the exception a callback met
         if isinstance(self.memory, FastMemory):
@@ -163,7 +161,7 @@ class QuarterCar:
         Solves the node equation with ``F = b (frac + weight (ar_new - ar_node))``; with no jump this
         returns the node values.
         """
-        LIB.fosusp_right_limit(self._pointer, x0, b, weight, self._limit)
+        LIB.fosusp_right_limit(self._reference, x0, b, weight, self._limit)
         return tuple(self._limit)
 
     def output_values(self, x0: float) -> list:
@@ -195,9 +193,9 @@ class QuarterCar:
         record = self.record
         if duration != record.duration:   # the record keeps the last step's plan
             n, dt = self._plans.get(duration) or self._plan(duration)
-            if dt != self._step_dt:
+            if dt != record.substep:
                 self._use_step(dt)
-            record.substeps, record.substep, record.duration = n, dt, duration
+            record.substeps, record.duration = n, duration
         record.input_x0 = x0
         self._output_cache = None
         status = self._advance(self._reference) if self._exact_error is None else self._advance_exact()
@@ -207,7 +205,7 @@ class QuarterCar:
     def _advance_exact(self) -> int:
         """The kernel's step with the exact memory, whose arrays this side rolls back on failure."""
         before = self.memory.snapshot()
-        status = LIB.fosusp_advance(self._reference)
+        status = self._advance(self._reference)
         if status != kernel.OK:
             self.memory.rollback(before)
         return status
@@ -242,7 +240,7 @@ class QuarterCar:
         return n, dt
 
     def _use_step(self, dt: float) -> None:
-        """Give the kernel record the coefficients of substeps of length ``dt``."""
+        """Give the kernel record the coefficients of substeps of length ``dt`` (``record.substep``)."""
         record = self.record
         if self.memory is None:
             record.w_start, record.w_end = 0.0, 1.0
@@ -253,7 +251,7 @@ class QuarterCar:
             record.soe_decay, record.soe_p, record.soe_q, record.soe_wdecay = coef.decay, coef.p, coef.q, coef.wdecay
         if self.p.valve_time_constant > 0.0:
             record.valve_decay = math.exp(-dt / self.p.valve_time_constant)
-        self._step_dt = dt
+        record.substep = dt
 
     def _exact_callbacks(self):
         """The kernel's callbacks into the exact memory; an exception is kept for :meth:`_refuse`."""
