@@ -19,8 +19,8 @@ Measured in one run of this script, for each mu:
   timed alike;
 * exact memory (only for the mu in --exact-mu): the cost per step at history length n, measured over
   a few steps (--exact-steps) after a history of n intervals has been filled in at once from the
-  same signal (what stepping there would store: interval ends, lengths, means and slopes of g; O(n) to
-  build instead of the O(n^2) of stepping); its error at those steps; its state bytes (32 B per
+  same signal (what stepping there would store: interval lengths, means and slopes of g; O(n) to
+  build instead of the O(n^2) of stepping); its error at those steps; its state bytes (24 B per
   interval, as stored);
 * the ratio exact / fast cost per step at each n, and the targets below.
 
@@ -192,8 +192,7 @@ def exact_at(mu: float, g: list, n: int, steps: int):
     """The exact memory's cost per step and error for ``steps`` steps after a history of n intervals."""
     memory = ExactMemory(mu - 1.0)
     nodes = np.asarray(g[:n + 1])
-    ends = STEP * np.arange(1, n + 1)
-    memory.set_state({"steps": n, "time": float(ends[-1]), "ends": ends, "sigma": 0.5 * (nodes[:-1] + nodes[1:]),
+    memory.set_state({"steps": n, "sigma": 0.5 * (nodes[:-1] + nodes[1:]),
                       "kappa": np.diff(nodes) / STEP, "lengths": np.full(n, STEP)})
     w_start, w_end = memory.weights(STEP)
     values, times = [], []

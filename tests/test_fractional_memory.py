@@ -122,10 +122,9 @@ def test_soe_kernel_is_accurate_on_its_range(alpha):
 def test_interval_moments_far_from_the_singularity_are_precise():
     """The series branch of I1 agrees with high-precision quadrature (relative 1e-9)."""
     alpha = 0.4
-    near = np.array([0.5, 10.0, 1000.0])
-    far = near + 1e-3
-    _, i1 = interval_moments(alpha, near, far)
-    for a, b, value in zip(near, far, i1):
+    for a in (0.5, 10.0, 1000.0):
+        b = a + 1e-3
+        _, value = interval_moments(alpha, a, b - a)
         mid, half = 0.5 * (a + b), 0.5 * (b - a)
 
         def folded(u):
@@ -173,6 +172,4 @@ def test_invalid_construction_is_refused_with_the_value():
         ExactMemory(1.5)
     with pytest.raises(ValueError, match="tolerance"):
         SoeKernel.build(0.5, 1e-3, 10.0, 0.5)
-    memory = fast(1.5, 1e-3)
-    with pytest.raises(ValueError, match="shorter than"):
-        memory.history(1e-7)
+

@@ -64,13 +64,12 @@ def quadrature(mu: float, t: float) -> float:
 def exact_method(alpha: float, g: np.ndarray, step: int) -> float:
     """The exact (full-history) method's I^beta g at ``step``, from a synthesised history of g[0..step-1].
 
-    ExactMemory stores per interval its end, length, mean and slope of g, all functions of the sampled g
+    ExactMemory stores per interval its length, mean and slope of g, all functions of the sampled g
     only; filling them in at once costs O(n) instead of the O(n^2) of stepping it there.
     """
     n = step - 1
-    ends = STEP * np.arange(1, n + 1)
     memory = ExactMemory(alpha)
-    memory.set_state({"steps": n, "time": ends[-1], "ends": ends, "sigma": 0.5 * (g[:n] + g[1:n + 1]),
+    memory.set_state({"steps": n, "sigma": 0.5 * (g[:n] + g[1:n + 1]),
                       "kappa": np.diff(g[:n + 1]) / STEP, "lengths": np.full(n, STEP)})
     w_start, w_end = memory.weights(STEP)
     return w_end * g[step] + w_start * g[step - 1] + memory.history(STEP)

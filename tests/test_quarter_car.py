@@ -34,14 +34,23 @@ def test_invalid_parameters_name_the_value_and_the_range(changes, text):
         SuspensionParameters(**changes)
 
 
-def test_bad_input_or_step_is_refused_and_leaves_the_state_unchanged():
-    car = QuarterCar(SuspensionParameters())
-    car.advance(0.01, 0.01)
-    before = car.get_state()
-    for x0, step, text in [(math.nan, 1e-3, "x0 = nan"), (0.0, 0.0, "step size = 0.0"),
-                           (0.0, -1.0, "step size = -1.0"), (0.0, math.inf, "step size = inf"),
-                           (0.0, 1e-6, "at least internal_step/64"), (0.0, 1e5, "more than 1e7")]:
+BAD_CALLS = [(math.nan, 1e-3, "x0 = nan"), (0.0, 0.0, "step size = 0.0"), (0.0, -0.0, "step size = -0.0"),
+             (0.0, -1.0, "step size = -1.0"), (0.0, math.inf, "step size = inf"), (0.0, math.nan, "step size = nan"),
+             (0.0, 1e5, "more than 1e7")]
+
+
+@pytest.mark.parametrize("first", [True, False])
+def test_bad_input_or_step_is_refused_and_leaves_the_state_unchanged(first):
+    """The same refusal whether the call is the first one or follows steps (of the same length or another)."""
+    for x0, step, text in BAD_CALLS:
+        car = QuarterCar(SuspensionParameters())
+        if not first:
+            car.advance(0.01, 0.01)
+        before = car.get_state()
         with pytest.raises(InputError, match=text):
+            car.advance(x0, step)
+        assert car.get_state() == before
+        with pytest.raises(InputError, match=text):   # and again: a refused length is never taken as planned
             car.advance(x0, step)
         assert car.get_state() == before
 

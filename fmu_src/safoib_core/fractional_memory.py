@@ -23,7 +23,12 @@ at its end and then commits its own with :meth:`AccelerationMemory.push`.  The c
 * exactly, by :class:`ExactMemory` (cost and storage grow linearly with the step count; a reference), or
 * through a sum-of-exponentials kernel ``K(tau) ~ sum_i w_i exp(-s_i tau)`` by :class:`FastMemory`,
   whose cost per substep and state size are fixed (a few dozen exponentials: one recursion each,
-  evaluated by the compiled kernel, :mod:`kernel`, which the quarter car steps with).
+  evaluated by the compiled kernel, :mod:`kernel`, which the quarter car steps with).  The exponentials
+  are accurate only for distances of at least ``tau_min``; the intervals that ended less than
+  ``tau_min`` ago are integrated exactly, so steps of any length, however irregular, keep the accuracy.
+
+The interval integrals (the exact moments of the kernel) are computed once, by the compiled kernel,
+for both memories.
 
 mu = 2 (beta = 0) is the ordinary inerter and needs no memory (see :mod:`quarter_car`).
 """
@@ -33,12 +38,12 @@ import ctypes
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Dict, Tuple
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 from scipy import special
 
-from .kernel import LIB
+from .kernel import LIB, Memory
 
 #: largest number of distinct step sizes whose coefficients a memory keeps cached
 _CACHE_LIMIT = 32
@@ -65,54 +70,16 @@ def _finite_array(values, name: str) -> np.ndarray:
     return array
 
 
-def newest_interval_moments(alpha: float, dt: float) -> Tuple[float, float]:
-    """Exact moments of the kernel over the newest interval of length ``dt``.
+def interval_moments(alpha: float, near: float, length: float) -> Tuple[float, float]:
+    """Exact kernel moments over the distances ``tau in [near, near + length]`` (``tau``: back in time).
 
-    Returns ``(I0, I1)`` with ``I0 = int_0^dt K(u) du`` and ``I1 = int_0^dt (dt/2 - u) K(u) du``.
+    Returns ``(I0, I1)``: ``I0 = int K(tau) dtau`` and ``I1 = int (tau_mid - tau) K(tau) dtau``; an interval
+    on which ``g`` has mean ``sigma`` and slope ``kappa`` contributes ``I0 sigma + I1 kappa``.  Distant
+    intervals use a series in ``length / tau_mid`` because the closed form cancels catastrophically there.
     """
-    i0 = dt ** (1.0 - alpha) / math.gamma(2.0 - alpha)
-    i1 = alpha * dt ** (2.0 - alpha) / (2.0 * math.gamma(3.0 - alpha))
-    return i0, i1
-
-
-def interval_moments(alpha: float, near: np.ndarray, far: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Exact kernel moments over intervals ``tau in [near, far]`` (``tau`` = distance back in time).
-
-    Returns ``(I0, I1)``: ``I0 = int K(tau) dtau`` and ``I1 = int (tau_mid - tau) K(tau) dtau``, the
-    latter being the weight of the interpolant's curvature.  Distant intervals use a series in
-    ``d / tau_mid`` because the closed form cancels catastrophically there.
-    """
-    near = np.asarray(near, dtype=float)
-    far = np.asarray(far, dtype=float)
-    d = far - near
-    mid = 0.5 * (far + near)
-    g1 = math.gamma(1.0 - alpha)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # I0 = (far^(1-a) - near^(1-a)) / Gamma(2-a), written with expm1/log1p to keep precision
-        safe_near = np.where(near > 0.0, near, 1.0)
-        i0 = np.where(
-            near > 0.0,
-            safe_near ** (1.0 - alpha) * np.expm1((1.0 - alpha) * np.log1p(d / safe_near)),
-            far ** (1.0 - alpha),
-        ) / ((1.0 - alpha) * g1)
-        closed = (mid * (far ** (1.0 - alpha) - near ** (1.0 - alpha)) / (1.0 - alpha)
-                  - (far ** (2.0 - alpha) - near ** (2.0 - alpha)) / (2.0 - alpha)) / g1
-        # series: I1 = mid^-a / G(1-a) * sum_{k odd} (a)_k / k! * 2 (d/2)^(k+2) / (k+2) * mid^-k
-        r = (0.5 * d) / mid
-        term_coef = 1.0
-        series = np.zeros_like(mid)
-        rk = r.copy()  # r^k for k = 1
-        for k in range(1, 12, 2):
-            # (alpha)_k / k!
-            if k == 1:
-                term_coef = alpha
-            else:
-                term_coef *= (alpha + k - 2) * (alpha + k - 1) / ((k - 1) * k)
-            series += term_coef * 2.0 * rk / (k + 2)
-            rk = rk * r * r
-        series *= mid ** (-alpha) * (0.5 * d) ** 2 / g1
-        i1 = np.where(r < 1.0 / 16.0, series, closed)
-    return i0, i1
+    out = (ctypes.c_double * 2)()
+    LIB.fosusp_interval_moments(alpha, math.gamma(1.0 - alpha), near, length, out)
+    return out[0], out[1]
 
 
 @dataclass(frozen=True)
@@ -204,7 +171,7 @@ class AccelerationMemory(ABC):
         """Exact weights ``(w_start, w_end)`` of the newest interval's start and end values."""
         coef = self._weights.get(dt)
         if coef is None:
-            i0, i1 = newest_interval_moments(self.alpha, dt)
+            i0, i1 = interval_moments(self.alpha, 0.0, dt)
             coef = (0.5 * i0 - i1 / dt, 0.5 * i0 + i1 / dt)
             if len(self._weights) >= _CACHE_LIMIT:
                 self._weights.clear()
@@ -236,76 +203,75 @@ class AccelerationMemory(ABC):
 class ExactMemory(AccelerationMemory):
     """Full-history reference: every interval is integrated against the exact kernel at every substep.
 
-    Cost and storage at step ``n`` are O(n).  Meant as the reference for tests and short runs.
+    Cost and storage at step ``n`` are O(n).  Meant as the reference for tests and short runs.  Distances
+    back in time are summed from the interval lengths, newest first (not taken as differences of absolute
+    times, which would lose the digits of a very short step far from the time origin).
     """
+
+    _ARRAYS = ("_sigma", "_kappa", "_lengths")
 
     def __init__(self, alpha: float):
         super().__init__(alpha)
         self.steps = 0
         self._capacity = 1024
-        self._ends = np.zeros(self._capacity)     # t_k relative to the time origin of the memory
         self._sigma = np.zeros(self._capacity)    # mean of g on the interval
         self._kappa = np.zeros(self._capacity)    # slope of g on the interval
         self._lengths = np.zeros(self._capacity)
-        self.time = 0.0
+        self._gamma1 = math.gamma(1.0 - self.alpha)
 
     def history(self, dt: float) -> float:
         m = self.steps
         if not m:
             return 0.0
-        near = (self.time + dt) - self._ends[:m]
-        i0, i1 = interval_moments(self.alpha, near, near + self._lengths[:m])
-        return float(i0 @ self._sigma[:m] + i1 @ self._kappa[:m])
+        return LIB.fosusp_exact_history(self.alpha, self._gamma1, m, dt, _pointer(self._lengths),
+                                        _pointer(self._sigma), _pointer(self._kappa))
 
     def push(self, dt: float, start: float, end: float) -> None:
         m = self.steps
         if m == self._capacity:
             self._capacity *= 2
-            for name in ("_ends", "_sigma", "_kappa", "_lengths"):
+            for name in self._ARRAYS:
                 old = getattr(self, name)
                 new = np.zeros(self._capacity)
                 new[:m] = old[:m]
                 setattr(self, name, new)
-        self.time += dt
-        self._ends[m] = self.time
         self._sigma[m] = 0.5 * (start + end)
         self._kappa[m] = (end - start) / dt
         self._lengths[m] = dt
         self.steps = m + 1
 
-    def snapshot(self) -> tuple:
-        """A copy of the state to :meth:`rollback` to (the arrays are append-only: the count suffices)."""
-        return self.steps, self.time
+    def snapshot(self) -> int:
+        """What to :meth:`rollback` to (the arrays are append-only: the count suffices)."""
+        return self.steps
 
-    def rollback(self, snapshot: tuple) -> None:
-        self.steps, self.time = snapshot
+    def rollback(self, snapshot: int) -> None:
+        self.steps = snapshot
 
     def get_state(self) -> dict:
         n = self.steps
-        return {"steps": n, "time": self.time, "ends": self._ends[:n].tolist(), "sigma": self._sigma[:n].tolist(),
-                "kappa": self._kappa[:n].tolist(), "lengths": self._lengths[:n].tolist()}
+        return {"steps": n, "sigma": self._sigma[:n].tolist(), "kappa": self._kappa[:n].tolist(),
+                "lengths": self._lengths[:n].tolist()}
 
     def set_state(self, state: dict) -> None:
-        _check_keys(state, {"steps", "time", "ends", "sigma", "kappa", "lengths"}, "exact-memory")
+        _check_keys(state, {"steps", "sigma", "kappa", "lengths"}, "exact-memory")
         n = int(state["steps"])
         if n < 0:
             raise ValueError(f"memory state is invalid: steps = {n}")
-        arrays = [_finite_array(state[k], k) for k in ("ends", "sigma", "kappa", "lengths")]
+        arrays = [_finite_array(state[k], k) for k in ("sigma", "kappa", "lengths")]
         if any(a.shape != (n,) for a in arrays):
             raise ValueError(f"exact-memory state is inconsistent: {n} steps but arrays of other length")
-        time = float(state["time"])
-        if not math.isfinite(time):
-            raise ValueError(f"exact-memory state time = {time!r} is not finite")
+        if not np.all(arrays[2] > 0.0):
+            raise ValueError("exact-memory state entry 'lengths' must hold positive interval lengths")
         self._capacity = max(1024, 2 * n)
-        for name, a in zip(("_ends", "_sigma", "_kappa", "_lengths"), arrays):
+        for name, a in zip(self._ARRAYS, arrays):
             buf = np.zeros(self._capacity)
             buf[:n] = a
             setattr(self, name, buf)
-        self.steps, self.time = n, time
+        self.steps = n
 
     @property
     def state_bytes(self) -> int:
-        return 4 * 8 * self.steps
+        return 3 * 8 * self.steps
 
 
 def _pointer(array: np.ndarray):
@@ -313,38 +279,34 @@ def _pointer(array: np.ndarray):
 
 
 class SoeCoefficients:
-    """What one substep length ``dt`` needs of a sum-of-exponentials kernel, as arrays the compiled kernel reads.
+    """What substeps of one length ``dt`` need of a sum-of-exponentials kernel (arrays the compiled kernel reads).
 
-    ``decay = exp(-s dt)``; ``p``, ``q``: weights of an interval's start and end values in the history
-    vector (exact integrals of the linear interpolant against ``exp(-s (t_end - u))``); ``wdecay = w decay``.
+    ``decay = exp(-s dt)``, ``wdecay = w decay``; ``fold_p``, ``fold_q``: weights, in the history vector, of
+    the start and end values of an interval of length ``dt`` that ended ``dt`` ago (``decay`` times the exact
+    integrals of the linear interpolant against ``exp(-s (t_end - u))``); ``previous``: the exact weights of
+    that interval's start and end values in ``I^beta g`` one more ``dt`` later.
     """
 
     def __init__(self, kernel: "SoeKernel", dt: float):
-        z = kernel.rates * dt
-        decay = np.exp(-z)
-        a = dt * np.where(z > 0.0, -np.expm1(-z) / np.where(z > 0.0, z, 1.0), 1.0)
-        # g(z) = int_0^1 (1/2 - v) e^(-z v) dv, series for small z (the closed form cancels there)
-        small = z < 0.1
-        zs = np.where(small, z, 0.0)
-        series = np.zeros_like(z)
-        term = np.ones_like(z)
-        for k in range(1, 12):
-            term = term * zs / k
-            series += (-1.0) ** (k + 1) * term * k / (2.0 * (k + 1) * (k + 2))
-        zc = np.where(small, 1.0, z)
-        closed = 0.5 * (-np.expm1(-zc)) / zc - (1.0 - np.exp(-zc) * (1.0 + zc)) / zc ** 2
-        b = dt * np.where(small, series, closed)   # int (dt/2 - u) e^(-s u) du / dt
-        self.arrays = tuple(np.ascontiguousarray(v) for v in (decay, 0.5 * a - b, 0.5 * a + b, kernel.weights * decay))
-        self.decay, self.p, self.q, self.wdecay = (_pointer(v) for v in self.arrays)
+        self.arrays = tuple(np.zeros(kernel.size) for _ in range(4))
+        LIB.fosusp_soe_coefficients(kernel.size, _pointer(kernel.rates), _pointer(kernel.weights), dt,
+                                    *(_pointer(a) for a in self.arrays))
+        self.decay, self.wdecay, self.fold_p, self.fold_q = (_pointer(a) for a in self.arrays)
+        i0, i1 = interval_moments(kernel.alpha, dt, dt)
+        self.previous = (0.5 * i0 - i1 / dt, 0.5 * i0 + i1 / dt)
 
 
 class FastMemory(AccelerationMemory):
-    """Sum-of-exponentials history: fixed cost and storage per substep.
+    """Sum-of-exponentials history with exact recent intervals: fixed cost and storage per substep.
 
-    The history is ``sum_i w_i exp(-s_i tau) u_i`` where ``u_i`` collects the committed intervals
-    integrated against ``exp(-s_i (t_last - s))``; committing an interval is one recursion per
-    exponential.  Accuracy is set by the kernel (:class:`SoeKernel`): relative ``tolerance`` on
-    ``[tau_min, tau_max]``.  The arrays are shared with the compiled kernel, which updates them in place.
+    The history is ``sum_i w_i exp(-s_i tau) u_i`` where ``u_i`` collects the intervals that ended at least
+    ``tau_min`` before the current node, integrated against ``exp(-s_i (t - s))``; the younger ones (with
+    substeps of at least ``tau_min``: just the newest) are integrated exactly against the kernel, so the
+    exponentials are never evaluated closer than ``tau_min``, whatever the next step.  Up to
+    ``RECENT_CAPACITY`` (64) intervals are kept exact; more than that within ``tau_min`` folds the oldest
+    early, where the kernel's accuracy below ``tau_min`` then applies to it.  Accuracy is set by the kernel
+    (:class:`SoeKernel`): relative ``tolerance`` on ``[tau_min, tau_max]``.  Every array is shared with the
+    compiled kernel (``Memory`` in kernel.c), which updates them in place.
     """
 
     def __init__(self, kernel: SoeKernel):
@@ -352,40 +314,62 @@ class FastMemory(AccelerationMemory):
         self.kernel = kernel
         self.u = np.zeros(kernel.size)
         self.backup = np.zeros(kernel.size)   # the kernel's scratch for undoing a diverged step
-        self.u_pointer, self.backup_pointer = _pointer(self.u), _pointer(self.backup)
+        self._rates = np.ascontiguousarray(kernel.rates)
+        self.record = Memory(size=kernel.size, alpha=kernel.alpha, gamma1=math.gamma(1.0 - kernel.alpha),
+                             tau_min=kernel.tau_min, rates=_pointer(self._rates), u=_pointer(self.u),
+                             backup=_pointer(self.backup), dt=math.nan)
+        self._reference = ctypes.byref(self.record)
         self._coefficients: Dict[float, SoeCoefficients] = {}
+        self._in_use: Optional[SoeCoefficients] = None   # kept alive while the record points into it
 
-    def coefficients(self, dt: float) -> SoeCoefficients:
-        """The kernel's arrays for substeps of length ``dt`` (cached)."""
+    def use(self, dt: float) -> None:
+        """Point the record at the coefficients of substeps of length ``dt`` (computed once, then cached)."""
+        record = self.record
+        if dt == record.dt:
+            return
         coef = self._coefficients.get(dt)
         if coef is None:
-            if dt < self.kernel.tau_min * (1.0 - 1e-12):
-                raise ValueError(f"step {dt!r} s is shorter than the fractional memory's smallest supported "
-                                 f"step {self.kernel.tau_min!r} s")
             if len(self._coefficients) >= _CACHE_LIMIT:
                 self._coefficients.clear()
             coef = self._coefficients[dt] = SoeCoefficients(self.kernel, dt)
-        return coef
+        record.decay, record.wdecay, record.fold_p, record.fold_q = coef.decay, coef.wdecay, coef.fold_p, coef.fold_q
+        record.prev_start, record.prev_end = coef.previous
+        record.dt, self._in_use = dt, coef
 
     def history(self, dt: float) -> float:
-        return LIB.fosusp_soe_history(self.kernel.size, self.coefficients(dt).wdecay, self.u_pointer)
+        self.use(dt)
+        return LIB.fosusp_memory_history(self._reference, dt)
 
     def push(self, dt: float, start: float, end: float) -> None:
-        c = self.coefficients(dt)
-        LIB.fosusp_soe_push(self.kernel.size, c.decay, c.p, c.q, self.u_pointer, start, end)
+        self.use(dt)
+        LIB.fosusp_memory_push(self._reference, dt, start, end)
 
     def get_state(self) -> dict:
-        return {"u": self.u.tolist()}
+        record = self.record
+        recent = [[record.length[j], record.start[j], record.end[j], record.age[j]] for j in range(record.recent)]
+        return {"u": self.u.tolist(), "recent": recent}
 
     def set_state(self, state: dict) -> None:
-        _check_keys(state, {"u"}, "fast-memory")
+        _check_keys(state, {"u", "recent"}, "fast-memory")
         u = _finite_array(state["u"], "u")
         if u.shape != (self.kernel.size,):
             raise ValueError(f"fast-memory state has {u.size} exponentials, this memory has {self.kernel.size}")
+        recent = np.asarray(state["recent"], dtype=float).reshape(-1, 4) if len(state["recent"]) else np.zeros((0, 4))
+        capacity = len(self.record.length)
+        if not (recent.shape[0] <= capacity and np.all(np.isfinite(recent))):
+            raise ValueError(f"fast-memory state entry 'recent' must hold at most {capacity} rows of 4 finite numbers")
+        lengths, ages = recent[:, 0], recent[:, 3]
+        if recent.shape[0] and not (np.all(lengths > 0.0) and ages[-1] == 0.0 and np.all(np.diff(ages) < 0.0)):
+            raise ValueError("fast-memory state entry 'recent' must list intervals of positive length, oldest first, "
+                             "with ages falling to 0 at the newest")
         self.u[:] = u   # in place: the compiled kernel holds the array's address
+        record = self.record
+        record.recent = recent.shape[0]
+        for j, (length, start, end, age) in enumerate(recent):
+            record.length[j], record.start[j], record.end[j], record.age[j] = length, start, end, age
 
     @property
     def state_bytes(self) -> int:
-        # the history vector, its backup and the kernel (rates, weights); the cached coefficient arrays
-        # derive from the kernel and the step (four arrays per step length) and are not state
-        return 8 * 4 * self.kernel.size
+        # the history vector, its backup and the kernel (rates, weights), and the recent intervals; the cached
+        # coefficient arrays derive from the kernel and the step (four arrays per step length) and are not state
+        return 8 * 4 * self.kernel.size + 8 * 4 * len(self.record.length)

@@ -22,9 +22,39 @@ enum { MODE_MIN = 0, MODE_MAX = 1, MODE_SLIDING = 2 };
 enum { VALVE_PASSIVE = 0, VALVE_IDEAL = 1, VALVE_LAGGED = 2 };
 enum { STEP_OK = 0, STEP_DIVERGED = 1, STEP_HISTORY_FAILED = 2 };
 
+/* most recent intervals the fast memory integrates exactly (see Memory) */
+#define RECENT_CAPACITY 64
+
 /* history callbacks of the exact (full-history) memory, which lives in Python */
 typedef int (*history_fn)(double dt, double *out);          /* I^beta of the committed past at t + dt */
 typedef int (*push_fn)(double dt, double start, double end); /* commit one interval */
+
+/* The fast fractional memory: I^beta g of the committed past, g piecewise linear.
+   The past is split at the end of the oldest recent interval.  Before it, the sum of exponentials:
+   u_i = integral of g(t') exp(-s_i (t - t')) over that past, t the current node, accurate while every
+   distance it is evaluated at is at least tau_min.  After it, the recent intervals, integrated exactly
+   against the kernel: an interval joins the exponentials (is folded) once it ended at least tau_min
+   before the node, so the exponentials are never asked for a shorter distance, whatever the next step.
+   With substeps of at least tau_min only the newest interval is recent; shorter ones stay exact until
+   they age.  More than RECENT_CAPACITY of them within tau_min: the two neighbours shortest together are
+   joined into one linear piece (merge_shortest).
+   The owner (fractional_memory.FastMemory) holds the arrays and sets the coefficients of the substep
+   length dt before a substep of that length. */
+typedef struct {
+    int size;                     /* number of exponentials */
+    double alpha, gamma1;         /* kernel tau^-alpha / Gamma(1 - alpha); gamma1 = Gamma(1 - alpha) */
+    double tau_min;               /* shortest distance the exponentials are accurate at */
+    const double *rates;          /* s_i */
+    double *u, *backup;           /* the history vector; scratch for undoing a diverged step */
+    /* coefficients of the substep length dt */
+    double dt;
+    const double *decay, *wdecay; /* exp(-s dt), w exp(-s dt) */
+    const double *fold_p, *fold_q; /* folding an interval of length dt that ended dt ago: exp(-s dt) (p, q)(dt) */
+    double prev_start, prev_end;  /* exact weights of such an interval's start and end values dt after the node */
+    /* recent intervals, oldest first: length, values of g at start and end, time from its end to the node */
+    int recent;
+    double length[RECENT_CAPACITY], start[RECENT_CAPACITY], end[RECENT_CAPACITY], age[RECENT_CAPACITY];
+} Memory;
 
 typedef struct {
     /* parameters */
@@ -34,10 +64,7 @@ typedef struct {
     double w_start, w_end;   /* exact weights of the newest interval's start and end values */
     double w_node;           /* w_end of the substep that ended at the current node (for outputs) */
     double valve_decay;      /* exp(-dt / valve_time_constant) (lagged valve) */
-    int soe_size;            /* number of exponentials of the fast memory (0: none) */
-    const double *soe_decay, *soe_p, *soe_q, *soe_wdecay;  /* exp(-s dt), interval weights, w exp(-s dt) */
-    double *soe_u;           /* the fast memory's history vector */
-    double *soe_backup;      /* scratch of soe_size values (undoing a diverged step) */
+    Memory *memory;          /* fast memory (NULL: exact memory or none) */
     history_fn history;      /* exact memory (NULL: fast memory or none) */
     push_fn push;
     /* state */
@@ -63,23 +90,182 @@ typedef struct {
 /* digest of the source this library was compiled from (kernel.py refuses any other) */
 const char *fosusp_kernel_source(void) { return FOSUSP_KERNEL_SOURCE; }
 
-/* Fast memory: contribution of the committed past to I^beta at the end of the next substep,
-   sum_i w_i exp(-s_i dt) u_i. */
-double fosusp_soe_history(int n, const double *wdecay, const double *u)
+/* size of Memory's recent-interval arrays (kernel.py lays out the record with it) */
+int fosusp_recent_capacity(void) { return RECENT_CAPACITY; }
+
+/* Exact moments of the kernel K(tau) = tau^-alpha / Gamma(1 - alpha) over the distances
+   [near, near + length] (near >= 0): out[0] = I0 = int K, out[1] = I1 = int (tau_mid - tau) K.
+   An interval on which g has mean sigma and slope kappa (in time) contributes I0 sigma + I1 kappa.
+   I0 is written with expm1/log1p, and I1 far from the singularity as a series in length / tau_mid,
+   because the closed forms cancel there. */
+void fosusp_interval_moments(double alpha, double gamma1, double near, double length, double *out)
 {
-    double history = 0.0;
-    for (int i = 0; i < n; i++)
-        history += wdecay[i] * u[i];
+    double far = near + length, mid = near + 0.5 * length, a1 = 1.0 - alpha;
+    double i0;
+    if (near > 0.0)
+        i0 = pow(near, a1) * expm1(a1 * log1p(length / near)) / (a1 * gamma1);
+    else
+        i0 = pow(far, a1) / (a1 * gamma1);
+    double r = 0.5 * length / mid, i1;
+    if (r < 1.0 / 16.0) {
+        /* I1 = mid^-alpha / Gamma(1-alpha) sum_{k odd} (alpha)_k / k! 2 r^k / (k + 2) (length/2)^2 */
+        double coefficient = alpha, rk = r, series = 0.0;
+        for (int k = 1; k < 12; k += 2) {
+            if (k > 1)
+                coefficient *= (alpha + k - 2) * (alpha + k - 1) / ((double)(k - 1) * k);
+            series += coefficient * 2.0 * rk / (k + 2);
+            rk *= r * r;
+        }
+        i1 = series * pow(mid, -alpha) * (0.25 * length * length) / gamma1;
+    } else {
+        i1 = (mid * (pow(far, a1) - pow(near, a1)) / a1
+              - (pow(far, 2.0 - alpha) - pow(near, 2.0 - alpha)) / (2.0 - alpha)) / gamma1;
+    }
+    out[0] = i0;
+    out[1] = i1;
+}
+
+/* Exact weights (of the start and end values of g) of an interval of length `length` whose end lies
+   `near` before the time the integral is evaluated at. */
+static void interval_weights(double alpha, double gamma1, double near, double length, double *w_start,
+                             double *w_end)
+{
+    double moments[2];
+    fosusp_interval_moments(alpha, gamma1, near, length, moments);
+    *w_start = 0.5 * moments[0] - moments[1] / length;
+    *w_end = 0.5 * moments[0] + moments[1] / length;
+}
+
+/* Exact memory: I^beta g, dt after the newest of n intervals (oldest first) of lengths lengths[j], on which
+   g has mean sigma[j] and slope kappa[j].  Distances are summed from the lengths, newest first. */
+double fosusp_exact_history(double alpha, double gamma1, int n, double dt, const double *lengths,
+                            const double *sigma, const double *kappa)
+{
+    double moments[2], history = 0.0, near = dt;
+    for (int j = n - 1; j >= 0; j--) {
+        fosusp_interval_moments(alpha, gamma1, near, lengths[j], moments);
+        history += moments[0] * sigma[j] + moments[1] * kappa[j];
+        near += lengths[j];
+    }
     return history;
 }
 
-/* Fast memory: commit an interval on which g goes linearly from start to end,
-   u_i <- exp(-s_i dt) u_i + p_i start + q_i end. */
-void fosusp_soe_push(int n, const double *decay, const double *p, const double *q, double *u,
-                     double start, double end)
+/* Weights (p, q) of an interval of length dt, on which g goes linearly from start to end, in a history
+   value u of rate s referred to the interval's end: p start + q end = int g(t') exp(-s (t_end - t')). */
+static void soe_interval(double s, double dt, double *p, double *q)
 {
-    for (int i = 0; i < n; i++)
-        u[i] = decay[i] * u[i] + p[i] * start + q[i] * end;
+    double z = s * dt;
+    double a = z > 0.0 ? -expm1(-z) / z : 1.0;         /* int_0^1 e^(-z v) dv */
+    double g;                                           /* int_0^1 (1/2 - v) e^(-z v) dv */
+    if (z < 0.1) {
+        double term = 1.0;
+        g = 0.0;
+        for (int k = 1; k < 12; k++) {
+            term *= z / k;
+            g += (k % 2 ? 1.0 : -1.0) * term * k / (2.0 * (k + 1) * (k + 2));
+        }
+    } else {
+        g = 0.5 * (-expm1(-z)) / z - (1.0 - exp(-z) * (1.0 + z)) / (z * z);
+    }
+    *p = dt * (0.5 * a - g);
+    *q = dt * (0.5 * a + g);
+}
+
+/* The fast memory's coefficients of the substep length dt (see Memory), for n rates and weights. */
+void fosusp_soe_coefficients(int n, const double *rates, const double *weights, double dt, double *decay,
+                             double *wdecay, double *fold_p, double *fold_q)
+{
+    for (int i = 0; i < n; i++) {
+        double p, q, d = exp(-rates[i] * dt);
+        soe_interval(rates[i], dt, &p, &q);
+        decay[i] = d;
+        wdecay[i] = weights[i] * d;
+        fold_p[i] = d * p;
+        fold_q[i] = d * q;
+    }
+}
+
+/* Fast memory: I^beta of the committed past at dt after the node (m's coefficients are those of dt). */
+double fosusp_memory_history(const Memory *m, double dt)
+{
+    double history = 0.0;
+    for (int i = 0; i < m->size; i++)
+        history += m->wdecay[i] * m->u[i];
+    if (m->recent == 1 && m->length[0] == dt) {        /* regular steps: the newest interval alone */
+        history += m->prev_start * m->start[0] + m->prev_end * m->end[0];
+    } else {
+        for (int j = 0; j < m->recent; j++) {
+            double ws, we;
+            interval_weights(m->alpha, m->gamma1, m->age[j] + dt, m->length[j], &ws, &we);
+            history += ws * m->start[j] + we * m->end[j];
+        }
+    }
+    return history;
+}
+
+/* Remove recent interval j (the later ones move up). */
+static void drop_recent(Memory *m, int j)
+{
+    size_t later = (size_t)(m->recent - j - 1) * sizeof(double);
+    memmove(m->length + j, m->length + j + 1, later);
+    memmove(m->start + j, m->start + j + 1, later);
+    memmove(m->end + j, m->end + j + 1, later);
+    memmove(m->age + j, m->age + j + 1, later);
+    m->recent -= 1;
+}
+
+/* Move the oldest recent interval into the exponentials (u already refers to the node). */
+static void fold_oldest(Memory *m)
+{
+    double length = m->length[0], start = m->start[0], end = m->end[0], age = m->age[0];
+    for (int i = 0; i < m->size; i++) {
+        double p, q;
+        soe_interval(m->rates[i], length, &p, &q);
+        m->u[i] += exp(-m->rates[i] * age) * (p * start + q * end);
+    }
+    drop_recent(m, 0);
+}
+
+/* All recent intervals are younger than tau_min: join the two neighbours that are shortest together
+   into one linear piece (from the first one's start value to the second one's end value), which keeps
+   the kernel exact and approximates g only over the shortest stretch of time. */
+static void merge_shortest(Memory *m)
+{
+    int best = 0;
+    for (int j = 1; j + 1 < m->recent; j++)
+        if (m->length[j] + m->length[j + 1] < m->length[best] + m->length[best + 1])
+            best = j;
+    m->length[best] += m->length[best + 1];
+    m->end[best] = m->end[best + 1];
+    m->age[best] = m->age[best + 1];
+    drop_recent(m, best + 1);
+}
+
+/* Fast memory: commit a substep of length dt on which g went linearly from start to end. */
+void fosusp_memory_push(Memory *m, double dt, double start, double end)
+{
+    if (m->recent == 1 && m->length[0] == dt && dt >= m->tau_min) {
+        /* regular steps: the interval before ages by dt and is folded; the new one is the newest */
+        double s = m->start[0], e = m->end[0];
+        for (int i = 0; i < m->size; i++)
+            m->u[i] = m->decay[i] * m->u[i] + m->fold_p[i] * s + m->fold_q[i] * e;
+        m->start[0] = start;
+        m->end[0] = end;
+        return;
+    }
+    for (int i = 0; i < m->size; i++)
+        m->u[i] *= m->decay[i];
+    for (int j = 0; j < m->recent; j++)
+        m->age[j] += dt;
+    if (m->recent == RECENT_CAPACITY)
+        merge_shortest(m);
+    int k = m->recent++;
+    m->length[k] = dt;
+    m->start[k] = start;
+    m->end[k] = end;
+    m->age[k] = 0.0;
+    while (m->recent > 1 && m->age[0] >= m->tau_min)
+        fold_oldest(m);
 }
 
 static double reduced_mass(const Car *car) { return car->m1 * car->m2 / (car->m1 + car->m2); }
@@ -98,16 +284,6 @@ void fosusp_right_limit(const Car *car, double x0, double b, double weight, doub
     out[0] = a1;
     out[1] = a1 - ar;
     out[2] = force;
-}
-
-/* Accelerations (a1, a2, F) with the relative motion rigid (ar = 0, the valve sliding). */
-static void sliding_limit(const Car *car, double x0, double *out)
-{
-    double fs = car->c * (car->v1 - car->v2) + car->k1 * (car->x1 - car->x2);
-    double a = -car->kt * (car->x2 - x0) / (car->m1 + car->m2);
-    out[0] = a;
-    out[1] = a;
-    out[2] = -fs - car->m1 * a;
 }
 
 /* The road the valve senses, since_change seconds after the input last changed: the held staircase
@@ -136,9 +312,14 @@ static void change_mode(Car *car, int mode)
     car->mode = mode;
 }
 
-/* Decide the valve at a substep start on the sensed road x0s: the inertance at the start (*b) and at
-   the end (*b_end) of the substep; returns 1 when the relative motion is rigid (sliding regime). */
-static int select_valve(Car *car, double x0s, double *b, double *b_end)
+static double admissible(const Car *car, double b)
+{
+    return fmin(fmax(b, car->b_min), car->b_max);   /* fmax/fmin also turn a NaN into a bound */
+}
+
+/* Decide the valve at a substep start on the sensed road x0s: the inertance at the start (*b); in the
+   sliding regime *b is the equivalent inertance there (see sliding_end for the end of the substep). */
+static void select_valve(Car *car, double x0s, double *b, double *b_end)
 {
     double vr = car->v1 - car->v2;
     if (car->valve == VALVE_IDEAL) {
@@ -156,14 +337,12 @@ static int select_valve(Car *car, double x0s, double *b, double *b_end)
         else
             mode = MODE_SLIDING;
         change_mode(car, mode);
-        if (mode == MODE_SLIDING) {
-            car->command = numerator / base;   /* the equivalent inertance that keeps ar = 0 */
-            *b = *b_end = car->command;
-            return 1;
-        }
-        car->command = mode == MODE_MAX ? car->b_max : car->b_min;
+        if (mode == MODE_SLIDING)   /* the equivalent inertance that keeps ar = 0: in [b_min, b_max) but for rounding */
+            car->command = admissible(car, numerator / base);
+        else
+            car->command = mode == MODE_MAX ? car->b_max : car->b_min;
         *b = *b_end = car->command;
-        return 0;
+        return;
     }
     /* lagged valve: the command from the accelerations at the start, b relaxes towards it */
     double ar;
@@ -178,7 +357,22 @@ static int select_valve(Car *car, double x0s, double *b, double *b_end)
     car->command = car->mode == MODE_MAX ? car->b_max : car->b_min;
     *b = car->b;
     *b_end = car->command + (car->b - car->command) * car->valve_decay;
-    return 0;
+}
+
+/* Sliding regime: the equivalent inertance at the end of a substep of length dt that keeps the relative
+   motion rigid on the sensed road x0s there, from the predictors xs, vs of the trapezoidal rule and the
+   history part `known` of the fractional integral (which is all of it while ar = 0).  The valve can
+   provide only [b_min, b_max]: where the rigid motion would need more or less, the valve stays at that
+   bound, the motion leaves the sliding surface and the next substep's decision takes the mode it is
+   consistent with. */
+static double sliding_end(const Car *car, double x0s, double dt, double xs1, double xs2, double vs1,
+                          double vs2, double known)
+{
+    double quarter = 0.25 * dt * dt, half = 0.5 * dt;
+    double a = -car->kt * (xs2 - x0s) / (car->m1 + car->m2 + quarter * car->kt);   /* common acceleration */
+    double vr = (vs1 + half * a) - (vs2 + half * a), xr = (xs1 + quarter * a) - (xs2 + quarter * a);
+    double force = -car->m1 * a - car->c * vr - car->k1 * xr;
+    return admissible(car, known != 0.0 ? force / known : car->command);
 }
 
 static int finite_state(const Car *car)
@@ -191,13 +385,10 @@ static int finite_state(const Car *car)
 static int substep(Car *car, double x0, double dt, double since_change)
 {
     double b = car->b, b_end = car->b;
-    int rigid = 0;
     double start[3];
     if (car->valve != VALVE_PASSIVE)
-        rigid = select_valve(car, sensed_road(car, since_change), &b, &b_end);
-    if (rigid)
-        sliding_limit(car, x0, start);
-    else if (x0 != car->x0 || b != car->b)
+        select_valve(car, sensed_road(car, since_change), &b, &b_end);
+    if (x0 != car->x0 || b != car->b)
         fosusp_right_limit(car, x0, b, car->w_end, start);
     else {
         start[0] = car->a1;
@@ -206,8 +397,8 @@ static int substep(Car *car, double x0, double dt, double since_change)
     double a1 = start[0], a2 = start[1];
     double ar_start = a1 - a2;
     double known = car->w_start * ar_start;
-    if (car->soe_size) {
-        known += fosusp_soe_history(car->soe_size, car->soe_wdecay, car->soe_u);
+    if (car->memory) {
+        known += fosusp_memory_history(car->memory, dt);
     } else if (car->history) {
         double history;
         if (car->history(dt, &history))
@@ -221,41 +412,32 @@ static int substep(Car *car, double x0, double dt, double since_change)
     double vs1 = v1 + half * a1, vs2 = v2 + half * a2;
     double xs1 = car->x1 + dt * v1 + quarter * a1;
     double xs2 = car->x2 + dt * v2 + quarter * a2;
-    double n1, n2, frac;
-    if (rigid) {
-        /* sliding valve: ar = 0 over the substep, the car moves as one mass on the tyre spring */
-        n1 = n2 = -kt * (xs2 - x0) / (m1 + m2 + quarter * kt);
-        frac = known;
-    } else {
-        double fs = c * (vs1 - vs2) + k1 * (xs1 - xs2) + b_end * known;
-        double r2 = fs - kt * (xs2 - x0);
-        double sigma = half * c + quarter * k1 + b_end * car->w_end;
-        double s11 = m1 + sigma, s22 = m2 + sigma + quarter * kt;
-        double det = s11 * s22 - sigma * sigma;
-        n1 = (sigma * r2 - s22 * fs) / det;
-        n2 = (s11 * r2 - sigma * fs) / det;
-        frac = car->w_end * (n1 - n2) + known;
+    if (car->mode == MODE_SLIDING) {
+        /* the valve goes linearly from the equivalent inertance at the start to the one at the end */
+        b_end = sliding_end(car, sensed_road(car, since_change + dt), dt, xs1, xs2, vs1, vs2,
+                            known);
+        car->command = b_end;
     }
+    double fs = c * (vs1 - vs2) + k1 * (xs1 - xs2) + b_end * known;
+    double r2 = fs - kt * (xs2 - x0);
+    double sigma = half * c + quarter * k1 + b_end * car->w_end;
+    double s11 = m1 + sigma, s22 = m2 + sigma + quarter * kt;
+    double det = s11 * s22 - sigma * sigma;
+    double n1 = (sigma * r2 - s22 * fs) / det;
+    double n2 = (s11 * r2 - sigma * fs) / det;
     car->x1 = xs1 + quarter * n1;
     car->x2 = xs2 + quarter * n2;
     car->v1 = vs1 + half * n1;
     car->v2 = vs2 + half * n2;
     car->a1 = n1;
     car->a2 = n2;
-    car->frac = frac;
+    car->frac = car->w_end * (n1 - n2) + known;
     car->x0 = x0;
-    if (rigid) {
-        /* equivalent inertance at the node: the force that keeps ar = 0, over the fractional integral */
-        double force = -m1 * n1 - c * (car->v1 - car->v2) - k1 * (car->x1 - car->x2);
-        if (frac != 0.0)
-            car->b = force / frac;
-    } else {
-        car->b = b_end;
-    }
+    car->b = b_end;
     /* commit the interval to the memory */
     double ar_end = n1 - n2;
-    if (car->soe_size) {
-        fosusp_soe_push(car->soe_size, car->soe_decay, car->soe_p, car->soe_q, car->soe_u, ar_start, ar_end);
+    if (car->memory) {
+        fosusp_memory_push(car->memory, dt, ar_start, ar_end);
     } else if (car->push) {
         if (car->push(dt, ar_start, ar_end))
             return STEP_HISTORY_FAILED;
@@ -271,8 +453,11 @@ int fosusp_advance(Car *car)
     double x0 = car->input_x0, dt = car->substep, duration = car->duration;
     long long n = car->substeps;
     Car before = *car;
-    if (car->soe_size)
-        memcpy(car->soe_backup, car->soe_u, (size_t)car->soe_size * sizeof(double));
+    Memory *memory = car->memory, memory_before;
+    if (memory) {
+        memory_before = *memory;
+        memcpy(memory->backup, memory->u, (size_t)memory->size * sizeof(double));
+    }
     if (x0 != car->stair) {
         car->stair_length = car->time - car->stair_start;
         car->stair_before = car->stair;
@@ -291,8 +476,10 @@ int fosusp_advance(Car *car)
     if (status != STEP_OK) {
         double time = car->time, x1 = car->x1, x2 = car->x2;
         *car = before;
-        if (car->soe_size)
-            memcpy(car->soe_u, car->soe_backup, (size_t)car->soe_size * sizeof(double));
+        if (memory) {
+            *memory = memory_before;
+            memcpy(memory->u, memory->backup, (size_t)memory->size * sizeof(double));
+        }
         car->failed_time = time;
         car->failed_x1 = x1;
         car->failed_x2 = x2;
@@ -310,8 +497,6 @@ void fosusp_outputs(const Car *car, double *out, long long *counts)
         limit[0] = car->a1;
         limit[1] = car->a2;
         limit[2] = -car->m1 * car->a1 - car->c * (car->v1 - car->v2) - car->k1 * (car->x1 - car->x2);
-    } else if (car->mode == MODE_SLIDING) {
-        sliding_limit(car, x0, limit);
     } else {
         fosusp_right_limit(car, x0, car->b, car->w_node, limit);
     }

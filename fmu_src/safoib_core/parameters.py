@@ -87,7 +87,8 @@ PARAMETERS: List[ParameterSpec] = [
     ParameterSpec("fractional_memory", FAST, "", "0 = fast sum-of-exponentials memory, 1 = exact full history",
                   integer=True, choices={FAST: "fast", EXACT: "exact"}),
     ParameterSpec("memory_tolerance", 1e-10, "1",
-                  "relative accuracy of the fast memory's kernel on [internal_step/64, memory_horizon]",
+                  "relative accuracy of the fast memory (its exponentials cover the past from internal_step/64 to "
+                  "memory_horizon ago; younger intervals are integrated exactly)",
                   1e-14, 1e-3),
     ParameterSpec("memory_horizon", 3600.0, "s",
                   "longest past the fast memory represents to memory_tolerance; older history fades slowly",
@@ -96,8 +97,9 @@ PARAMETERS: List[ParameterSpec] = [
 
 SPECS: Dict[str, ParameterSpec] = {p.name: p for p in PARAMETERS}
 
-#: substeps shorter than internal_step / MIN_STEP_DIVISOR are refused (the fast kernel's lower limit)
-MIN_STEP_DIVISOR = 64.0
+#: the fast memory's exponentials are accurate down to internal_step / MEMORY_RANGE_DIVISOR; the intervals
+#: younger than that are integrated exactly, so shorter substeps need no smaller kernel range
+MEMORY_RANGE_DIVISOR = 64.0
 
 
 @dataclass(frozen=True)

@@ -69,7 +69,7 @@ from typing import Dict, Optional, Tuple
 from . import kernel
 from .fractional_memory import AccelerationMemory, ExactMemory, FastMemory, SoeKernel
 from .kernel import LIB, MAX, MIN, SLIDING
-from .parameters import EXACT, MAX_ROAD_INPUT, MIN_STEP_DIVISOR, SuspensionParameters
+from .parameters import EXACT, MAX_ROAD_INPUT, MEMORY_RANGE_DIVISOR, SuspensionParameters
 
 
 class InputError(ValueError):
@@ -94,7 +94,7 @@ def build_memory(p: SuspensionParameters) -> Optional[AccelerationMemory]:
     alpha = p.mu - 1.0
     if p.fractional_memory == EXACT:
         return ExactMemory(alpha)
-    kernel = SoeKernel.build(alpha, p.internal_step / MIN_STEP_DIVISOR, p.memory_horizon, p.memory_tolerance)
+    kernel = SoeKernel.build(alpha, p.internal_step / MEMORY_RANGE_DIVISOR, p.memory_horizon, p.memory_tolerance)
     return FastMemory(kernel)
 
 
@@ -132,6 +132,7 @@ class QuarterCar:
             record.valve = kernel.LAGGED if params.valve_time_constant > 0.0 else kernel.IDEAL
         record.mode, record.b, record.command = MAX, params.b_max, params.b_max
         record.dt = params.internal_step
+        record.duration = math.nan   # no step planned yet: the first call plans (and checks) its length
         self._reference = ctypes.byref(record)
         self._limit = (ctypes.c_double * 3)()
         self._reals = (ctypes.c_double * _FIRST_INTEGER)()
@@ -139,11 +140,9 @@ class QuarterCar:
         self._advance, self._evaluate = LIB.fosusp_advance, LIB.fosusp_outputs
         self._output_cache: Optional[tuple] = None   # (x0, outputs)
         self._plans: Dict[float, Tuple[int, float]] = {}
-        self._keep = None                        # what the record points into for that length
         self._exact_error: Optional[list] = None  # exact memory: the exception a callback met
         if isinstance(self.memory, FastMemory):
-            record.soe_size = self.memory.kernel.size
-            record.soe_u, record.soe_backup = self.memory.u_pointer, self.memory.backup_pointer
+            record.memory = ctypes.pointer(self.memory.record)
         elif isinstance(self.memory, ExactMemory):
             self._exact_error = [None]
             record.history, record.push = self._exact_callbacks()
@@ -227,10 +226,6 @@ class QuarterCar:
             raise InputError(f"communication step size = {duration!r} s is not allowed; it must be finite and > 0")
         n = max(1, math.ceil(duration / h - 1e-9))
         dt = duration / n
-        if dt < h / MIN_STEP_DIVISOR * (1.0 - 1e-12):
-            raise InputError(f"communication step size = {duration!r} s is not allowed; it must be at least "
-                             f"internal_step/{MIN_STEP_DIVISOR:g} = {h / MIN_STEP_DIVISOR!r} s (lower internal_step "
-                             f"for shorter steps)")
         if n > 10_000_000:
             raise InputError(f"communication step size = {duration!r} s is not allowed; it would take {n} "
                              f"internal steps (more than 1e7 per call)")
@@ -247,8 +242,7 @@ class QuarterCar:
         else:
             record.w_start, record.w_end = self.memory.weights(dt)
         if isinstance(self.memory, FastMemory):
-            coef = self._keep = self.memory.coefficients(dt)
-            record.soe_decay, record.soe_p, record.soe_q, record.soe_wdecay = coef.decay, coef.p, coef.q, coef.wdecay
+            self.memory.use(dt)
         if self.p.valve_time_constant > 0.0:
             record.valve_decay = math.exp(-dt / self.p.valve_time_constant)
         record.substep = dt
