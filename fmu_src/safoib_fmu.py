@@ -35,9 +35,10 @@ OUTPUTS = [
     ("relative_acceleration", "m/s2", "continuous", True, "relative acceleration ar = x1'' - x2''"),
     ("inerter_force", "N", "continuous", True, "inerter force F = b D^mu xr"),
     ("inertance", "kg", "continuous", False,
-     "inertance b the valve currently provides (the equivalent inertance while sliding)"),
+     "inertance b the valve currently provides, always in [b_min, b_max] (the equivalent inertance while sliding)"),
     ("inertance_command", "kg", "continuous", False,
-     "inertance the AVS law commands (equal to inertance for the ideal valve, valve_time_constant = 0)"),
+     "inertance the valve is told to provide: b_max, b_min, or the equivalent inertance while sliding "
+     "(equal to inertance for the ideal valve; with valve_time_constant > 0 the command inertance follows)"),
     ("inertance_state", "", "discrete", False,
      "1 while the valve is commanded to b_max, 0 otherwise (b_min or sliding)"),
     ("valve_sliding", "", "discrete", False,

@@ -193,7 +193,7 @@ def test_bad_inputs_and_steps_are_refused_and_the_instance_survives(session):
     fmu.doStep(0.0, 1e-3)
     before = fmu.getReal([session.vr["x1"], session.vr["x2"]])
     cases = [(math.nan, 1e-3, "x0 = nan"), (math.inf, 1e-3, "x0 = inf"), (0.01, 0.0, "step size = 0.0"),
-             (0.01, -1e-3, "step size = -0.001"), (0.01, 1e-7, "at least internal_step")]
+             (0.01, -1e-3, "step size = -0.001")]
     for value, step, words in cases:
         session.log.clear()
         fmu.setReal([x0], [value])

@@ -173,3 +173,32 @@ def test_invalid_construction_is_refused_with_the_value():
     with pytest.raises(ValueError, match="tolerance"):
         SoeKernel.build(0.5, 1e-3, 10.0, 0.5)
 
+
+
+@pytest.mark.parametrize("mu", [1.2, 1.7, 1.99])
+def test_steps_far_below_the_kernel_range_keep_the_accuracy(mu):
+    """1 ms steps with steps of 1e-7 s and 1e-13 s between them and bursts of 1000 steps of
+    3 ns (more intervals within the kernel's range tau_min = 1 ms/64 than the memory keeps apart, so the
+    shortest neighbours are joined): the fast memory agrees with the exact one to 1e-9 of the peak
+    (measured 2e-12 or less) and both with the analytic integral as on the regular grid (limits as above)."""
+    steps = []
+    for k in range(1500):
+        steps.append(1e-3)
+        steps += [1e-7] * (k % 37 == 5) + [1e-13] * (k % 53 == 7) + [3e-9] * 1000 * (k % 431 == 9)
+    memories = (fast(mu, 1e-3), ExactMemory(mu - 1.0))
+    t, values, checked = 0.0, [[], []], []
+    for k, h in enumerate(steps):
+        s, e = OMEGA ** 2 * math.cos(OMEGA * t), OMEGA ** 2 * math.cos(OMEGA * (t + h))
+        for memory, out in zip(memories, values):
+            w_start, w_end = memory.weights(h)
+            out.append(w_end * e + w_start * s + memory.history(h))
+            memory.push(h, s, e)
+        t += h
+        if k % 97 == 96:
+            checked.append((k, t))
+    fast_values, exact_values = np.array(values[0]), np.array(values[1])
+    assert np.max(np.abs(fast_values - exact_values)) <= 1e-9 * np.max(np.abs(exact_values))
+    limit = {1.2: 7e-6, 1.7: 6e-6, 1.99: 5e-7}[mu]
+    reference_values = np.array([reference(mu, time) for _, time in checked])
+    scale = np.max(np.abs(reference_values))
+    assert np.max(np.abs(fast_values[[k for k, _ in checked]] - reference_values)) < limit * scale

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
-from safoib_core.quarter_car import InputError, QuarterCar
+from safoib_core.quarter_car import OUTPUT_NAMES, InputError, QuarterCar
 
 
 def test_parameter_table_and_dataclass_agree():
@@ -213,6 +213,8 @@ def test_a_diverging_step_is_undone_with_its_memory(memory):
     car = QuarterCar(SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05, fractional_memory=memory))
     for k in range(40):
         car.advance(0.01 * math.sin(0.3 * k), 1e-3)
+    for _ in range(3):   # short steps: the fast memory holds several recent intervals
+        car.advance(0.0, 1e-7)
     car.v1 = 1e308   # finite, but the next step overflows
     before = car.get_state()
     with pytest.raises(DivergenceError, match="non-finite in the step to t = 0.041"):
@@ -251,3 +253,37 @@ def test_a_kernel_compiled_from_another_source_is_refused(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode != 0
     assert "was built from another kernel.c" in proc.stderr and "fosusp build" in proc.stderr, proc.stderr
+
+
+SLIDING_DESIGNS = [(1.7, 0.1, 0.0), (1.3, 0.5, 0.0), (1.05, 0.5, 0.2), (1.9, 0.5, 0.2), (1.99, 0.3, 0.1)]
+
+
+@pytest.mark.parametrize("mu, lambda_max, lambda_min", SLIDING_DESIGNS)
+@pytest.mark.parametrize("internal_step", [5e-4, 1e-4])
+def test_the_valve_provides_only_the_inertances_it_has(mu, lambda_max, lambda_min, internal_step):
+    """Over the optimiser's box, on 3 Hz and 10 Hz harmonic roads and a rough random one, at 2 and 10
+    internal steps per 1 ms communication step: the inertance never leaves [b_min, b_max] (not even by
+    rounding), the inerter force is that inertance times the fractional integral (1e-9 of the peak force;
+    measured 1e-12 relative), the ideal valve's command is the inertance it provides, and the sliding regime
+    does occur (so the bounds are tested where they matter)."""
+    params = SuspensionParameters(mu=mu, lambda_max=lambda_max, lambda_min=lambda_min, internal_step=internal_step)
+    t = 1e-3 * np.arange(3000)
+    rng = np.random.default_rng(11)
+    roads = {"3 Hz": 0.01 * np.cos(2 * np.pi * 3.0 * t), "10 Hz": 0.005 * np.cos(2 * np.pi * 10.0 * t),
+             "rough": np.cumsum(rng.standard_normal(t.size)) * 3e-4}
+    sliding = 0
+    for name, values in roads.items():
+        car = QuarterCar(params)
+        force_error, peak = 0.0, 0.0
+        for k in range(t.size - 1):
+            car.advance(0.5 * (values[k] + values[k + 1]), 1e-3)
+            for x0 in (0.5 * (values[k] + values[k + 1]), values[k + 1]):   # held value, and the next one set
+                out = dict(zip(OUTPUT_NAMES, car.output_values(float(x0))))
+                assert params.b_min <= out["inertance"] <= params.b_max, (name, k, out["inertance"])
+                assert out["inertance_command"] == out["inertance"], (name, k)
+            out = dict(zip(OUTPUT_NAMES, car.output_values(float(0.5 * (values[k] + values[k + 1])))))
+            force_error = max(force_error, abs(out["inerter_force"] - car.b * car.frac))
+            peak = max(peak, abs(out["inerter_force"]))
+            sliding += out["valve_sliding"]
+        assert force_error <= 1e-9 * peak, (name, force_error, peak)
+    assert sliding > 0

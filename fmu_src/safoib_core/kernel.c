@@ -227,18 +227,26 @@ static void fold_oldest(Memory *m)
 }
 
 /* All recent intervals are younger than tau_min: join the two neighbours that are shortest together
-   into one linear piece (from the first one's start value to the second one's end value), which keeps
-   the kernel exact and approximates g only over the shortest stretch of time. */
+   into the one linear piece with the same integral and first moment (the least-squares line through
+   both), which keeps the kernel exact and approximates g only over the shortest stretch of time. */
 static void merge_shortest(Memory *m)
 {
-    int best = 0;
-    for (int j = 1; j + 1 < m->recent; j++)
-        if (m->length[j] + m->length[j + 1] < m->length[best] + m->length[best + 1])
-            best = j;
-    m->length[best] += m->length[best + 1];
-    m->end[best] = m->end[best + 1];
-    m->age[best] = m->age[best + 1];
-    drop_recent(m, best + 1);
+    int j = 0;
+    for (int k = 1; k + 1 < m->recent; k++)
+        if (m->length[k] + m->length[k + 1] < m->length[j] + m->length[j + 1])
+            j = k;
+    double l1 = m->length[j], l2 = m->length[j + 1], length = l1 + l2;
+    double mean1 = 0.5 * (m->start[j] + m->end[j]), mean2 = 0.5 * (m->start[j + 1] + m->end[j + 1]);
+    double rise1 = m->end[j] - m->start[j], rise2 = m->end[j + 1] - m->start[j + 1];
+    double mean = (l1 * mean1 + l2 * mean2) / length;
+    /* first moment about the joint midpoint: the pieces' means at their own midpoints plus their slopes */
+    double moment = l1 * mean1 * (-0.5 * l2) + l2 * mean2 * (0.5 * l1) + (rise1 * l1 * l1 + rise2 * l2 * l2) / 12.0;
+    double rise = 12.0 * moment / (length * length);
+    m->length[j] = length;
+    m->start[j] = mean - 0.5 * rise;
+    m->end[j] = mean + 0.5 * rise;
+    m->age[j] = m->age[j + 1];
+    drop_recent(m, j + 1);
 }
 
 /* Fast memory: commit a substep of length dt on which g went linearly from start to end. */
