@@ -7,8 +7,7 @@ machine checks, validation messages, and the FMU state with its serialisation.  
 """
 from __future__ import annotations
 
-import hashlib
-import json
+import ctypes
 import operator
 from collections import OrderedDict
 from typing import Any, Dict, Optional
@@ -18,8 +17,9 @@ from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variabili
 from pythonfmu.enums import Fmi2Status
 
 from fmi_description import add_units, escape_log
-from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
-from safoib_core.quarter_car import OUTPUT_NAMES, DivergenceError, InputError, QuarterCar
+from safoib_core.parameters import NAMES, PARAMETERS, ParameterError, SuspensionParameters
+from safoib_core.quarter_car import (OUTPUT_NAMES, DivergenceError, InputError, QuarterCar, StateError,
+                                     restore_state, save_state)
 
 # name, unit, causality-independent variability, direct dependency on the input x0, description
 OUTPUTS = [
@@ -55,7 +55,8 @@ UNITS = {
     "m/s2": {"m": 1, "s": -2}, "1": {},
 }
 
-STATE_HEADER = b"fosusp.SAFOIBSuspension state v1\n"
+#: the FMI phase a serialised state records (the model core keeps it for its packagings alike)
+INSTANTIATED, INITIALIZED, TERMINATED = 0, 1, 2
 
 
 class _VariableTable(OrderedDict):
@@ -208,11 +209,10 @@ class SAFOIBSuspension(Fmi2Slave):
             self._error(f"parameter refused: {exc}")
             raise
         try:
-            self._car = QuarterCar(params)
+            self._car = QuarterCar(params, start_time=self._start_time)
         except Exception as exc:  # a set the ranges allow but the numerics cannot build: say which
             self._error(f"parameter refused: the model could not be built from {self._values}: {exc}")
             raise
-        self._car.time = self._start_time
         self._initialized = True
         self._cache = None
 
@@ -226,7 +226,7 @@ class SAFOIBSuspension(Fmi2Slave):
                         if car is None or not self._initialized else
                         "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
-        now = car.record.time
+        now = car.time
         if not abs(current_time - now) <= 1e-9 * max(1.0, abs(now)):  # NaN-safe
             self._error(f"doStep at current time {current_time!r} s, but the FMU is at {now!r} s")
             return False
@@ -242,50 +242,31 @@ class SAFOIBSuspension(Fmi2Slave):
         return True
 
     # --- FMU state ---------------------------------------------------------------------------------
-    def _get_fmu_state(self) -> Dict[str, Any]:
-        return {"parameters": dict(self._values), "x0": self._x0, "start_time": self._start_time,
-                "initialized": self._initialized, "terminated": self._terminated,
-                "car": None if self._car is None else self._car.get_state()}
+    def _get_fmu_state(self) -> bytes:
+        """The state in the model core's serialised format (the native FMU reads and writes the same)."""
+        phase = TERMINATED if self._terminated else INITIALIZED if self._initialized else INSTANTIATED
+        values = (ctypes.c_double * len(NAMES))(*(float(self._values[name]) for name in NAMES))
+        return save_state(values, self._car, self._x0, self._start_time, phase)
 
-    def _set_fmu_state(self, state: Dict[str, Any]):
+    def _set_fmu_state(self, state: bytes):
         try:
-            if "invalid" in state:
-                raise ValueError(state["invalid"])
-            values = dict(state["parameters"])
-            car = None
-            if state["car"] is not None:
-                car = QuarterCar(SuspensionParameters(**values))
-                car.set_state(state["car"])
-            x0 = float(state["x0"])
-            start_time = float(state["start_time"])
-            initialized = bool(state["initialized"])
-            terminated = bool(state["terminated"])
-        except (KeyError, TypeError, ValueError, AttributeError) as exc:
-            self._error(f"FMU state refused: it is corrupted or not a state of this model ({exc!r})")
+            parameters, car, x0, start_time, phase = restore_state(state)
+            if phase not in (INSTANTIATED, INITIALIZED, TERMINATED) or (car is None) != (phase == INSTANTIATED):
+                raise StateError(f"its phase {phase} does not match its model ({'none' if car is None else 'present'})")
+        except (StateError, MemoryError, TypeError) as exc:
+            self._error(f"FMU state refused: {exc}")
             raise ValueError("invalid FMU state") from exc
-        self._values, self._car, self._x0 = values, car, x0
-        self._start_time, self._initialized, self._cache = start_time, initialized, None
-        self._terminated = terminated
+        self._values = {name: getattr(parameters, name) for name in NAMES}
+        self._car, self._x0, self._start_time, self._cache = car, x0, start_time, None
+        self._initialized, self._terminated = phase != INSTANTIATED, phase == TERMINATED
 
     @staticmethod
-    def _fmu_state_to_bytes(state: Dict[str, Any]) -> bytes:
-        payload = json.dumps(state, sort_keys=True, allow_nan=False).encode("utf-8")
-        return STATE_HEADER + hashlib.sha256(payload).hexdigest().encode("ascii") + b"\n" + payload
+    def _fmu_state_to_bytes(state: bytes) -> bytes:
+        return state
 
     @staticmethod
-    def _fmu_state_from_bytes(state: bytes) -> Dict[str, Any]:
-        """Parse serialised state; a damaged buffer yields ``{"invalid": reason}`` for _set_fmu_state to report."""
-        data = bytes(state)
-        if not data.startswith(STATE_HEADER):
-            return {"invalid": f"serialised state does not start with the header {STATE_HEADER!r}"}
-        digest, _, payload = data[len(STATE_HEADER):].partition(b"\n")
-        if hashlib.sha256(payload).hexdigest().encode("ascii") != digest:
-            return {"invalid": f"serialised state of {len(data)} bytes fails its checksum (truncated or altered)"}
-        try:
-            state = json.loads(payload.decode("utf-8"))
-        except ValueError as exc:  # JSONDecodeError and UnicodeDecodeError
-            return {"invalid": f"serialised state payload is not UTF-8 JSON ({exc})"}
-        return state if isinstance(state, dict) else {"invalid": "serialised state payload is not a JSON object"}
+    def _fmu_state_from_bytes(state: bytes) -> bytes:
+        return bytes(state)
 
     # --- model description -------------------------------------------------------------------------
     def to_xml(self, model_options: Dict[str, str] = dict()) -> Element:

@@ -29,8 +29,19 @@ FMU_NAME = "SAFOIBSuspension.fmu"
 PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "documentation")
 
 
-KERNEL_SOURCE = SOURCE / "safoib_core" / "kernel.c"
-KERNEL_LIBRARY = KERNEL_SOURCE.with_name("_kernel.so")
+def _core_sources():
+    """The model core's source list and digest (``fmu_src/safoib_core/sources.py``, read without loading the
+    core, whose library this module builds)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_fosusp_core_sources", SOURCE / "safoib_core" / "sources.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+CORE = _core_sources()
+KERNEL_LIBRARY = CORE.LIBRARY
 
 
 def digest_files(files: Iterable[Path], root: Path) -> str:
@@ -100,29 +111,30 @@ def is_current(target: Path, digest: str) -> bool:
 
 
 def compile_kernel() -> Path:
-    """Compile the model's kernel into ``_kernel.so`` unless it was compiled from the current source.
+    """Compile the model core into ``_kernel.so`` unless it was compiled from the current sources.
 
-    The library embeds the SHA-256 of the source it was compiled from (the loader refuses any other);
+    The library embeds the SHA-256 of the sources it was compiled from (the loader refuses any other);
     a stamp beside it records the same digest for this check.  IEEE arithmetic: no fast-math, no
     contraction into fused multiply-adds, so results do not depend on the compiler's choices.
     Raises RuntimeError with the compiler's message when compiling fails.
     """
-    digest = hashlib.sha256(KERNEL_SOURCE.read_bytes()).hexdigest()
+    digest = CORE.source_digest()
     stamp = KERNEL_LIBRARY.with_name(KERNEL_LIBRARY.name + ".sha256")
     if KERNEL_LIBRARY.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
         return KERNEL_LIBRARY
     compiler = os.environ.get("CC", "cc")
     scratch = KERNEL_LIBRARY.with_name(f".{KERNEL_LIBRARY.name}.{os.getpid()}")
     command = [compiler, "-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
-               f'-DFOSUSP_KERNEL_SOURCE="{digest}"', "-o", str(scratch), str(KERNEL_SOURCE), "-lm"]
+               "-fvisibility=hidden", f'-DFOSUSP_SOURCE_DIGEST="{digest}"', "-o", str(scratch),
+               *(str(path) for path in CORE.SOURCES), "-lm"]
     try:
         proc = subprocess.run(command, capture_output=True, text=True)
     except FileNotFoundError:
         raise RuntimeError(f"no C compiler {compiler!r} found: building the FMU compiles its kernel "
-                           f"{KERNEL_SOURCE}; install one (e.g. apt-get install gcc) or name it in $CC") from None
+                           f"{CORE.SOURCES[0].parent}; install one (e.g. apt-get install gcc) or name it in $CC") from None
     if proc.returncode != 0:
         scratch.unlink(missing_ok=True)
-        raise RuntimeError(f"compiling {KERNEL_SOURCE} failed ({' '.join(command)}):\n{proc.stderr.strip()}")
+        raise RuntimeError(f"compiling the model core failed ({' '.join(command)}):\n{proc.stderr.strip()}")
     os.replace(scratch, KERNEL_LIBRARY)   # atomic: a process that loaded the old library keeps its copy
     stamp.write_text(digest + "\n")
     return KERNEL_LIBRARY

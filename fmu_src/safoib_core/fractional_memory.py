@@ -27,8 +27,9 @@ at its end and then commits its own with :meth:`AccelerationMemory.push`.  The c
   are accurate only for distances of at least ``tau_min``; the intervals that ended less than
   ``tau_min`` ago are integrated exactly, so steps of any length, however irregular, keep the accuracy.
 
-The interval integrals (the exact moments of the kernel) are computed once, by the compiled kernel,
-for both memories.
+Both memories are the model core's (``kernel.c``, the kernel's construction in ``soe.c``); this module
+wraps them one interval at a time, for their tests and benchmarks.  The quarter car steps with the
+same code inside its compiled step (:mod:`quarter_car`).
 
 mu = 2 (beta = 0) is the ordinary inerter and needs no memory (see :mod:`quarter_car`).
 """
@@ -37,37 +38,17 @@ from __future__ import annotations
 import ctypes
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
-from typing import Dict, Optional, Tuple
+from typing import Tuple
 
 import numpy as np
-from scipy import special
 
-from .kernel import LIB, Memory
-
-#: largest number of distinct step sizes whose coefficients a memory keeps cached
-_CACHE_LIMIT = 32
+from .kernel import LIB, OK
 
 
 def _check_alpha(alpha: float) -> float:
     if not (isinstance(alpha, (int, float)) and 0.0 < alpha < 1.0):
         raise ValueError(f"fractional order alpha = {alpha!r} must satisfy 0 < alpha < 1")
     return float(alpha)
-
-
-def _check_keys(state: dict, expected: set, what: str) -> None:
-    """ValueError unless the state dict ``state`` has exactly the ``expected`` keys."""
-    if not isinstance(state, dict) or set(state) != expected:
-        found = sorted(state) if isinstance(state, dict) else type(state).__name__
-        raise ValueError(f"{what} state must have exactly the entries {sorted(expected)}; it has {found}")
-
-
-def _finite_array(values, name: str) -> np.ndarray:
-    """A 1-D float array of finite values from a state, or ValueError naming the entry."""
-    array = np.asarray(values, dtype=float)
-    if array.ndim != 1 or not np.all(np.isfinite(array)):
-        raise ValueError(f"memory state entry {name!r} must be a list of finite numbers")
-    return array
 
 
 def interval_moments(alpha: float, near: float, length: float) -> Tuple[float, float]:
@@ -82,65 +63,38 @@ def interval_moments(alpha: float, near: float, length: float) -> Tuple[float, f
     return out[0], out[1]
 
 
-@dataclass(frozen=True)
 class SoeKernel:
-    """Sum-of-exponentials approximation ``K(tau) ~ sum_i weights_i exp(-rates_i tau)``.
+    """Sum-of-exponentials approximation ``K(tau) ~ sum_i weights_i exp(-rates_i tau)`` (the core's, soe.c).
 
-    Built from the trapezoidal rule in ``x = log s`` applied to the Laplace representation
-    ``K(tau) = sin(pi alpha)/pi * int e^(alpha x) exp(-e^x tau) dx``, with every node below the
-    truncation lumped into one moment-matched exponential.  It is accurate to relative ``tolerance`` for
-    ``tau`` in ``[tau_min, tau_max]`` and degrades slowly (it under-weights the far past) beyond ``tau_max``.
-    Construction costs well under a millisecond, so every fractional order can have its own kernel.
+    Accurate to relative ``tolerance`` for ``tau`` in ``[tau_min, tau_max]``; it degrades slowly (it
+    under-weights the far past) beyond ``tau_max``.  Construction takes microseconds, so every fractional
+    order can have its own kernel.  Owns the core's fast-memory record the kernel lives in.
     """
 
-    alpha: float
-    tau_min: float
-    tau_max: float
-    tolerance: float
-    rates: np.ndarray
-    weights: np.ndarray
-
-    @classmethod
-    def build(cls, alpha: float, tau_min: float, tau_max: float, tolerance: float) -> "SoeKernel":
+    def __init__(self, alpha: float, tau_min: float, tau_max: float, tolerance: float):
         alpha = _check_alpha(alpha)
         if not (0.0 < tau_min < tau_max and math.isfinite(tau_max)):
             raise ValueError(f"SOE range [{tau_min!r}, {tau_max!r}] must satisfy 0 < tau_min < tau_max < inf")
         if not (1e-15 <= tolerance <= 1e-2):
             raise ValueError(f"SOE tolerance = {tolerance!r} must lie in [1e-15, 1e-2]")
-        eps = tolerance / 3.0  # split the budget over discretisation, top and bottom truncation
-        # step in x: Poisson-summation error 2 |Gamma(alpha + i 2 pi / h)| / Gamma(alpha) <= eps
-        lg_alpha = special.gammaln(alpha)
+        self.alpha, self.tau_min, self.tau_max, self.tolerance = alpha, tau_min, tau_max, tolerance
+        self.handle = LIB.fosusp_fast_memory_new(alpha, tau_min, tau_max, tolerance)
+        if not self.handle:
+            raise MemoryError("the fast memory could not be allocated")
+        rates, weights = ctypes.POINTER(ctypes.c_double)(), ctypes.POINTER(ctypes.c_double)()
+        size = LIB.fosusp_fast_memory_kernel(self.handle, ctypes.byref(rates), ctypes.byref(weights))
+        self.rates = np.ctypeslib.as_array(rates, (size,)).copy()
+        self.weights = np.ctypeslib.as_array(weights, (size,)).copy()
 
-        def aliasing(h: float) -> float:
-            return math.log(2.0) + special.loggamma(complex(alpha, 2.0 * math.pi / h)).real - lg_alpha
+    @classmethod
+    def build(cls, alpha: float, tau_min: float, tau_max: float, tolerance: float) -> "SoeKernel":
+        """The kernel for order ``alpha`` on ``[tau_min, tau_max]`` to ``tolerance`` (one per memory)."""
+        return cls(alpha, tau_min, tau_max, tolerance)
 
-        lo, hi = 1e-3, 5.0
-        for _ in range(60):
-            h = 0.5 * (lo + hi)
-            if aliasing(h) > math.log(eps):
-                hi = h
-            else:
-                lo = h
-        h = lo
-        # top: drop rates whose contribution at tau_min is below eps (regularised upper incomplete gamma);
-        # for alpha -> 0 every rate qualifies and the inverse underflows, so keep rates up to 1/tau_min
-        x_hi = math.log(max(special.gammainccinv(alpha, eps), 1.0) / tau_min)
-        # bottom: the lumped node is exact to first order; its second moment sets the cut
-        y = (2.0 * eps * (alpha + 2.0) * math.gamma(alpha)) ** (1.0 / (alpha + 2.0))
-        x_lo = math.log(y / tau_max)
-        n = int(math.ceil((x_hi - x_lo) / h)) + 1
-        x = x_lo + h * np.arange(n)
-        scale = math.sin(math.pi * alpha) / math.pi
-        rates = np.exp(x)
-        weights = scale * h * np.exp(alpha * x)
-        # lumped tail: nodes x_lo - j h, j >= 1 (geometric sums of their weight and first moment)
-        q0 = math.exp(-alpha * h)
-        q1 = math.exp(-(alpha + 1.0) * h)
-        w_tail = scale * h * math.exp(alpha * x_lo) * q0 / (1.0 - q0)
-        m_tail = scale * h * math.exp((alpha + 1.0) * x_lo) * q1 / (1.0 - q1)
-        rates = np.concatenate(([m_tail / w_tail], rates))
-        weights = np.concatenate(([w_tail], weights))
-        return cls(alpha, float(tau_min), float(tau_max), float(tolerance), rates, weights)
+    def __del__(self):
+        if getattr(self, "handle", None):
+            LIB.fosusp_fast_memory_free(self.handle)
+            self.handle = None
 
     def __call__(self, tau: np.ndarray) -> np.ndarray:
         """Evaluate the approximated kernel at ``tau``."""
@@ -165,18 +119,12 @@ class AccelerationMemory(ABC):
 
     def __init__(self, alpha: float):
         self.alpha = _check_alpha(alpha)
-        self._weights: Dict[float, Tuple[float, float]] = {}
 
     def weights(self, dt: float) -> Tuple[float, float]:
         """Exact weights ``(w_start, w_end)`` of the newest interval's start and end values."""
-        coef = self._weights.get(dt)
-        if coef is None:
-            i0, i1 = interval_moments(self.alpha, 0.0, dt)
-            coef = (0.5 * i0 - i1 / dt, 0.5 * i0 + i1 / dt)
-            if len(self._weights) >= _CACHE_LIMIT:
-                self._weights.clear()
-            self._weights[dt] = coef
-        return coef
+        out = (ctypes.c_double * 2)()
+        LIB.fosusp_newest_weights(self.alpha, dt, out)
+        return out[0], out[1]
 
     @abstractmethod
     def history(self, dt: float) -> float:
@@ -185,19 +133,6 @@ class AccelerationMemory(ABC):
     @abstractmethod
     def push(self, dt: float, start: float, end: float) -> None:
         """Commit an interval of length ``dt`` on which ``g`` goes linearly from ``start`` to ``end``."""
-
-    @abstractmethod
-    def get_state(self) -> dict:
-        """A self-contained copy of the memory state (plain floats, ints and lists)."""
-
-    @abstractmethod
-    def set_state(self, state: dict) -> None:
-        """Restore a state produced by :meth:`get_state` of a memory with the same configuration."""
-
-    @property
-    @abstractmethod
-    def state_bytes(self) -> int:
-        """Bytes of numerical state the memory holds (history arrays included)."""
 
 
 class ExactMemory(AccelerationMemory):
@@ -208,168 +143,59 @@ class ExactMemory(AccelerationMemory):
     times, which would lose the digits of a very short step far from the time origin).
     """
 
-    _ARRAYS = ("_sigma", "_kappa", "_lengths")
-
     def __init__(self, alpha: float):
         super().__init__(alpha)
-        self.steps = 0
-        self._capacity = 1024
-        self._sigma = np.zeros(self._capacity)    # mean of g on the interval
-        self._kappa = np.zeros(self._capacity)    # slope of g on the interval
-        self._lengths = np.zeros(self._capacity)
-        self._gamma1 = math.gamma(1.0 - self.alpha)
+        self.handle = LIB.fosusp_exact_memory_new(self.alpha)
+        if not self.handle:
+            raise MemoryError("the exact memory could not be allocated")
+
+    def __del__(self):
+        if getattr(self, "handle", None):
+            LIB.fosusp_exact_memory_free(self.handle)
+            self.handle = None
 
     def history(self, dt: float) -> float:
-        m = self.steps
-        if not m:
-            return 0.0
-        return LIB.fosusp_exact_history(self.alpha, self._gamma1, m, dt, _pointer(self._lengths),
-                                        _pointer(self._sigma), _pointer(self._kappa))
+        return LIB.fosusp_exact_memory_history(self.handle, dt)
 
     def push(self, dt: float, start: float, end: float) -> None:
-        m = self.steps
-        if m == self._capacity:
-            self._capacity *= 2
-            for name in self._ARRAYS:
-                old = getattr(self, name)
-                new = np.zeros(self._capacity)
-                new[:m] = old[:m]
-                setattr(self, name, new)
-        self._sigma[m] = 0.5 * (start + end)
-        self._kappa[m] = (end - start) / dt
-        self._lengths[m] = dt
-        self.steps = m + 1
+        if LIB.fosusp_exact_memory_push(self.handle, dt, start, end) != OK:
+            raise MemoryError(f"the exact memory could not grow past {self.steps} intervals")
 
-    def snapshot(self) -> int:
-        """What to :meth:`rollback` to (the arrays are append-only: the count suffices)."""
-        return self.steps
-
-    def rollback(self, snapshot: int) -> None:
-        self.steps = snapshot
-
-    def get_state(self) -> dict:
-        n = self.steps
-        return {"steps": n, "sigma": self._sigma[:n].tolist(), "kappa": self._kappa[:n].tolist(),
-                "lengths": self._lengths[:n].tolist()}
-
-    def set_state(self, state: dict) -> None:
-        _check_keys(state, {"steps", "sigma", "kappa", "lengths"}, "exact-memory")
-        n = int(state["steps"])
-        if n < 0:
-            raise ValueError(f"memory state is invalid: steps = {n}")
-        arrays = [_finite_array(state[k], k) for k in ("sigma", "kappa", "lengths")]
-        if any(a.shape != (n,) for a in arrays):
-            raise ValueError(f"exact-memory state is inconsistent: {n} steps but arrays of other length")
-        if not np.all(arrays[2] > 0.0):
-            raise ValueError("exact-memory state entry 'lengths' must hold positive interval lengths")
-        self._capacity = max(1024, 2 * n)
-        for name, a in zip(self._ARRAYS, arrays):
-            buf = np.zeros(self._capacity)
-            buf[:n] = a
-            setattr(self, name, buf)
-        self.steps = n
+    @property
+    def steps(self) -> int:
+        """Intervals committed so far."""
+        return LIB.fosusp_exact_memory_steps(self.handle)
 
     @property
     def state_bytes(self) -> int:
+        """Bytes of history it holds (length, mean and slope of g per interval)."""
         return 3 * 8 * self.steps
-
-
-def _pointer(array: np.ndarray):
-    return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-
-
-class SoeCoefficients:
-    """What substeps of one length ``dt`` need of a sum-of-exponentials kernel (arrays the compiled kernel reads).
-
-    ``decay = exp(-s dt)``, ``wdecay = w decay``; ``fold_p``, ``fold_q``: weights, in the history vector, of
-    the start and end values of an interval of length ``dt`` that ended ``dt`` ago (``decay`` times the exact
-    integrals of the linear interpolant against ``exp(-s (t_end - u))``); ``previous``: the exact weights of
-    that interval's start and end values in ``I^beta g`` one more ``dt`` later.
-    """
-
-    def __init__(self, kernel: "SoeKernel", dt: float):
-        self.arrays = tuple(np.zeros(kernel.size) for _ in range(4))
-        LIB.fosusp_soe_coefficients(kernel.size, _pointer(kernel.rates), _pointer(kernel.weights), dt,
-                                    *(_pointer(a) for a in self.arrays))
-        self.decay, self.wdecay, self.fold_p, self.fold_q = (_pointer(a) for a in self.arrays)
-        i0, i1 = interval_moments(kernel.alpha, dt, dt)
-        self.previous = (0.5 * i0 - i1 / dt, 0.5 * i0 + i1 / dt)
 
 
 class FastMemory(AccelerationMemory):
     """Sum-of-exponentials history with exact recent intervals: fixed cost and storage per substep.
 
     The history is ``sum_i w_i exp(-s_i tau) u_i`` where ``u_i`` collects the intervals that ended at least
-    ``tau_min`` before the current node, integrated against ``exp(-s_i (t - s))``; the younger ones (with
-    substeps of at least ``tau_min``: just the newest) are integrated exactly against the kernel, so the
-    exponentials are never evaluated closer than ``tau_min``, whatever the next step.  Up to
-    ``RECENT_CAPACITY`` (64) intervals are kept exact; more than that within ``tau_min`` folds the oldest
-    early, where the kernel's accuracy below ``tau_min`` then applies to it.  Accuracy is set by the kernel
-    (:class:`SoeKernel`): relative ``tolerance`` on ``[tau_min, tau_max]``.  Every array is shared with the
-    compiled kernel (``Memory`` in kernel.c), which updates them in place.
+    ``tau_min`` before the current node; the younger ones (with substeps of at least ``tau_min``: just the
+    newest) are integrated exactly against the kernel, so the exponentials are never evaluated closer than
+    ``tau_min``, whatever the next step.  Up to 64 intervals are kept exact; past that the two neighbours
+    shortest together are joined into the one linear piece with the same integral and first moment.
+    Accuracy is set by the kernel (:class:`SoeKernel`): relative ``tolerance`` on ``[tau_min, tau_max]``.
     """
 
     def __init__(self, kernel: SoeKernel):
         super().__init__(kernel.alpha)
         self.kernel = kernel
-        self.u = np.zeros(kernel.size)
-        self.backup = np.zeros(kernel.size)   # the kernel's scratch for undoing a diverged step
-        self._rates = np.ascontiguousarray(kernel.rates)
-        self.record = Memory(size=kernel.size, alpha=kernel.alpha, gamma1=math.gamma(1.0 - kernel.alpha),
-                             tau_min=kernel.tau_min, rates=_pointer(self._rates), u=_pointer(self.u),
-                             backup=_pointer(self.backup), dt=math.nan)
-        self._reference = ctypes.byref(self.record)
-        self._coefficients: Dict[float, SoeCoefficients] = {}
-        self._in_use: Optional[SoeCoefficients] = None   # kept alive while the record points into it
-
-    def use(self, dt: float) -> None:
-        """Point the record at the coefficients of substeps of length ``dt`` (computed once, then cached)."""
-        record = self.record
-        if dt == record.dt:
-            return
-        coef = self._coefficients.get(dt)
-        if coef is None:
-            if len(self._coefficients) >= _CACHE_LIMIT:
-                self._coefficients.clear()
-            coef = self._coefficients[dt] = SoeCoefficients(self.kernel, dt)
-        record.decay, record.wdecay, record.fold_p, record.fold_q = coef.decay, coef.wdecay, coef.fold_p, coef.fold_q
-        record.prev_start, record.prev_end = coef.previous
-        record.dt, self._in_use = dt, coef
+        self.handle = kernel.handle   # the kernel's record holds the history too
 
     def history(self, dt: float) -> float:
-        self.use(dt)
-        return LIB.fosusp_memory_history(self._reference, dt)
+        return LIB.fosusp_fast_memory_history(self.handle, dt)
 
     def push(self, dt: float, start: float, end: float) -> None:
-        self.use(dt)
-        LIB.fosusp_memory_push(self._reference, dt, start, end)
-
-    def get_state(self) -> dict:
-        record = self.record
-        recent = [[record.length[j], record.start[j], record.end[j], record.age[j]] for j in range(record.recent)]
-        return {"u": self.u.tolist(), "recent": recent}
-
-    def set_state(self, state: dict) -> None:
-        _check_keys(state, {"u", "recent"}, "fast-memory")
-        u = _finite_array(state["u"], "u")
-        if u.shape != (self.kernel.size,):
-            raise ValueError(f"fast-memory state has {u.size} exponentials, this memory has {self.kernel.size}")
-        recent = np.asarray(state["recent"], dtype=float).reshape(-1, 4) if len(state["recent"]) else np.zeros((0, 4))
-        capacity = len(self.record.length)
-        if not (recent.shape[0] <= capacity and np.all(np.isfinite(recent))):
-            raise ValueError(f"fast-memory state entry 'recent' must hold at most {capacity} rows of 4 finite numbers")
-        lengths, ages = recent[:, 0], recent[:, 3]
-        if recent.shape[0] and not (np.all(lengths > 0.0) and ages[-1] == 0.0 and np.all(np.diff(ages) < 0.0)):
-            raise ValueError("fast-memory state entry 'recent' must list intervals of positive length, oldest first, "
-                             "with ages falling to 0 at the newest")
-        self.u[:] = u   # in place: the compiled kernel holds the array's address
-        record = self.record
-        record.recent = recent.shape[0]
-        for j, (length, start, end, age) in enumerate(recent):
-            record.length[j], record.start[j], record.end[j], record.age[j] = length, start, end, age
+        LIB.fosusp_fast_memory_push(self.handle, dt, start, end)
 
     @property
     def state_bytes(self) -> int:
-        # the history vector, its backup and the kernel (rates, weights), and the recent intervals; the cached
-        # coefficient arrays derive from the kernel and the step (four arrays per step length) and are not state
-        return 8 * 4 * self.kernel.size + 8 * 4 * len(self.record.length)
+        """Bytes of numerical state: the history vector, its backup and the kernel, and the recent intervals
+        (the cached coefficient arrays derive from the kernel and the step length and are not state)."""
+        return 8 * 4 * self.kernel.size + 8 * 4 * 64

@@ -1,10 +1,8 @@
-/* Time stepping of the SA-FOIB quarter car: the compiled kernel behind safoib_core.quarter_car.
+/* Time stepping of the SA-FOIB quarter car and its fractional memories: the compiled kernel of the model
+   core (model.c owns the records, validates and plans; this file steps).
 
    The physics, the scheme and the valve are documented in quarter_car.py and fractional_memory.py;
-   this file is their one implementation.  Python owns every buffer: the state record below, the
-   fractional memory's arrays and the coefficients that depend on the substep length, which it
-   computes (and caches) and hands over by pointer.  A call advances a whole communication step, so
-   the FMU's doStep costs one foreign call.
+   this file is their one implementation.
 
    Equations (masses from static equilibrium):
        m1 a1 + c vr + k1 xr + F = 0
@@ -18,87 +16,14 @@
 #include <math.h>
 #include <string.h>
 
-enum { MODE_MIN = 0, MODE_MAX = 1, MODE_SLIDING = 2 };
-enum { VALVE_PASSIVE = 0, VALVE_IDEAL = 1, VALVE_LAGGED = 2 };
-enum { STEP_OK = 0, STEP_DIVERGED = 1, STEP_HISTORY_FAILED = 2 };
-
-/* most recent intervals the fast memory integrates exactly (see Memory) */
-#define RECENT_CAPACITY 64
-
-/* history callbacks of the exact (full-history) memory, which lives in Python */
-typedef int (*history_fn)(double dt, double *out);          /* I^beta of the committed past at t + dt */
-typedef int (*push_fn)(double dt, double start, double end); /* commit one interval */
-
-/* The fast fractional memory: I^beta g of the committed past, g piecewise linear.
-   The past is split at the end of the oldest recent interval.  Before it, the sum of exponentials:
-   u_i = integral of g(t') exp(-s_i (t - t')) over that past, t the current node, accurate while every
-   distance it is evaluated at is at least tau_min.  After it, the recent intervals, integrated exactly
-   against the kernel: an interval joins the exponentials (is folded) once it ended at least tau_min
-   before the node, so the exponentials are never asked for a shorter distance, whatever the next step.
-   With substeps of at least tau_min only the newest interval is recent; shorter ones stay exact until
-   they age.  More than RECENT_CAPACITY of them within tau_min: the two neighbours shortest together are
-   joined into one linear piece (merge_shortest).
-   The owner (fractional_memory.FastMemory) holds the arrays and sets the coefficients of the substep
-   length dt before a substep of that length. */
-typedef struct {
-    int size;                     /* number of exponentials */
-    double alpha, gamma1;         /* kernel tau^-alpha / Gamma(1 - alpha); gamma1 = Gamma(1 - alpha) */
-    double tau_min;               /* shortest distance the exponentials are accurate at */
-    const double *rates;          /* s_i */
-    double *u, *backup;           /* the history vector; scratch for undoing a diverged step */
-    /* coefficients of the substep length dt */
-    double dt;
-    const double *decay, *wdecay; /* exp(-s dt), w exp(-s dt) */
-    const double *fold_p, *fold_q; /* folding an interval of length dt that ended dt ago: exp(-s dt) (p, q)(dt) */
-    double prev_start, prev_end;  /* exact weights of such an interval's start and end values dt after the node */
-    /* recent intervals, oldest first: length, values of g at start and end, time from its end to the node */
-    int recent;
-    double length[RECENT_CAPACITY], start[RECENT_CAPACITY], end[RECENT_CAPACITY], age[RECENT_CAPACITY];
-} Memory;
-
-typedef struct {
-    /* parameters */
-    double m1, m2, c, k1, kt, b_max, b_min;
-    int valve;               /* VALVE_* */
-    /* coefficients of the current substep length (set by Python for each length) */
-    double w_start, w_end;   /* exact weights of the newest interval's start and end values */
-    double w_node;           /* w_end of the substep that ended at the current node (for outputs) */
-    double valve_decay;      /* exp(-dt / valve_time_constant) (lagged valve) */
-    Memory *memory;          /* fast memory (NULL: exact memory or none) */
-    history_fn history;      /* exact memory (NULL: fast memory or none) */
-    push_fn push;
-    /* state */
-    double time, x1, x2, v1, v2, a1, a2, frac, x0, dt;
-    double stair, stair_before, stair_start, stair_length;   /* the held input's last change */
-    int mode;
-    double b, command;
-    long long switch_count, transitions;
-    /* where a diverged step went (for the error message) */
-    double failed_time, failed_x1, failed_x2;
-    /* the call's arguments (fields, not parameters: a foreign call with no conversions is the cheapest) */
-    double input_x0;         /* fosusp_advance: road input held over the step */
-    long long substeps;      /* fosusp_advance: number of substeps */
-    double substep;          /* fosusp_advance: their length */
-    double duration;         /* fosusp_advance: the communication step (substeps * substep up to rounding) */
-    double output_x0;        /* fosusp_outputs: road input as set when the outputs are read */
-} Car;
-
-#ifndef FOSUSP_KERNEL_SOURCE
-#error "compile with -DFOSUSP_KERNEL_SOURCE=\"<SHA-256 of this file>\"" (the loader checks it)
-#endif
-
-/* digest of the source this library was compiled from (kernel.py refuses any other) */
-const char *fosusp_kernel_source(void) { return FOSUSP_KERNEL_SOURCE; }
-
-/* size of Memory's recent-interval arrays (kernel.py lays out the record with it) */
-int fosusp_recent_capacity(void) { return RECENT_CAPACITY; }
+#include "kernel.h"
 
 /* Exact moments of the kernel K(tau) = tau^-alpha / Gamma(1 - alpha) over the distances
    [near, near + length] (near >= 0): out[0] = I0 = int K, out[1] = I1 = int (tau_mid - tau) K.
    An interval on which g has mean sigma and slope kappa (in time) contributes I0 sigma + I1 kappa.
    I0 is written with expm1/log1p, and I1 far from the singularity as a series in length / tau_mid,
    because the closed forms cancel there. */
-void fosusp_interval_moments(double alpha, double gamma1, double near, double length, double *out)
+FOSUSP_API void fosusp_interval_moments(double alpha, double gamma1, double near, double length, double *out)
 {
     double far = near + length, mid = near + 0.5 * length, a1 = 1.0 - alpha;
     double i0;
@@ -127,8 +52,7 @@ void fosusp_interval_moments(double alpha, double gamma1, double near, double le
 
 /* Exact weights (of the start and end values of g) of an interval of length `length` whose end lies
    `near` before the time the integral is evaluated at. */
-static void interval_weights(double alpha, double gamma1, double near, double length, double *w_start,
-                             double *w_end)
+void interval_weights(double alpha, double gamma1, double near, double length, double *w_start, double *w_end)
 {
     double moments[2];
     fosusp_interval_moments(alpha, gamma1, near, length, moments);
@@ -136,18 +60,26 @@ static void interval_weights(double alpha, double gamma1, double near, double le
     *w_end = 0.5 * moments[0] + moments[1] / length;
 }
 
-/* Exact memory: I^beta g, dt after the newest of n intervals (oldest first) of lengths lengths[j], on which
-   g has mean sigma[j] and slope kappa[j].  Distances are summed from the lengths, newest first. */
-double fosusp_exact_history(double alpha, double gamma1, int n, double dt, const double *lengths,
-                            const double *sigma, const double *kappa)
+/* Exact memory: I^beta g of every committed interval, dt after the newest.  Distances are summed from
+   the lengths, newest first (differences of absolute times would lose the digits of a short step). */
+double exact_history(const ExactMemory *e, double dt)
 {
     double moments[2], history = 0.0, near = dt;
-    for (int j = n - 1; j >= 0; j--) {
-        fosusp_interval_moments(alpha, gamma1, near, lengths[j], moments);
-        history += moments[0] * sigma[j] + moments[1] * kappa[j];
-        near += lengths[j];
+    for (long long j = e->steps - 1; j >= 0; j--) {
+        fosusp_interval_moments(e->alpha, e->gamma1, near, e->lengths[j], moments);
+        history += moments[0] * e->sigma[j] + moments[1] * e->kappa[j];
+        near += e->lengths[j];
     }
     return history;
+}
+
+/* Exact memory: commit an interval (the owner reserved the room before the step). */
+void exact_push(ExactMemory *e, double dt, double start, double end)
+{
+    long long j = e->steps++;
+    e->lengths[j] = dt;
+    e->sigma[j] = 0.5 * (start + end);
+    e->kappa[j] = (end - start) / dt;
 }
 
 /* Weights (p, q) of an interval of length dt, on which g goes linearly from start to end, in a history
@@ -171,28 +103,31 @@ static void soe_interval(double s, double dt, double *p, double *q)
     *q = dt * (0.5 * a + g);
 }
 
-/* The fast memory's coefficients of the substep length dt (see Memory), for n rates and weights. */
-void fosusp_soe_coefficients(int n, const double *rates, const double *weights, double dt, double *decay,
-                             double *wdecay, double *fold_p, double *fold_q)
+/* The fast memory's coefficients of the substep length dt (see Coefficients); c's arrays have m->size room. */
+void soe_coefficients(const Memory *m, double dt, Coefficients *c)
 {
-    for (int i = 0; i < n; i++) {
-        double p, q, d = exp(-rates[i] * dt);
-        soe_interval(rates[i], dt, &p, &q);
-        decay[i] = d;
-        wdecay[i] = weights[i] * d;
-        fold_p[i] = d * p;
-        fold_q[i] = d * q;
+    for (int i = 0; i < m->size; i++) {
+        double p, q, d = exp(-m->rates[i] * dt);
+        soe_interval(m->rates[i], dt, &p, &q);
+        c->decay[i] = d;
+        c->wdecay[i] = m->weights[i] * d;
+        c->fold_p[i] = d * p;
+        c->fold_q[i] = d * q;
     }
+    interval_weights(m->alpha, m->gamma1, dt, dt, &c->prev_start, &c->prev_end);
+    interval_weights(m->alpha, m->gamma1, 0.0, dt, &c->w_start, &c->w_end);
+    c->dt = dt;
 }
 
-/* Fast memory: I^beta of the committed past at dt after the node (m's coefficients are those of dt). */
-double fosusp_memory_history(const Memory *m, double dt)
+/* Fast memory: I^beta of the committed past at dt after the node (m->use holds the coefficients of dt). */
+double memory_history(const Memory *m, double dt)
 {
+    const Coefficients *c = m->use;
     double history = 0.0;
     for (int i = 0; i < m->size; i++)
-        history += m->wdecay[i] * m->u[i];
+        history += c->wdecay[i] * m->u[i];
     if (m->recent == 1 && m->length[0] == dt) {        /* regular steps: the newest interval alone */
-        history += m->prev_start * m->start[0] + m->prev_end * m->end[0];
+        history += c->prev_start * m->start[0] + c->prev_end * m->end[0];
     } else {
         for (int j = 0; j < m->recent; j++) {
             double ws, we;
@@ -250,19 +185,20 @@ static void merge_shortest(Memory *m)
 }
 
 /* Fast memory: commit a substep of length dt on which g went linearly from start to end. */
-void fosusp_memory_push(Memory *m, double dt, double start, double end)
+void memory_push(Memory *m, double dt, double start, double end)
 {
+    const Coefficients *c = m->use;
     if (m->recent == 1 && m->length[0] == dt && dt >= m->tau_min) {
         /* regular steps: the interval before ages by dt and is folded; the new one is the newest */
         double s = m->start[0], e = m->end[0];
         for (int i = 0; i < m->size; i++)
-            m->u[i] = m->decay[i] * m->u[i] + m->fold_p[i] * s + m->fold_q[i] * e;
+            m->u[i] = c->decay[i] * m->u[i] + c->fold_p[i] * s + c->fold_q[i] * e;
         m->start[0] = start;
         m->end[0] = end;
         return;
     }
     for (int i = 0; i < m->size; i++)
-        m->u[i] *= m->decay[i];
+        m->u[i] *= c->decay[i];
     for (int j = 0; j < m->recent; j++)
         m->age[j] += dt;
     if (m->recent == RECENT_CAPACITY)
@@ -389,8 +325,8 @@ static int finite_state(const Car *car)
 }
 
 /* One substep of length dt with the input held at x0; since_change: time from the input's last change
-   to the substep start.  Returns STEP_OK or STEP_HISTORY_FAILED. */
-static int substep(Car *car, double x0, double dt, double since_change)
+   to the substep start. */
+static void substep(Car *car, double x0, double dt, double since_change)
 {
     double b = car->b, b_end = car->b;
     double start[3];
@@ -405,14 +341,10 @@ static int substep(Car *car, double x0, double dt, double since_change)
     double a1 = start[0], a2 = start[1];
     double ar_start = a1 - a2;
     double known = car->w_start * ar_start;
-    if (car->memory) {
-        known += fosusp_memory_history(car->memory, dt);
-    } else if (car->history) {
-        double history;
-        if (car->history(dt, &history))
-            return STEP_HISTORY_FAILED;
-        known += history;
-    }
+    if (car->memory)
+        known += memory_history(car->memory, dt);
+    else if (car->exact)
+        known += exact_history(car->exact, dt);
     double m1 = car->m1, m2 = car->m2, c = car->c, k1 = car->k1, kt = car->kt;
     double half = 0.5 * dt, quarter = 0.25 * dt * dt;
     /* predictors: x_new = xs + quarter a_new, v_new = vs + half a_new */
@@ -444,25 +376,23 @@ static int substep(Car *car, double x0, double dt, double since_change)
     car->b = b_end;
     /* commit the interval to the memory */
     double ar_end = n1 - n2;
-    if (car->memory) {
-        fosusp_memory_push(car->memory, dt, ar_start, ar_end);
-    } else if (car->push) {
-        if (car->push(dt, ar_start, ar_end))
-            return STEP_HISTORY_FAILED;
-    }
-    return STEP_OK;
+    if (car->memory)
+        memory_push(car->memory, dt, ar_start, ar_end);
+    else if (car->exact)
+        exact_push(car->exact, dt, ar_start, ar_end);
 }
 
 /* Advance by car->duration = car->substeps substeps of car->substep with the road input held at
-   car->input_x0.  Returns STEP_OK, or STEP_DIVERGED / STEP_HISTORY_FAILED with the state (fast memory
-   included) as it was before the call; an exact memory's own arrays are rolled back by its Python owner. */
-int fosusp_advance(Car *car)
+   car->input_x0 (the substep length's coefficients in use, an exact memory with room for the substeps).
+   Returns STEP_OK, or STEP_DIVERGED with the state (memories included) as it was before the call. */
+int car_advance(Car *car)
 {
     double x0 = car->input_x0, dt = car->substep, duration = car->duration;
     long long n = car->substeps;
     Car before = *car;
     Memory *memory = car->memory, memory_before;
-    if (memory) {
+    long long exact_before = car->exact ? car->exact->steps : 0;
+    if (memory) {   /* the record (recent intervals included) and the history vector it points to */
         memory_before = *memory;
         memcpy(memory->backup, memory->u, (size_t)memory->size * sizeof(double));
     }
@@ -473,14 +403,12 @@ int fosusp_advance(Car *car)
         car->stair_start = car->time;
     }
     double since = car->time - car->stair_start;
-    int status = STEP_OK;
-    for (long long j = 0; j < n && status == STEP_OK; j++)
-        status = substep(car, x0, dt, since + (double)j * dt);
+    for (long long j = 0; j < n; j++)
+        substep(car, x0, dt, since + (double)j * dt);
     car->time += duration;
     car->dt = dt;
     car->w_node = car->w_end;
-    if (status == STEP_OK && !finite_state(car))
-        status = STEP_DIVERGED;
+    int status = finite_state(car) ? STEP_OK : STEP_DIVERGED;
     if (status != STEP_OK) {
         double time = car->time, x1 = car->x1, x2 = car->x2;
         *car = before;
@@ -488,6 +416,8 @@ int fosusp_advance(Car *car)
             *memory = memory_before;
             memcpy(memory->u, memory->backup, (size_t)memory->size * sizeof(double));
         }
+        if (car->exact)
+            car->exact->steps = exact_before;
         car->failed_time = time;
         car->failed_x1 = x1;
         car->failed_x2 = x2;
@@ -495,11 +425,10 @@ int fosusp_advance(Car *car)
     return status;
 }
 
-/* Outputs at the current node with the input car->output_x0 as set, in the order of
-   quarter_car.OUTPUT_NAMES: the Real ones into out, the Integer ones (the last three) into counts. */
-void fosusp_outputs(const Car *car, double *out, long long *counts)
+/* Outputs at the current node with the input x0 as set, in the order of the output table (model.c):
+   the Real ones into out, the Integer ones into counts. */
+void car_outputs(const Car *car, double x0, double *out, int *counts)
 {
-    double x0 = car->output_x0;
     double limit[3];
     if (x0 == car->x0) {
         limit[0] = car->a1;
@@ -522,5 +451,5 @@ void fosusp_outputs(const Car *car, double *out, long long *counts)
     out[11] = car->command;
     counts[0] = car->mode == MODE_MAX;
     counts[1] = car->mode == MODE_SLIDING;
-    counts[2] = car->switch_count;
+    counts[2] = car->switch_count > 2147483647LL ? 2147483647 : (int)car->switch_count;
 }

@@ -1,101 +1,112 @@
-"""The compiled time-stepping kernel (``kernel.c``): its state record and its functions, through ctypes.
+"""The model core in C (``model.h``, ``model.c``, ``kernel.c``, ``soe.c``): its library and functions, through ctypes.
 
-The kernel is compiled when the FMU is built (``fosusp build``, or ``build_scripts/build_fmu.py``) into
-``_kernel.so`` beside its source, and the FMU carries both.  The library records the digest of the
-source it was compiled from; loading refuses a library that is missing or was compiled from another
-source, so there is exactly one code path and never a stale one.
+The core is compiled when the FMU is built (``fosusp build``, or ``build_scripts/build_fmu.py``) into
+``_kernel.so`` beside its sources, and the FMU carries the library and its sources.  The library
+records the digest of the sources it was compiled from (:mod:`sources`); loading refuses a library
+that is missing or was compiled from other sources.
 """
 from __future__ import annotations
 
 import ctypes
-import hashlib
-from pathlib import Path
 
-SOURCE = Path(__file__).with_name("kernel.c")
-LIBRARY = Path(__file__).with_name("_kernel.so")
+from .sources import LIBRARY, source_digest
 
 #: valve modes (``Car.mode``)
 MIN, MAX, SLIDING = 0, 1, 2
-#: valve kinds (``Car.valve``)
-PASSIVE, IDEAL, LAGGED = 0, 1, 2
-#: return codes of ``fosusp_advance``
-OK, DIVERGED, HISTORY_FAILED = 0, 1, 2
+#: status of the model functions (model.h)
+OK, REFUSED, DIVERGED, NO_MEMORY = 0, 1, 2, 3
+#: room for any message of the core
+MESSAGE_SIZE = 1024
+REAL, INTEGER = 0, 1
 
 _double_p = ctypes.POINTER(ctypes.c_double)
-#: callbacks of a memory that lives in Python: the committed past's I^beta at t + dt; commit an interval
-HISTORY_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double, _double_p)
-PUSH_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double, ctypes.c_double, ctypes.c_double)
 
 
-def _layout(lib: ctypes.CDLL) -> tuple:
-    """The kernel's records laid out as ctypes structures (array sizes read from the library itself)."""
-    recent = ctypes.c_double * lib.fosusp_recent_capacity()
+class Parameter(ctypes.Structure):
+    """``FosuspParameter``: one row of the core's parameter table."""
 
-    class Memory(ctypes.Structure):
-        """The fast fractional memory's record (``Memory`` in kernel.c): kernel, coefficients, state."""
-
-        _fields_ = [("size", ctypes.c_int), ("alpha", ctypes.c_double), ("gamma1", ctypes.c_double),
-                    ("tau_min", ctypes.c_double), ("rates", _double_p), ("u", _double_p), ("backup", _double_p),
-                    ("dt", ctypes.c_double), ("decay", _double_p), ("wdecay", _double_p), ("fold_p", _double_p),
-                    ("fold_q", _double_p), ("prev_start", ctypes.c_double), ("prev_end", ctypes.c_double),
-                    ("recent", ctypes.c_int), ("length", recent), ("start", recent), ("end", recent), ("age", recent)]
-
-    class Car(ctypes.Structure):
-        """The kernel's record (``Car`` in kernel.c): parameters, substep coefficients, state and call arguments."""
-
-        _fields_ = [(name, ctypes.c_double) for name in ("m1", "m2", "c", "k1", "kt", "b_max", "b_min")] + [
-            ("valve", ctypes.c_int),
-            ("w_start", ctypes.c_double), ("w_end", ctypes.c_double), ("w_node", ctypes.c_double),
-            ("valve_decay", ctypes.c_double),
-            ("memory", ctypes.POINTER(Memory)), ("history", HISTORY_FN), ("push", PUSH_FN)] + [
-            (name, ctypes.c_double) for name in ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt",
-                                                 "stair", "stair_before", "stair_start", "stair_length")] + [
-            ("mode", ctypes.c_int), ("b", ctypes.c_double), ("command", ctypes.c_double),
-            ("switch_count", ctypes.c_longlong), ("transitions", ctypes.c_longlong)] + [
-            (name, ctypes.c_double) for name in ("failed_time", "failed_x1", "failed_x2")] + [
-            ("input_x0", ctypes.c_double), ("substeps", ctypes.c_longlong), ("substep", ctypes.c_double),
-            ("duration", ctypes.c_double), ("output_x0", ctypes.c_double)]
-
-    return Memory, Car
+    _fields_ = [("name", ctypes.c_char_p), ("unit", ctypes.c_char_p), ("description", ctypes.c_char_p),
+                ("type", ctypes.c_int), ("start", ctypes.c_double), ("low", ctypes.c_double),
+                ("high", ctypes.c_double), ("low_open", ctypes.c_int), ("high_open", ctypes.c_int),
+                ("allowed", ctypes.c_char_p), ("choices", ctypes.c_char_p)]
 
 
-def source_digest() -> str:
-    """SHA-256 of kernel.c, which the compiled library must have been built from."""
-    return hashlib.sha256(SOURCE.read_bytes()).hexdigest()
+class Output(ctypes.Structure):
+    """``FosuspOutput``: one row of the core's output table."""
+
+    _fields_ = [("name", ctypes.c_char_p), ("unit", ctypes.c_char_p), ("description", ctypes.c_char_p),
+                ("type", ctypes.c_int), ("discrete", ctypes.c_int), ("feedthrough", ctypes.c_int)]
 
 
-def _load() -> tuple:
+class Car(ctypes.Structure):
+    """The kernel's record (``Car`` in kernel.h), read and written by the tests of the internals."""
+
+    _fields_ = [(name, ctypes.c_double) for name in ("m1", "m2", "c", "k1", "kt", "b_max", "b_min")] + [
+        ("valve", ctypes.c_int),
+        ("w_start", ctypes.c_double), ("w_end", ctypes.c_double), ("w_node", ctypes.c_double),
+        ("valve_decay", ctypes.c_double), ("memory", ctypes.c_void_p), ("exact", ctypes.c_void_p)] + [
+        (name, ctypes.c_double) for name in ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt",
+                                             "stair", "stair_before", "stair_start", "stair_length")] + [
+        ("mode", ctypes.c_int), ("b", ctypes.c_double), ("command", ctypes.c_double),
+        ("switch_count", ctypes.c_longlong), ("transitions", ctypes.c_longlong)] + [
+        (name, ctypes.c_double) for name in ("failed_time", "failed_x1", "failed_x2")] + [
+        ("input_x0", ctypes.c_double), ("substeps", ctypes.c_longlong), ("substep", ctypes.c_double),
+        ("duration", ctypes.c_double)]
+
+
+def _load() -> ctypes.CDLL:
     build_hint = "build it with `fosusp build` (or python build_scripts/build_fmu.py)"
     if not LIBRARY.is_file():
-        raise ImportError(f"the compiled kernel {LIBRARY} is missing; {build_hint}")
+        raise ImportError(f"the compiled model core {LIBRARY} is missing; {build_hint}")
     lib = ctypes.CDLL(str(LIBRARY))
-    lib.fosusp_kernel_source.restype = ctypes.c_char_p
-    built_from = lib.fosusp_kernel_source().decode("ascii")
+    lib.fosusp_source_digest.restype = ctypes.c_char_p
+    built_from = lib.fosusp_source_digest().decode("ascii")
     if built_from != source_digest():
-        raise ImportError(f"the compiled kernel {LIBRARY} was built from another kernel.c (digest {built_from[:12]}, "
-                          f"source {source_digest()[:12]}); {build_hint}")
-    lib.fosusp_recent_capacity.restype = ctypes.c_int
-    Memory, Car = _layout(lib)
-    car_p, memory_p = ctypes.POINTER(Car), ctypes.POINTER(Memory)
-    # fosusp_advance(Car *) and fosusp_outputs(Car *, double *, long long *) read their arguments from the record and
-    # are called with ready ctypes objects and no declared argument types: measured 0.25 us a call
-    # against 1.1 us with declared types, which convert every argument
-    lib.fosusp_advance.restype = ctypes.c_int
-    lib.fosusp_outputs.restype = None
-    lib.fosusp_right_limit.argtypes = [car_p, ctypes.c_double, ctypes.c_double, ctypes.c_double, _double_p]
-    lib.fosusp_right_limit.restype = None
-    lib.fosusp_interval_moments.argtypes = [ctypes.c_double] * 4 + [_double_p]
-    lib.fosusp_interval_moments.restype = None
-    lib.fosusp_exact_history.argtypes = [ctypes.c_double, ctypes.c_double, ctypes.c_int, ctypes.c_double] + [_double_p] * 3
-    lib.fosusp_exact_history.restype = ctypes.c_double
-    lib.fosusp_soe_coefficients.argtypes = [ctypes.c_int, _double_p, _double_p, ctypes.c_double] + [_double_p] * 4
-    lib.fosusp_soe_coefficients.restype = None
-    lib.fosusp_memory_history.argtypes = [memory_p, ctypes.c_double]
-    lib.fosusp_memory_history.restype = ctypes.c_double
-    lib.fosusp_memory_push.argtypes = [memory_p, ctypes.c_double, ctypes.c_double, ctypes.c_double]
-    lib.fosusp_memory_push.restype = None
-    return lib, Memory, Car
+        raise ImportError(f"the compiled model core {LIBRARY} was built from other sources (digest {built_from[:12]}, "
+                          f"sources {source_digest()[:12]}); {build_hint}")
+    p, d, i, ll, size = ctypes.c_void_p, ctypes.c_double, ctypes.c_int, ctypes.c_longlong, ctypes.c_size_t
+    text = ctypes.c_char_p
+    signatures = {
+        "fosusp_version": ([], text),
+        "fosusp_parameter_count": ([], i), "fosusp_output_count": ([], i), "fosusp_real_output_count": ([], i),
+        "fosusp_parameter": ([i], ctypes.POINTER(Parameter)), "fosusp_output": ([i], ctypes.POINTER(Output)),
+        "fosusp_check_parameters": ([_double_p, p, size], i), "fosusp_check_parameter": ([i, d, p, size], i),
+        "fosusp_max_road_input": ([], d),
+        "fosusp_model_new": ([_double_p, d, p, size], p), "fosusp_model_free": ([p], None),
+        "fosusp_model_copy": ([p], p), "fosusp_model_time": ([p], d),
+        "fosusp_model_car": ([p], ctypes.POINTER(Car)),
+        "fosusp_state_size": ([p], size),
+        "fosusp_state_save": ([_double_p, p, d, d, i, p, size], i),
+        "fosusp_state_restore": ([p, size, _double_p, ctypes.POINTER(p), _double_p, _double_p,
+                                  ctypes.POINTER(i), p, size], i),
+        "fosusp_fast_memory_new": ([d, d, d, d], p), "fosusp_fast_memory_free": ([p], None),
+        "fosusp_fast_memory_history": ([p, d], d), "fosusp_fast_memory_push": ([p, d, d, d], None),
+        "fosusp_fast_memory_kernel": ([p, ctypes.POINTER(_double_p), ctypes.POINTER(_double_p)], i),
+        "fosusp_fast_memory_vector": ([p], _double_p), "fosusp_model_memory": ([p], p),
+        "fosusp_exact_memory_new": ([d], p), "fosusp_exact_memory_free": ([p], None),
+        "fosusp_exact_memory_history": ([p, d], d), "fosusp_exact_memory_push": ([p, d, d, d], i),
+        "fosusp_exact_memory_steps": ([p], ll),
+        "fosusp_newest_weights": ([d, d, _double_p], None),
+        "fosusp_interval_moments": ([d, d, d, d, _double_p], None),
+    }
+    for name, (arguments, result) in signatures.items():
+        function = getattr(lib, name)
+        function.argtypes, function.restype = arguments, result
+    # fosusp_model_step(model, x0, duration, message, size) and fosusp_model_outputs(model, x0, reals, integers)
+    # run at every communication step: called with ready ctypes objects and no declared argument types
+    # (declared types convert every argument: measured 1.1 us a call against 0.25 us)
+    lib.fosusp_model_step.restype = ctypes.c_int
+    lib.fosusp_model_outputs.restype = None
+    return lib
 
 
-LIB, Memory, Car = _load()
+LIB = _load()
+PARAMETER_COUNT = LIB.fosusp_parameter_count()
+OUTPUT_COUNT = LIB.fosusp_output_count()
+REAL_OUTPUT_COUNT = LIB.fosusp_real_output_count()
+VERSION = LIB.fosusp_version().decode("ascii")
 
+
+def message_buffer() -> ctypes.Array:
+    """A buffer for one message of the core."""
+    return ctypes.create_string_buffer(MESSAGE_SIZE)

@@ -1,14 +1,17 @@
 """Suspension and numerics parameters of the SA-FOIB quarter car, with their allowed ranges.
 
-One table (:data:`PARAMETERS`) states every parameter's default, unit, allowed range and meaning; the
-FMU's variable declarations, its documentation and the validation are all generated from it, so the
-three cannot disagree.
+The table is the model core's (``model.c``): every parameter's default, unit, allowed range and
+meaning, and the validation with its messages, live there once; the FMUs' variable declarations and
+documentation are generated from it, so none of them can disagree.  This module reads it.
 """
 from __future__ import annotations
 
+import ctypes
 import math
 from dataclasses import dataclass, fields
 from typing import Dict, List, Optional
+
+from .kernel import INTEGER, LIB, OK, PARAMETER_COUNT, message_buffer
 
 
 class ParameterError(ValueError):
@@ -29,111 +32,86 @@ class ParameterSpec:
     high_open: bool = False
     integer: bool = False
     choices: Optional[Dict[int, str]] = None
+    allowed_text: str = ""
 
     def allowed(self) -> str:
-        """Human-readable allowed range, e.g. ``1 < mu <= 2``."""
-        if self.choices is not None:
-            return " or ".join(f"{k} ({v})" for k, v in self.choices.items())
-        parts = []
-        if self.low is not None:
-            parts.append(f"{self.low:.10g} {'<' if self.low_open else '<='} ")
-        parts.append(self.name)
-        if self.high is not None:
-            parts.append(f" {'<' if self.high_open else '<='} {self.high:.10g}")
-        return "".join(parts) + " (finite)"
+        """Human-readable allowed range, e.g. ``1.000001 <= mu <= 2 (finite)``, as the messages state it."""
+        return self.allowed_text
 
     def check(self, value) -> None:
-        """Raise :class:`ParameterError` unless ``value`` is allowed."""
-        bad = f"{self.name} = {value!r} is not allowed; allowed: {self.allowed()}"
-        if self.integer:
-            if isinstance(value, bool) or int(value) != value:
-                raise ParameterError(bad)
-            if self.choices is not None and int(value) not in self.choices:
-                raise ParameterError(bad)
-        if not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise ParameterError(bad)
-        if self.low is not None and (value < self.low or (self.low_open and value == self.low)):
-            raise ParameterError(bad)
-        if self.high is not None and (value > self.high or (self.high_open and value == self.high)):
-            raise ParameterError(bad)
+        """Raise :class:`ParameterError` unless ``value`` is allowed (the core's check of this one value)."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"{self.name} = {value!r} is not allowed; allowed: {self.allowed()}")
+        message = message_buffer()
+        if LIB.fosusp_check_parameter(NAMES.index(self.name), float(value), message, len(message)) != OK:
+            raise ParameterError(message.value.decode())
 
 
+def _choices(text: str) -> Dict[int, str]:
+    """``"0 (passive) or 1 (AVS)"`` -> ``{0: "passive", 1: "AVS"}``."""
+    pairs = (part.strip().split(" ", 1) for part in text.split(" or "))
+    return {int(number): label.strip("()") for number, label in pairs}
+
+
+def _table() -> List[ParameterSpec]:
+    specs = []
+    for i in range(PARAMETER_COUNT):
+        row = LIB.fosusp_parameter(i).contents
+        integer = row.type == INTEGER
+        specs.append(ParameterSpec(
+            name=row.name.decode(), default=int(row.start) if integer else row.start, unit=row.unit.decode(),
+            description=row.description.decode(), low=row.low, high=row.high, low_open=bool(row.low_open),
+            high_open=bool(row.high_open), integer=integer,
+            choices=_choices(row.choices.decode()) if integer else None, allowed_text=row.allowed.decode()))
+    return specs
+
+
+PARAMETERS: List[ParameterSpec] = _table()
+SPECS: Dict[str, ParameterSpec] = {p.name: p for p in PARAMETERS}
+NAMES = [p.name for p in PARAMETERS]
 FAST, EXACT = 0, 1
 
-#: largest |x0| [m] accepted as road input; beyond it the tyre force overflows long before physics ends
-MAX_ROAD_INPUT = 1e3
 
-PARAMETERS: List[ParameterSpec] = [
-    ParameterSpec("m1", 320.0, "kg", "sprung (body) mass", 1e-3, 1e6),
-    ParameterSpec("m2", 45.0, "kg", "unsprung (wheel) mass", 1e-3, 1e6),
-    ParameterSpec("k1", 22000.0, "N/m", "suspension spring stiffness", 0.0, 1e9),
-    ParameterSpec("kt", 190000.0, "N/m", "tyre stiffness", 0.0, 1e9, low_open=True),
-    ParameterSpec("c", 1500.0, "N.s/m", "suspension damping coefficient", 0.0, 1e7),
-    # 1 < mu <= 2; within 1e-6 of 1 the kernel of order mu - 1 cannot be represented to tolerance
-    ParameterSpec("mu", 1.7, "1", "Caputo order of the fractional inerter (2 = ordinary inerter)",
-                  1.0 + 1e-6, 2.0),
-    ParameterSpec("lambda_max", 0.1, "1", "large inertance-to-sprung-mass ratio, b_max = lambda_max m1",
-                  0.0, 10.0),
-    ParameterSpec("lambda_min", 0.0, "1", "small inertance-to-sprung-mass ratio, b_min = lambda_min m1",
-                  0.0, 10.0),
-    ParameterSpec("control", 1, "", "1 = acceleration-velocity switch (AVS), 0 = passive (b = b_max)",
-                  integer=True, choices={0: "passive", 1: "AVS"}),
-    ParameterSpec("valve_time_constant", 0.0, "s",
-                  "time constant of the valve: the inertance follows the AVS command as a first-order lag "
-                  "(0 = ideal switch; real valves 0.005-0.02 s)", 0.0, 10.0),
-    ParameterSpec("internal_step", 5e-4, "s",
-                  "largest internal integration step; each communication step is cut into equal substeps "
-                  "no longer than this", 1e-6, 0.01),
-    ParameterSpec("fractional_memory", FAST, "", "0 = fast sum-of-exponentials memory, 1 = exact full history",
-                  integer=True, choices={FAST: "fast", EXACT: "exact"}),
-    ParameterSpec("memory_tolerance", 1e-10, "1",
-                  "relative accuracy of the fast memory (its exponentials cover the past from internal_step/64 to "
-                  "memory_horizon ago; younger intervals are integrated exactly)",
-                  1e-14, 1e-3),
-    ParameterSpec("memory_horizon", 3600.0, "s",
-                  "longest past the fast memory represents to memory_tolerance; older history fades slowly",
-                  1.0, 1e7),
-]
+#: largest |x0| [m] the model accepts as road input
+MAX_ROAD_INPUT = LIB.fosusp_max_road_input()
 
-SPECS: Dict[str, ParameterSpec] = {p.name: p for p in PARAMETERS}
 
-#: the fast memory's exponentials are accurate down to internal_step / MEMORY_RANGE_DIVISOR; the intervals
-#: younger than that are integrated exactly, so shorter substeps need no smaller kernel range
-MEMORY_RANGE_DIVISOR = 64.0
+def _check(values: ctypes.Array) -> None:
+    """ParameterError with the core's message unless the set ``values`` (table order) is allowed."""
+    message = message_buffer()
+    if LIB.fosusp_check_parameters(values, message, len(message)) != OK:
+        raise ParameterError(message.value.decode())
 
 
 @dataclass(frozen=True)
 class SuspensionParameters:
-    """A validated, immutable parameter set.  Construct with keywords; unknown names are refused."""
+    """A validated, immutable parameter set (the core's checks).  Construct with keywords; unknown names are refused."""
 
-    m1: float = 320.0
-    m2: float = 45.0
-    k1: float = 22000.0
-    kt: float = 190000.0
-    c: float = 1500.0
-    mu: float = 1.7
-    lambda_max: float = 0.1
-    lambda_min: float = 0.0
-    control: int = 1
-    valve_time_constant: float = 0.0
-    internal_step: float = 5e-4
-    fractional_memory: int = FAST
-    memory_tolerance: float = 1e-10
-    memory_horizon: float = 3600.0
+    m1: float = SPECS["m1"].default
+    m2: float = SPECS["m2"].default
+    k1: float = SPECS["k1"].default
+    kt: float = SPECS["kt"].default
+    c: float = SPECS["c"].default
+    mu: float = SPECS["mu"].default
+    lambda_max: float = SPECS["lambda_max"].default
+    lambda_min: float = SPECS["lambda_min"].default
+    control: int = SPECS["control"].default
+    valve_time_constant: float = SPECS["valve_time_constant"].default
+    internal_step: float = SPECS["internal_step"].default
+    fractional_memory: int = SPECS["fractional_memory"].default
+    memory_tolerance: float = SPECS["memory_tolerance"].default
+    memory_horizon: float = SPECS["memory_horizon"].default
 
     def __post_init__(self):
         for f in fields(self):
-            SPECS[f.name].check(getattr(self, f.name))
-        if self.lambda_min > self.lambda_max:
-            raise ParameterError(f"lambda_min = {self.lambda_min!r} exceeds lambda_max = {self.lambda_max!r}; "
-                                 f"allowed: 0 <= lambda_min <= lambda_max")
-        if self.control == 1 and self.fastest_mode * self.internal_step > 1.0:
-            # the switched scheme is measured to inject energy once omega h exceeds about 2
-            raise ParameterError(
-                f"internal_step = {self.internal_step!r} s is not allowed with control = 1 (AVS) for these masses "
-                f"and stiffnesses: their fastest mode, {self.fastest_mode:.6g} rad/s, needs "
-                f"internal_step <= {1.0 / self.fastest_mode:.6g} s; allowed: internal_step <= "
-                f"1 / sqrt(k1/m1 + (k1 + kt)/m2)")
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ParameterError(f"{f.name} = {value!r} is not allowed; allowed: {SPECS[f.name].allowed()}")
+        _check(self.values())
+
+    def values(self) -> ctypes.Array:
+        """The values in the core's table order, as the core takes them."""
+        return (ctypes.c_double * PARAMETER_COUNT)(*(float(getattr(self, name)) for name in NAMES))
 
     @property
     def fastest_mode(self) -> float:
@@ -149,4 +127,3 @@ class SuspensionParameters:
     def b_min(self) -> float:
         """Small inertance [kg]."""
         return self.lambda_min * self.m1
-

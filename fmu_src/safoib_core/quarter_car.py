@@ -57,19 +57,17 @@ stair lasted (so that a regularly sampled road is rebuilt to second order whatev
 phase), then back to the held value over as long again (a held constant stays a constant).  It depends on
 when the input changes, not on how a held value is cut into steps.
 
-The stepping itself is compiled (:mod:`kernel`, ``kernel.c``); this class owns its state record and
-buffers, validates inputs, and turns the record into outputs and states.
+The model is the core in C (``model.h``: ``model.c`` validates, plans, owns the records and serialises the
+state; ``kernel.c`` steps); this class is its binding, the one the pythonfmu FMU uses, and the native FMU
+links the same core.
 """
 from __future__ import annotations
 
 import ctypes
-import math
-from typing import Dict, Optional, Tuple
+from typing import Optional
 
-from . import kernel
-from .fractional_memory import AccelerationMemory, ExactMemory, FastMemory, SoeKernel
-from .kernel import LIB, MAX, MIN, SLIDING
-from .parameters import EXACT, MAX_ROAD_INPUT, MEMORY_RANGE_DIVISOR, SuspensionParameters
+from .kernel import DIVERGED, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED, Car, message_buffer
+from .parameters import NAMES, SPECS, SuspensionParameters
 
 
 class InputError(ValueError):
@@ -80,89 +78,70 @@ class DivergenceError(RuntimeError):
     """The state would become non-finite in a step; the step is undone, the message says where."""
 
 
-#: output names in the order of :meth:`QuarterCar.output_values`
-OUTPUT_NAMES = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
-                "relative_velocity", "relative_acceleration", "inerter_force", "inertance", "inertance_command",
-                "inertance_state", "valve_sliding", "switch_count")
-_FIRST_INTEGER = OUTPUT_NAMES.index("inertance_state")
+class StateError(ValueError):
+    """A serialised state the model refuses; the message says why."""
 
 
-def build_memory(p: SuspensionParameters) -> Optional[AccelerationMemory]:
-    """The fractional memory that parameter set ``p`` asks for (None for the integer inerter mu = 2)."""
-    if p.mu == 2.0:
-        return None
-    alpha = p.mu - 1.0
-    if p.fractional_memory == EXACT:
-        return ExactMemory(alpha)
-    kernel = SoeKernel.build(alpha, p.internal_step / MEMORY_RANGE_DIVISOR, p.memory_horizon, p.memory_tolerance)
-    return FastMemory(kernel)
+#: output names in the order of :meth:`QuarterCar.output_values` (the core's output table)
+OUTPUT_NAMES = tuple(LIB.fosusp_output(i).contents.name.decode() for i in range(OUTPUT_COUNT))
 
 
-class _Field:
-    """An attribute of :class:`QuarterCar` stored in its kernel record."""
-
-    def __init__(self, name: str):
-        self.name = name
-
-    def __get__(self, car, owner=None):
-        return getattr(car.record, self.name)
-
-    def __set__(self, car, value):
-        setattr(car.record, self.name, value)
-        car._output_cache = None
+def _new_model(values: ctypes.Array, start_time: float) -> int:
+    message = message_buffer()
+    handle = LIB.fosusp_model_new(values, start_time, message, len(message))
+    if not handle:
+        raise MemoryError(message.value.decode())
+    return handle
 
 
 class QuarterCar:
-    """State and time stepping of the quarter car for one validated parameter set."""
+    """State and time stepping of the quarter car for one validated parameter set (the core's model)."""
 
-    #: the dynamic state: node values, the road input they were computed with, the last substep length,
-    #: the held input's last change (for the sensed road) and the valve
-    _SCALARS = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt", "stair", "stair_before",
-                "stair_start", "stair_length")
-    _VALVE = ("mode", "b", "command", "switch_count", "transitions")
-
-    def __init__(self, params: SuspensionParameters):
+    def __init__(self, params: SuspensionParameters, start_time: float = 0.0, handle: Optional[int] = None):
         self.p = params
-        self.memory = build_memory(params)
-        record = self.record = kernel.Car(m1=params.m1, m2=params.m2, c=params.c, k1=params.k1, kt=params.kt,
-                                          b_max=params.b_max, b_min=params.b_min)
-        if params.control == 0:
-            record.valve = kernel.PASSIVE
-        else:
-            record.valve = kernel.LAGGED if params.valve_time_constant > 0.0 else kernel.IDEAL
-        record.mode, record.b, record.command = MAX, params.b_max, params.b_max
-        record.dt = params.internal_step
-        record.duration = math.nan   # no step planned yet: the first call plans (and checks) its length
-        self._reference = ctypes.byref(record)
-        self._limit = (ctypes.c_double * 3)()
-        self._reals = (ctypes.c_double * _FIRST_INTEGER)()
-        self._counts = (ctypes.c_longlong * (len(OUTPUT_NAMES) - _FIRST_INTEGER))()
-        self._advance, self._evaluate = LIB.fosusp_advance, LIB.fosusp_outputs
+        self._handle = handle if handle is not None else _new_model(params.values(), start_time)
+        self._reference = ctypes.c_void_p(self._handle)
+        self._step, self._evaluate = LIB.fosusp_model_step, LIB.fosusp_model_outputs
+        self._message = message_buffer()
+        self._size = ctypes.c_size_t(len(self._message))
+        self._reals = (ctypes.c_double * REAL_OUTPUT_COUNT)()
+        self._integers = (ctypes.c_int * (OUTPUT_COUNT - REAL_OUTPUT_COUNT))()
         self._output_cache: Optional[tuple] = None   # (x0, outputs)
-        self._plans: Dict[float, Tuple[int, float]] = {}
-        self._exact_error: Optional[list] = None  # exact memory: the exception a callback met
-        if isinstance(self.memory, FastMemory):
-            record.memory = ctypes.pointer(self.memory.record)
-        elif isinstance(self.memory, ExactMemory):
-            self._exact_error = [None]
-            record.history, record.push = self._exact_callbacks()
-        self._use_step(params.internal_step)
-        record.w_node = record.w_end
+        #: the kernel's record (time, node values, valve), for tests of the internals
+        self.record: Car = LIB.fosusp_model_car(self._handle).contents
+
+    def __del__(self):
+        if getattr(self, "_handle", None):
+            LIB.fosusp_model_free(self._handle)
+            self._handle = None
+
+    def __getattr__(self, name: str):
+        """The record's fields (``x1``, ``b``, ``switch_count``, ...) read as attributes."""
+        if name in _RECORD_FIELDS:
+            return getattr(self.record, name)
+        raise AttributeError(name)
+
+    def __setattr__(self, name: str, value) -> None:
+        if name in _RECORD_FIELDS:   # tests set node values directly
+            setattr(self.record, name, value)
+            self._output_cache = None
+        else:
+            object.__setattr__(self, name, value)
+
+    @property
+    def time(self) -> float:
+        return LIB.fosusp_model_time(self._handle)
+
+    def memory_vector(self) -> ctypes.Array:
+        """The fast memory's history vector (a view into the core, writable; empty without a fast memory)."""
+        memory = LIB.fosusp_model_memory(self._handle)
+        if not memory:
+            return (ctypes.c_double * 0)()
+        size = LIB.fosusp_fast_memory_kernel(memory, ctypes.byref(ctypes.POINTER(ctypes.c_double)()),
+                                             ctypes.byref(ctypes.POINTER(ctypes.c_double)()))
+        return (ctypes.c_double * size).from_address(ctypes.addressof(LIB.fosusp_fast_memory_vector(memory).contents))
 
     # --- physics at one time point -----------------------------------------------------------------
-    def jump_weight(self, dt: float) -> float:
-        """Implicit weight ``w_end`` of the newest interval (1 for the ordinary inerter)."""
-        return 1.0 if self.memory is None else self.memory.weights(dt)[1]
-
-    def right_limit(self, x0: float, b: float, weight: float):
-        """Accelerations ``(a1, a2, F)`` just after a jump of the input to ``x0`` or of the inertance to ``b``.
-
-        Solves the node equation with ``F = b (frac + weight (ar_new - ar_node))``; with no jump this
-        returns the node values.
-        """
-        LIB.fosusp_right_limit(self._reference, x0, b, weight, self._limit)
-        return tuple(self._limit)
-
     def output_values(self, x0: float) -> list:
         """Outputs (in the order of :data:`OUTPUT_NAMES`) at the current state with the input ``x0`` as set.
 
@@ -171,9 +150,8 @@ class QuarterCar:
         cache = self._output_cache
         if cache is not None and cache[0] == x0:
             return cache[1]
-        self.record.output_x0 = x0
-        self._evaluate(self._reference, self._reals, self._counts)
-        values = self._reals[:] + self._counts[:]
+        self._evaluate(self._reference, ctypes.c_double(x0), self._reals, self._integers)
+        values = self._reals[:] + self._integers[:]
         self._output_cache = (x0, values)
         return values
 
@@ -185,133 +163,55 @@ class QuarterCar:
         Raises :class:`InputError` for a non-finite input or an unusable duration, and
         :class:`DivergenceError` if the state would become non-finite; the state is unchanged in both cases.
         """
-        if not abs(x0) <= MAX_ROAD_INPUT:  # NaN-safe
-            if not math.isfinite(x0):
-                raise InputError(f"road input x0 = {x0!r} is not allowed; it must be a finite number [m]")
-            raise InputError(f"road input x0 = {x0!r} is not allowed; allowed: |x0| <= {MAX_ROAD_INPUT:g} m")
-        record = self.record
-        if duration != record.duration:   # the record keeps the last step's plan
-            n, dt = self._plans.get(duration) or self._plan(duration)
-            if dt != record.substep:
-                self._use_step(dt)
-            record.substeps, record.duration = n, duration
-        record.input_x0 = x0
         self._output_cache = None
-        status = self._advance(self._reference) if self._exact_error is None else self._advance_exact()
-        if status:   # kernel.OK is 0
-            self._refuse(status, x0)
-
-    def _advance_exact(self) -> int:
-        """The kernel's step with the exact memory, whose arrays this side rolls back on failure."""
-        before = self.memory.snapshot()
-        status = self._advance(self._reference)
-        if status != kernel.OK:
-            self.memory.rollback(before)
-        return status
-
-    def _refuse(self, status: int, x0: float) -> None:
-        record = self.record
-        if status == kernel.HISTORY_FAILED:
-            error, self._exact_error[0] = self._exact_error[0], None
-            raise RuntimeError(f"the exact fractional memory failed in the step from t = {record.time!r} s; "
-                               f"the step was undone") from error
-        raise DivergenceError(f"the state became non-finite in the step to t = {record.failed_time!r} s "
-                              f"(x1 = {record.failed_x1!r}, x2 = {record.failed_x2!r}, road input x0 = {x0!r}); "
-                              f"the step was undone")
-
-    def _plan(self, duration: float) -> tuple:
-        """``(substeps, substep length)`` for a communication step, or :class:`InputError` naming the value."""
-        h = self.p.internal_step
-        if not (math.isfinite(duration) and duration > 0.0):
-            raise InputError(f"communication step size = {duration!r} s is not allowed; it must be finite and > 0")
-        n = max(1, math.ceil(duration / h - 1e-9))
-        dt = duration / n
-        if n > 10_000_000:
-            raise InputError(f"communication step size = {duration!r} s is not allowed; it would take {n} "
-                             f"internal steps (more than 1e7 per call)")
-        if len(self._plans) >= 32:
-            self._plans.clear()
-        self._plans[duration] = (n, dt)
-        return n, dt
-
-    def _use_step(self, dt: float) -> None:
-        """Give the kernel record the coefficients of substeps of length ``dt`` (``record.substep``)."""
-        record = self.record
-        if self.memory is None:
-            record.w_start, record.w_end = 0.0, 1.0
-        else:
-            record.w_start, record.w_end = self.memory.weights(dt)
-        if isinstance(self.memory, FastMemory):
-            self.memory.use(dt)
-        if self.p.valve_time_constant > 0.0:
-            record.valve_decay = math.exp(-dt / self.p.valve_time_constant)
-        record.substep = dt
-
-    def _exact_callbacks(self):
-        """The kernel's callbacks into the exact memory; an exception is kept for :meth:`_refuse`."""
-        memory, error = self.memory, self._exact_error
-
-        def history(dt, out):
-            try:
-                out[0] = memory.history(dt)
-                return 0
-            except Exception as exc:  # handed back to the caller of advance, never lost in C
-                error[0] = exc
-                return 1
-
-        def push(dt, start, end):
-            try:
-                memory.push(dt, start, end)
-                return 0
-            except Exception as exc:
-                error[0] = exc
-                return 1
-
-        self._callbacks = (kernel.HISTORY_FN(history), kernel.PUSH_FN(push))   # kept alive with the car
-        return self._callbacks
+        status = self._step(self._reference, ctypes.c_double(x0), ctypes.c_double(duration), self._message, self._size)
+        if status != OK:
+            text = self._message.value.decode()
+            raise (InputError if status == REFUSED else DivergenceError if status == DIVERGED else MemoryError)(text)
 
     # --- state -------------------------------------------------------------------------------------
-    def get_state(self) -> Dict:
-        """A self-contained copy of the dynamic state (including the fractional memory and the valve)."""
-        record = self.record
-        return {**{k: getattr(record, k) for k in self._SCALARS},
-                "valve": {k: getattr(record, k) for k in self._VALVE},
-                "memory": None if self.memory is None else self.memory.get_state()}
+    def get_state(self) -> bytes:
+        """The serialised state (the core's format: parameters, dynamic state, memory, checksum)."""
+        return save_state(self.p.values(), self, 0.0, 0.0, 0)
 
-    def set_state(self, state: Dict) -> None:
-        """Restore a state from :meth:`get_state` taken with the same parameters."""
-        expected = set(self._SCALARS) | {"valve", "memory"}
-        if set(state) != expected or not isinstance(state["valve"], dict) or set(state["valve"]) != set(self._VALVE):
-            raise ValueError(f"state must have exactly the entries {sorted(expected)} and valve entries "
-                             f"{sorted(self._VALVE)}; it has {sorted(state)}")
-        values = {k: float(state[k]) for k in self._SCALARS}
-        if not all(math.isfinite(v) for v in values.values()):
-            raise ValueError(f"state holds non-finite values: {values}")
-        if not (values["dt"] > 0.0 and values["stair_length"] >= 0.0):
-            raise ValueError(f"state's step lengths dt = {values['dt']!r} (> 0), stair_length = "
-                             f"{values['stair_length']!r} (>= 0) are out of range")
-        if (state["memory"] is None) != (self.memory is None):
-            raise ValueError("state's fractional memory does not match this model's order mu")
-        valve = state["valve"]
-        mode = int(valve["mode"])
-        if mode not in (MIN, MAX, SLIDING):
-            raise ValueError(f"state's valve mode {mode!r} is not one of {MIN}, {MAX}, {SLIDING}")
-        b, command = float(valve["b"]), float(valve["command"])
-        if not (math.isfinite(b) and math.isfinite(command)):
-            raise ValueError(f"state's valve inertance b = {b!r}, command = {command!r} must be finite")
-        counts = int(valve["switch_count"]), int(valve["transitions"])
-        if min(counts) < 0:
-            raise ValueError(f"state's valve counters {counts} must be >= 0")
-        if self.memory is not None:
-            self.memory.set_state(state["memory"])
-        record = self.record
-        for k, v in values.items():
-            setattr(record, k, v)
-        record.mode, record.b, record.command = mode, b, command
-        record.switch_count, record.transitions = counts
-        record.w_node = self.jump_weight(values["dt"])
+    def set_state(self, state: bytes) -> None:
+        """Restore a state from :meth:`get_state` taken with the same parameters (StateError otherwise)."""
+        parameters, car, _, _, _ = restore_state(state)
+        if car is None or parameters != self.p:
+            raise StateError(f"the state is of other parameters ({parameters}), this model has {self.p}")
+        LIB.fosusp_model_free(self._handle)
+        object.__setattr__(self, "_handle", car._handle)
+        car._handle = None
+        self._reference = ctypes.c_void_p(self._handle)
+        self.record = LIB.fosusp_model_car(self._handle).contents
         self._output_cache = None
 
 
-for _name in QuarterCar._SCALARS + QuarterCar._VALVE:
-    setattr(QuarterCar, _name, _Field(_name))
+_RECORD_FIELDS = {name for name, _ in Car._fields_}
+
+
+def save_state(values: ctypes.Array, car: Optional[QuarterCar], x0: float, start_time: float, phase: int) -> bytes:
+    """The core's serialised FMU state: parameter values (table order), the model (or None before
+    initialisation), the input as set, the start time and the FMI glue's phase."""
+    handle = car._handle if car is not None else None
+    size = LIB.fosusp_state_size(handle)
+    buffer = ctypes.create_string_buffer(size)
+    if LIB.fosusp_state_save(values, handle, x0, start_time, phase, buffer, size) != OK:
+        raise StateError("the state could not be written")
+    return buffer.raw
+
+
+def restore_state(state: bytes):
+    """``(parameters, car or None, x0, start_time, phase)`` from :func:`save_state`'s bytes; StateError
+    with the core's message for a state it refuses (truncated, altered, of another version, bad values)."""
+    data = bytes(state)
+    values = (ctypes.c_double * PARAMETER_COUNT)()
+    handle, x0, start, phase = ctypes.c_void_p(), ctypes.c_double(), ctypes.c_double(), ctypes.c_int()
+    message = message_buffer()
+    status = LIB.fosusp_state_restore(data, len(data), values, ctypes.byref(handle), ctypes.byref(x0),
+                                      ctypes.byref(start), ctypes.byref(phase), message, len(message))
+    if status != OK:
+        raise StateError(message.value.decode())
+    parameters = SuspensionParameters(**{name: int(v) if SPECS[name].integer else v for name, v in zip(NAMES, values)})
+    car = QuarterCar(parameters, handle=handle.value) if handle.value else None
+    return parameters, car, x0.value, start.value, phase.value
