@@ -15,8 +15,8 @@ Measured in one run of this script, for each mu:
   coefficient arrays it caches per step length, counted apart because they are rebuilt from the kernel
   and the step and are not part of a saved state); its error against the analytic derivative over the
   period (1000 steps) up to step n, relative to the steady amplitude (2 pi)^mu;
-* the call overhead: the same two foreign calls with no exponentials (so the compiled loops do nothing),
-  timed alike;
+* the call overhead: two foreign calls of the same kind that do no work (an empty exact memory's
+  history), timed alike;
 * exact memory (only for the mu in --exact-mu): the cost per step at history length n, measured over
   a few steps (--exact-steps) after a history of n intervals has been filled in at once from the
   same signal (what stepping there would store: interval lengths, means and slopes of g; O(n) to
@@ -67,7 +67,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src"))
 
 from safoib_core.fractional_memory import ExactMemory, FastMemory, SoeKernel  # noqa: E402
-from safoib_core.kernel import LIB  # noqa: E402
+from safoib_core.kernel import LIB, RECENT_CAPACITY  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 OMEGA = 2.0 * math.pi
@@ -106,12 +106,11 @@ def signal(n_steps: int) -> list:
 
 
 def fast_bytes(memory: FastMemory) -> dict:
-    """Bytes of the numpy arrays a fast memory holds, split into state, backup, kernel and cached coefficients."""
-    cached = memory._coefficients.values()
-    return {"history_vector_bytes": int(memory.u.nbytes), "backup_bytes": int(memory.backup.nbytes),
-            "kernel_bytes": int(memory.kernel.rates.nbytes + memory.kernel.weights.nbytes),
-            "coefficient_cache_bytes": int(sum(a.nbytes for c in cached for a in c.arrays)),
-            "step_lengths_cached": len(memory._coefficients)}
+    """Bytes a fast memory holds in the core, split into state, backup, kernel and cached coefficients."""
+    record, doubles = memory.record, 8 * memory.kernel.size
+    return {"history_vector_bytes": doubles, "backup_bytes": doubles, "kernel_bytes": 2 * doubles,
+            "recent_interval_bytes": 4 * 8 * RECENT_CAPACITY,
+            "coefficient_cache_bytes": 4 * doubles * record.slots, "step_lengths_cached": record.slots}
 
 
 def fast_run(mu: float, n_steps: int, checkpoints, g: list):
@@ -137,15 +136,13 @@ def fast_run(mu: float, n_steps: int, checkpoints, g: list):
             recorded[i] = value
         push(STEP, s, e)
         if i in checkpoints:
-            saved[i] = memory.get_state()
+            saved[i] = memory.copy()
     total = time.perf_counter() - start
 
-    probes = {n: FastMemory(kernel) for n in checkpoints}
     timed = {n: [] for n in checkpoints}
-    for r in range(ROUNDS + 1):           # round 0 fills each probe's coefficient cache: not timed
+    for r in range(ROUNDS + 1):           # round 0 is not timed (warms the caches)
         for n in checkpoints:
-            probe = probes[n]
-            probe.set_state(saved[n])
+            probe = saved[n].copy()
             history, push = probe.history, probe.push
             clock = CLOCK()
             for i in range(n + 1, n + 1 + TIMED):
@@ -163,26 +160,22 @@ def fast_run(mu: float, n_steps: int, checkpoints, g: list):
                    "error_rel": float(np.max(np.abs(got - analytic(mu, steps * STEP))) / amplitude)}
     held = fast_bytes(memory)
     state = {"kernel_exponentials": memory.kernel.size, "state_bytes_property": memory.state_bytes,
-             **held, "state_and_kernel_bytes": held["history_vector_bytes"] + held["kernel_bytes"],
-             "serialised_state_bytes": len(json.dumps(memory.get_state()).encode())}
+             **held, "state_and_kernel_bytes": held["history_vector_bytes"] + held["kernel_bytes"]}
     return rows, state, total / n_steps * 1e6
 
 
 def call_overhead(g: list) -> dict:
-    """Thread CPU time per step of the two foreign calls a fast step makes, with no exponentials to loop over.
-
-    The same ctypes functions with the same argument types as FastMemory.history and .push, called
-    directly (without the Python method around them), size 0: what is left is the cost of the calls.
-    """
-    memory = FastMemory(SoeKernel.build(0.5, STEP / 64, 3600.0, 1e-10))
-    c = memory.coefficients(STEP)
-    soe_history, soe_push, u = LIB.fosusp_soe_history, LIB.fosusp_soe_push, memory.u_pointer
+    """Thread CPU time per step of two foreign calls that do no work: the history of an empty exact memory
+    (a handle and a double in, a double out, a loop over no intervals), called directly twice per step as
+    FastMemory.history and .push are called: what is left is the cost of the calls."""
+    empty = ExactMemory(0.5)
+    history, handle = LIB.fosusp_exact_memory_history, empty.handle
     timed = []
     for r in range(ROUNDS + 1):
         clock = CLOCK()
         for i in range(1, 1 + TIMED):
-            soe_history(0, c.wdecay, u)
-            soe_push(0, c.decay, c.p, c.q, u, g[i - 1], g[i])
+            history(handle, STEP)
+            history(handle, g[i])
         if r:
             timed.append((CLOCK() - clock) / TIMED)
     return {"us_per_step_two_calls": float(np.median(timed) * 1e6), "us_rounds": [round(x * 1e6, 3) for x in timed]}
@@ -192,8 +185,7 @@ def exact_at(mu: float, g: list, n: int, steps: int):
     """The exact memory's cost per step and error for ``steps`` steps after a history of n intervals."""
     memory = ExactMemory(mu - 1.0)
     nodes = np.asarray(g[:n + 1])
-    memory.set_state({"steps": n, "sigma": 0.5 * (nodes[:-1] + nodes[1:]),
-                      "kappa": np.diff(nodes) / STEP, "lengths": np.full(n, STEP)})
+    memory.append(np.full(n, STEP), 0.5 * (nodes[:-1] + nodes[1:]), np.diff(nodes) / STEP)
     w_start, w_end = memory.weights(STEP)
     values, times = [], []
     for i in range(n + 1, n + 1 + steps):
@@ -320,7 +312,7 @@ def report(results, checkpoints) -> str:
         lines.append("")
     lines += ["## Fast memory for every mu", "",
               "State B: history vector + kernel (rates, weights) / the memory's own `state_bytes` (which also "
-              "counts the history vector's backup) / serialised state (JSON); coefficient cache B: the four "
+              "counts the history vector's backup and the recent intervals); coefficient cache B: the four "
               "coefficient arrays cached per step length (rebuilt from the kernel and the step, not part of a "
               "saved state), with the number of step lengths cached.", "",
               "| mu | exponentials | state B | coefficient cache B (step lengths) | "
@@ -331,8 +323,8 @@ def report(results, checkpoints) -> str:
         c = r["checkpoints"]
         s = r["state"]
         growth = results["summary"]["fast_cost_growth_first_to_last"][mu]
-        lines.append(f"| {mu} | {s['kernel_exponentials']} | {s['state_and_kernel_bytes']} / {s['state_bytes_property']} / "
-                     f"{s['serialised_state_bytes']} | {s['coefficient_cache_bytes']} ({s['step_lengths_cached']}) | "
+        lines.append(f"| {mu} | {s['kernel_exponentials']} | {s['state_and_kernel_bytes']} / {s['state_bytes_property']} | "
+                     f"{s['coefficient_cache_bytes']} ({s['step_lengths_cached']}) | "
                      + " | ".join(f"{c[str(n)]['cost_us_per_step']:.2f}" for n in checkpoints)
                      + f" | {growth:.2f} | " + " | ".join(f"{c[str(n)]['error_rel']:.2e}" for n in checkpoints) + " |")
     s = results["summary"]

@@ -157,16 +157,6 @@ def test_non_uniform_grid_keeps_the_accuracy():
     assert max(worst) < 5e-6  # as on the uniform 1 ms grid (measured 2.4e-6)
 
 
-def test_state_round_trip_continues_identically():
-    for make in (lambda: fast(1.6, 1e-3), lambda: ExactMemory(0.6)):
-        a, b = make(), make()
-        run(a, 1e-3, 0.5)
-        b.set_state(a.get_state())
-        _, va = run(a, 1e-3, 0.5)
-        _, vb = run(b, 1e-3, 0.5)
-        assert np.array_equal(va, vb)
-
-
 def test_invalid_construction_is_refused_with_the_value():
     with pytest.raises(ValueError, match="alpha = 1.5"):
         ExactMemory(1.5)

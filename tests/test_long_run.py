@@ -69,8 +69,7 @@ def exact_method(alpha: float, g: np.ndarray, step: int) -> float:
     """
     n = step - 1
     memory = ExactMemory(alpha)
-    memory.set_state({"steps": n, "sigma": 0.5 * (g[:n] + g[1:n + 1]),
-                      "kappa": np.diff(g[:n + 1]) / STEP, "lengths": np.full(n, STEP)})
+    memory.append(np.full(n, STEP), 0.5 * (g[:n] + g[1:n + 1]), np.diff(g[:n + 1]) / STEP)
     w_start, w_end = memory.weights(STEP)
     return w_end * g[step] + w_start * g[step - 1] + memory.history(STEP)
 
@@ -160,8 +159,8 @@ def test_fmu_resident_memory_and_state_stay_bounded_over_a_long_run(session):
     """2e5 steps: resident memory and the serialised state do not grow after the first 2e4 steps.
 
     An unbounded history would show: the exact memory holds 32 B per step (and doubles its arrays), 5.8 MB
-    over these 1.8e5 steps, and its serialised state grows by about 67 B per step (measured in the control
-    test below).  Measured with the fast memory: RSS growth 0 B, state size 2.6 kB +- 6 B (float formatting).
+    over these 1.8e5 steps, and its serialised state grows by 24 B per step (measured in the control
+    test below).  Measured with the fast memory: RSS growth 0 B, state size 1036 B at every step count.
     """
     run = Stepper(session, fractional_memory=0)
     try:
@@ -177,7 +176,7 @@ def test_fmu_resident_memory_and_state_stay_bounded_over_a_long_run(session):
         run.close()
     assert growth < 1_000_000, f"RSS grew by {growth} B over {LONG - LONG // 10} steps"
     assert max(sizes) - min(sizes) <= 0.02 * min(sizes), sizes
-    assert max(sizes) < 10_000, sizes  # the fast memory's state: 84 exponentials, under 10 kB serialised
+    assert max(sizes) < 10_000, sizes  # the fast memory's state: 84 exponentials, 1036 B serialised
 
 
 def traced_growth(run, steps: int) -> int:
@@ -196,7 +195,7 @@ def traced_growth(run, steps: int) -> int:
 def test_fmu_python_allocations_do_not_grow_per_step(session):
     """tracemalloc over 2e4 steps (after 1e3 of warm-up): under 2 B per step net.
 
-    Measured: fast memory 0.16 B/step (3 kB, one-off cache entries); exact memory 45 B/step (control below).
+    Measured: fast memory 0.16 B/step (3 kB, one-off cache entries).
     """
     run = Stepper(session, fractional_memory=0)
     try:
@@ -207,15 +206,29 @@ def test_fmu_python_allocations_do_not_grow_per_step(session):
     assert growth < 2 * 20_000, f"traced allocations grew by {growth} B over 2e4 steps"
 
 
-def test_the_measures_see_the_exact_memory_grow(session):
-    """Positive control: the same measures detect the exact memory's O(n) history."""
+def test_the_measures_see_a_growing_history(session):
+    """Positive controls of the measures above.  The exact memory (in the C core) keeps 24 B per interval:
+    the serialised state grows linearly with the step count (measured 24.0 B per step: 10x the steps, 10.9x
+    the bytes, the header and record being fixed).  tracemalloc sees a Python object kept per step (a float appended to a list:
+    more than 8 B per step).  (RSS is not used as a control: over runs this short the allocator reuses
+    freed blocks, measured 82 kB, 37 kB and 0 B of growth in three identical runs.)"""
     run = Stepper(session, fractional_memory=1)
+    kept = []
     try:
         run.steps(1000)
         size_1000 = run.state_size()
-        growth = traced_growth(run, 2000)
-        size_3000 = run.state_size()
+        run.steps(10_000)
+        size_11000 = run.state_size()
     finally:
         run.close()
-    assert growth > 8 * 2000, growth                       # at least one double per step (measured 45 B)
-    assert 2.7 < size_3000 / size_1000 < 3.3, (size_1000, size_3000)   # linear in the step count
+    gc.collect()
+    tracemalloc.start()
+    try:
+        base = tracemalloc.get_traced_memory()[0]
+        for k in range(2000):
+            kept.append(float(k) + 0.5)
+        traced = tracemalloc.get_traced_memory()[0] - base
+    finally:
+        tracemalloc.stop()
+    assert 10 < size_11000 / size_1000 < 11.5, (size_1000, size_11000)   # linear in the step count
+    assert traced > 8 * 2000, traced

@@ -27,10 +27,10 @@ from __future__ import annotations
 
 import ctypes
 import gc
-import hashlib
 import json
 import math
 import re
+import struct
 
 import numpy as np
 import pytest
@@ -43,7 +43,6 @@ from safoib_core.parameters import MAX_ROAD_INPUT, PARAMETERS
 
 REAL_OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
                 "relative_velocity", "relative_acceleration", "inerter_force", "inertance")
-STATE_HEADER = b"fosusp.SAFOIBSuspension state v1\n"   # the FMU's serialisation format (see safoib_fmu.py)
 NASTY_NAME = "car%d%x%s%%#7"   # printf directives and FMI's '#' escape character in an instance name
 SHOWN_NAME = NASTY_NAME.replace("#", "##")  # as fmpy shows it: formatted by vsnprintf, FMI's '#' escape kept
 
@@ -244,56 +243,86 @@ def _blob(host):
     return blob
 
 
-def _seal(payload: bytes) -> bytes:
-    """A serialised state with a valid checksum around ``payload`` (what a buggy writer could produce)."""
-    return STATE_HEADER + hashlib.sha256(payload).hexdigest().encode("ascii") + b"\n" + payload
+class Layout:
+    """An independent reader of the serialised state's documented layout (little-endian on this machine):
+    the offsets of its fields, so that a test can change one and reseal the checksum (what a buggy writer
+    could produce).  Header: "FOSUSPST", format, byte-order mark, version (16 bytes), parameter count,
+    the parameters, x0, start time, phase, has-model; the model: 16 doubles (time, x1, x2, v1, v2, a1, a2,
+    frac, x0, dt, the stair's four values, b, command), mode, switch and transition counts, memory kind,
+    then the fast memory (size, vector, recent count, their lengths, starts, ends, ages); last an FNV-1a
+    checksum of everything before it."""
+
+    DOUBLES = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt", "stair", "stair_before",
+               "stair_start", "stair_length", "b", "command")
+
+    def __init__(self, blob: bytes):
+        self.blob = bytearray(blob)
+        self.count = struct.unpack_from("<I", blob, 32)[0]
+        self.parameters = 36
+        self.model = self.parameters + 8 * self.count + 8 + 8 + 4 + 4
+        self.mode = self.model + 8 * len(self.DOUBLES)
+        self.memory = self.mode + 4 + 8 + 8 + 4
+
+    def put(self, offset: int, fmt: str, value) -> "Layout":
+        struct.pack_into("<" + fmt, self.blob, offset, value)
+        return self
+
+    def double(self, name: str, value: float) -> "Layout":
+        return self.put(self.model + 8 * self.DOUBLES.index(name), "d", value)
+
+    def parameter(self, name: str, value: float) -> "Layout":
+        return self.put(self.parameters + 8 * [p.name for p in PARAMETERS].index(name), "d", value)
+
+    def time(self) -> float:
+        return struct.unpack_from("<d", self.blob, self.model)[0]
+
+    def sealed(self) -> bytes:
+        body = bytes(self.blob[:-8])
+        value = 1469598103934665603
+        for byte in body:
+            value = ((value ^ byte) * 1099511628211) % 2 ** 64
+        return body + struct.pack("<Q", value)
 
 
 def _edit(blob: bytes, change) -> bytes:
-    payload = blob[len(STATE_HEADER):].partition(b"\n")[2]
-    state = json.loads(payload)
-    change(state)
-    return _seal(json.dumps(state).encode("utf-8"))
+    return change(Layout(blob)).sealed()
 
 
-def _set(d, *path_value):
-    *path, key, value = path_value
-    for p in path:
-        d = d[p]
-    d[key] = value
-
-
+# each corruption and what the refusal must say
 CORRUPTIONS = {
     # damaged buffers: the header and checksum catch them
-    "empty": lambda b: b"",
-    "header only": lambda b: STATE_HEADER,
-    "one bit flipped mid-payload": lambda b: b[:len(b) // 2] + bytes([b[len(b) // 2] ^ 1]) + b[len(b) // 2 + 1:],
-    "truncated by one byte": lambda b: b[:-1],
-    "pythonfmu's default JSON state": lambda b: json.dumps({"m1": 320.0, "x0": 0.0}).encode(),
+    "empty": (lambda b: b"", "is not a serialised state of this model"),
+    "magic only": (lambda b: b[:8], "of 8 bytes is truncated"),
+    "cut after the header": (lambda b: b[:40], "truncated"),
+    "one bit flipped mid-payload": (lambda b: b[:len(b) // 2] + bytes([b[len(b) // 2] ^ 1]) + b[len(b) // 2 + 1:],
+                                    "fails its checksum"),
+    "truncated by one byte": (lambda b: b[:-1], "fails its checksum"),
+    "pythonfmu's default JSON state": (lambda b: json.dumps({"m1": 320.0, "x0": 0.0}).encode(),
+                                       "is not a serialised state of this model"),
     # valid checksum, bad content
-    "memory of the wrong size": lambda b: _edit(b, lambda s: s["car"]["memory"].__setitem__(
-        "u", s["car"]["memory"]["u"][:-1])),
-    "NaN displacement": lambda b: _edit(b, lambda s: _set(s, "car", "x1", float("nan"))),
-    "invalid valve mode": lambda b: _edit(b, lambda s: _set(s, "car", "valve", "mode", 7)),
-    "negative valve count": lambda b: _edit(b, lambda s: _set(s, "car", "valve", "switch_count", -1)),
-    "missing velocity": lambda b: _edit(b, lambda s: s["car"].pop("v1")),
-    "refused parameter inside": lambda b: _edit(b, lambda s: _set(s, "parameters", "mu", 2.5)),
-    "memory of another order (mu = 2)": lambda b: _edit(b, lambda s: _set(s, "parameters", "mu", 2.0)),
-    "input is a string": lambda b: _edit(b, lambda s: _set(s, "x0", "abc")),
-    "unknown parameter": lambda b: _edit(b, lambda s: _set(s, "parameters", "zz", 1.0)),
-    "JSON list": lambda b: _seal(b"[1, 2, 3]"),
+    "another version": (lambda b: _edit(b, lambda s: s.put(16, "16s", b"0.1.0")),
+                        "is of model version 0.1.0"),
+    "another format": (lambda b: _edit(b, lambda s: s.put(8, "I", 99)), "(format 99)"),
+    "another byte order": (lambda b: _edit(b, lambda s: s.put(12, "I", 0x04030201)), "another byte order"),
+    "fewer parameters": (lambda b: _edit(b, lambda s: s.put(32, "I", s.count - 1)), "parameters, this model"),
+    "refused parameter inside": (lambda b: _edit(b, lambda s: s.parameter("mu", 2.5)), "mu = 2.5 is not allowed"),
+    "memory of another order (mu = 2)": (lambda b: _edit(b, lambda s: s.parameter("mu", 2.0)),
+                                         "does not match its parameters"),
+    "NaN input": (lambda b: _edit(b, lambda s: s.put(s.model - 24, "d", math.nan)), "input or start time"),
+    "NaN displacement": (lambda b: _edit(b, lambda s: s.double("x1", math.nan)), "non-finite values"),
+    "zero substep": (lambda b: _edit(b, lambda s: s.double("dt", 0.0)), "step lengths dt = 0"),
+    "invalid valve mode": (lambda b: _edit(b, lambda s: s.put(s.mode, "i", 7)), "valve mode 7"),
+    "negative valve count": (lambda b: _edit(b, lambda s: s.put(s.mode + 4, "q", -1)), "counters -1"),
+    "memory of the wrong size": (lambda b: _edit(b, lambda s: s.put(s.memory, "i", 3)), "has 3 exponentials"),
+    "NaN in the fractional memory": (lambda b: _edit(b, lambda s: s.put(s.memory + 4, "d", math.nan)),
+                                     "fast memory holds non-finite values"),
+    "bytes after the state": (lambda b: Layout(b[:-8] + b"\0" * 16 + b[-8:]).sealed(), "bytes follow"),
 }
-CORRUPTIONS.update({  # valid checksum, bad content the FMU once accepted (found here)
-    "NaN in the fractional memory": lambda b: _edit(b, lambda s: s["car"]["memory"]["u"].__setitem__(0, float("nan"))),
-    "unknown entry in the fractional memory": lambda b: _edit(b, lambda s: _set(s, "car", "memory", "steps", -5)),
-    "unknown entry in the state": lambda b: _edit(b, lambda s: _set(s, "car", "spare", 1.0)),
-    "not JSON": lambda b: _seal(b"{not json"),
-    "not UTF-8": lambda b: _seal(b"\xff\xfe"),
-})
 
 
-def _try_restore(host, blob):
-    """Deserialise and set ``blob`` on a fresh instance; True if refused (fatal) with the FMU's message."""
+def _try_restore(host, blob, says):
+    """Deserialise and set ``blob`` on a fresh instance; True if refused (fatal) with a message that
+    contains ``says``."""
     fmu = host.ready(name="restore")
     host.run(fmu, 3)
     host.messages()
@@ -302,16 +331,17 @@ def _try_restore(host, blob):
     except Exception as exc:
         assert "status 4 (fatal)" in str(exc), exc
         log = host.messages()
-        assert any("FMU state refused: it is corrupted or not a state of this model" in m for m in log), log
+        assert any("FMU state refused:" in m and says in m for m in log), (says, log)
         return True  # abandoned
-    host.run(fmu, 3, t0=float(json.loads(blob.partition(b"\n")[2].partition(b"\n")[2])["car"]["time"]))
+    host.run(fmu, 3, t0=Layout(blob).time())
     host.free(fmu)
     return False
 
 
 @pytest.mark.parametrize("corruption", sorted(CORRUPTIONS))
 def test_corrupted_state_is_refused_with_a_message(host, corruption):
-    assert _try_restore(host, CORRUPTIONS[corruption](_blob(host)))
+    change, says = CORRUPTIONS[corruption]
+    assert _try_restore(host, change(_blob(host)), says)
 
 
 def _diverge(host):
@@ -321,7 +351,7 @@ def _diverge(host):
     expected = host.run(fmu, 20)
     good = fmu.getFMUstate()
     blob = bytes(fmu.serializeFMUstate(good))
-    fmu.setFMUstate(fmu.deSerializeFMUstate(_edit(blob, lambda s: _set(s, "car", "v1", 1e308))))
+    fmu.setFMUstate(fmu.deSerializeFMUstate(_edit(blob, lambda s: s.double("v1", 1e308))))
     host.messages()
     fmu.setReal([host.vr["x0"]], [0.0])
     expect_discard(fmu.doStep, 20e-3, 1e-3)

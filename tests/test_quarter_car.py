@@ -68,10 +68,9 @@ def test_cutting_a_held_input_differently_gives_the_same_state(control):
         whole.advance(value, 0.01)
         for _ in range(10):
             pieces.advance(value, 0.001)
-    a, b = whole.get_state(), pieces.get_state()
     for key in ("x1", "x2", "v1", "v2", "a1", "a2", "frac"):
-        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-17), key
-    assert a["valve"]["switch_count"] == b["valve"]["switch_count"]
+        assert getattr(whole, key) == pytest.approx(getattr(pieces, key), rel=1e-12, abs=1e-17), key
+    assert whole.switch_count == pieces.switch_count
 
 
 def _energy(car: QuarterCar, x0: float) -> float:
@@ -105,29 +104,37 @@ def test_without_damping_the_passive_inerter_conserves_energy_and_avs_removes_it
 
 
 def _substep_matrix(params: SuspensionParameters, step: float) -> np.ndarray:
-    """The one-step map of the passive model with no road on its whole state (x1, x2, v1, v2, the node
-    accelerations a1, a2 and the memory's vector), by unit perturbations through get_state/set_state
-    (exact up to rounding: the map is linear)."""
-    car = QuarterCar(params)
-    base = car.get_state()
+    """The one-step map of the passive model with no road on its whole state: x1, x2, v1, v2, the node
+    accelerations a1, a2 and, for mu < 2, the fast memory's vector and its newest interval (kept exact
+    until it is a step old: the values of the relative acceleration at its ends), by unit perturbations of
+    the core's record after one step from rest (exact up to rounding: the map is linear)."""
     names = ("x1", "x2", "v1", "v2", "a1", "a2")
-    size = len(names) + (0 if base["memory"] is None else len(base["memory"]["u"]))
 
-    def vector(state):
-        memory = [] if state["memory"] is None else state["memory"]["u"]
-        return np.array([state[k] for k in names] + list(memory))
+    def rested() -> QuarterCar:
+        car = QuarterCar(params)
+        car.advance(0.0, step)
+        return car
 
+    def vector(car: QuarterCar) -> list:
+        memory = car.memory
+        values = [getattr(car, k) for k in names]
+        if memory is not None:
+            assert memory.recent == 1   # regular steps: only the newest interval is kept apart
+            values += memory.u[:memory.size] + [memory.start[0], memory.end[0]]
+        return values
+
+    size = len(vector(rested()))
     columns = []
     for i in range(size):
-        state = QuarterCar(params).get_state()
+        car = rested()
         if i < len(names):
-            state[names[i]] = 1.0
+            setattr(car, names[i], 1.0)
+        elif i < size - 2:
+            car.memory.u[i - len(names)] = 1.0
         else:
-            state["memory"]["u"][i - len(names)] = 1.0
-        car = QuarterCar(params)
-        car.set_state(state)
+            (car.memory.start if i == size - 2 else car.memory.end)[0] = 1.0
         car.advance(0.0, step)
-        columns.append(vector(car.get_state()))
+        columns.append(vector(car))
     return np.array(columns).T
 
 
@@ -222,23 +229,32 @@ def test_a_diverging_step_is_undone_with_its_memory(memory):
     assert car.get_state() == before
 
 
-def test_a_failing_exact_memory_leaves_the_state_unchanged_and_says_why(monkeypatch):
-    """An exception inside the exact memory (called back from the compiled kernel) is not lost in C: the step
-    is undone and the caller gets the error with the memory's exception as its cause."""
-    car = QuarterCar(SuspensionParameters(fractional_memory=1))
-    for k in range(10):
-        car.advance(0.001 * k, 1e-3)
-    before = car.get_state()
-    monkeypatch.setattr(car.memory, "push", lambda dt, s, e: (_ for _ in ()).throw(MemoryError("no room")))
-    with pytest.raises(RuntimeError, match="exact fractional memory failed") as info:
-        car.advance(0.01, 1e-3)
-    assert isinstance(info.value.__cause__, MemoryError)
-    assert car.get_state() == before
+@pytest.mark.parametrize("memory", [0, 1])
+def test_a_state_restored_into_another_car_continues_identically(memory):
+    """The serialised state (the core's bytes: parameters, node values, valve, either memory with its recent
+    intervals) taken mid-run, irregular steps included, restored into a new car continues bit for bit; a
+    state of other parameters is refused."""
+    from safoib_core.quarter_car import StateError
+
+    params = SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05, fractional_memory=memory)
+    a = QuarterCar(params)
+    for k in range(300):
+        a.advance(0.01 * math.sin(0.05 * k), 1e-3 if k % 7 else 3e-6)
+    b = QuarterCar(params)
+    b.set_state(a.get_state())
+    rows = []
+    for car in (a, b):
+        for k in range(300):
+            car.advance(0.01 * math.cos(0.05 * k), 1e-3 if k % 5 else 2e-7)
+        rows.append(car.output_values(0.0))
+    assert rows[0] == rows[1]
+    with pytest.raises(StateError, match="other parameters"):
+        QuarterCar(SuspensionParameters(mu=1.5, fractional_memory=memory)).set_state(a.get_state())
 
 
 def test_a_kernel_compiled_from_another_source_is_refused(tmp_path):
-    """The library records the digest of the kernel.c it was compiled from; a changed source with the old
-    library (a stale build) is refused at import with what to do, never run."""
+    """The library records the digest of the core's sources it was compiled from; a changed source with the
+    old library (a stale build) is refused at import with what to do, never run."""
     import shutil
     import subprocess
     import sys
@@ -252,7 +268,7 @@ def test_a_kernel_compiled_from_another_source_is_refused(tmp_path):
     proc = subprocess.run([sys.executable, "-c", "import safoib_core.quarter_car"], cwd=tmp_path,
                           capture_output=True, text=True)
     assert proc.returncode != 0
-    assert "was built from another kernel.c" in proc.stderr and "fosusp build" in proc.stderr, proc.stderr
+    assert "was built from other sources" in proc.stderr and "fosusp build" in proc.stderr, proc.stderr
 
 
 SLIDING_DESIGNS = [(1.7, 0.1, 0.0), (1.3, 0.5, 0.0), (1.05, 0.5, 0.2), (1.9, 0.5, 0.2), (1.99, 0.3, 0.1)]

@@ -38,11 +38,11 @@ from __future__ import annotations
 import ctypes
 import math
 from abc import ABC, abstractmethod
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
-from .kernel import LIB, OK
+from .kernel import LIB, OK, Memory
 
 
 def _check_alpha(alpha: float) -> float:
@@ -68,7 +68,8 @@ class SoeKernel:
 
     Accurate to relative ``tolerance`` for ``tau`` in ``[tau_min, tau_max]``; it degrades slowly (it
     under-weights the far past) beyond ``tau_max``.  Construction takes microseconds, so every fractional
-    order can have its own kernel.  Owns the core's fast-memory record the kernel lives in.
+    order can have its own kernel.  Holds the core's fast-memory record with the kernel and an empty
+    history, which every :class:`FastMemory` of the kernel starts as a copy of.
     """
 
     def __init__(self, alpha: float, tau_min: float, tau_max: float, tolerance: float):
@@ -161,6 +162,17 @@ class ExactMemory(AccelerationMemory):
         if LIB.fosusp_exact_memory_push(self.handle, dt, start, end) != OK:
             raise MemoryError(f"the exact memory could not grow past {self.steps} intervals")
 
+    def append(self, lengths: np.ndarray, sigma: np.ndarray, kappa: np.ndarray) -> None:
+        """Commit many intervals at once, given by their lengths and the mean and slope of g on each
+        (a long history built in O(n), for tests and benchmarks of long runs)."""
+        arrays = [np.ascontiguousarray(a, dtype=float) for a in (lengths, sigma, kappa)]
+        n = arrays[0].size
+        if any(a.shape != (n,) for a in arrays) or not np.all(arrays[0] > 0.0):
+            raise ValueError("lengths, sigma and kappa must be arrays of one length, with positive lengths")
+        pointers = [a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in arrays]
+        if LIB.fosusp_exact_memory_append(self.handle, n, *pointers) != OK:
+            raise MemoryError(f"the exact memory could not grow past {self.steps} intervals")
+
     @property
     def steps(self) -> int:
         """Intervals committed so far."""
@@ -183,10 +195,26 @@ class FastMemory(AccelerationMemory):
     Accuracy is set by the kernel (:class:`SoeKernel`): relative ``tolerance`` on ``[tau_min, tau_max]``.
     """
 
-    def __init__(self, kernel: SoeKernel):
+    def __init__(self, kernel: SoeKernel, handle: Optional[int] = None):
         super().__init__(kernel.alpha)
         self.kernel = kernel
-        self.handle = kernel.handle   # the kernel's record holds the history too
+        self.handle = handle or LIB.fosusp_fast_memory_copy(kernel.handle)
+        if not self.handle:
+            raise MemoryError("the fast memory could not be allocated")
+
+    def __del__(self):
+        if getattr(self, "handle", None):
+            LIB.fosusp_fast_memory_free(self.handle)
+            self.handle = None
+
+    def copy(self) -> "FastMemory":
+        """An independent memory with the same history (continues exactly as this one would)."""
+        return FastMemory(self.kernel, LIB.fosusp_fast_memory_copy(self.handle))
+
+    @property
+    def record(self) -> Memory:
+        """The core's record (history vector, recent intervals, cached coefficients), for tests."""
+        return Memory.from_address(self.handle)
 
     def history(self, dt: float) -> float:
         return LIB.fosusp_fast_memory_history(self.handle, dt)

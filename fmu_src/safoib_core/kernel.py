@@ -54,6 +54,28 @@ class Car(ctypes.Structure):
         ("duration", ctypes.c_double)]
 
 
+class Coefficients(ctypes.Structure):
+    """``Coefficients`` in kernel.h (one substep length's cached coefficients of a fast memory)."""
+
+    _fields_ = [("dt", ctypes.c_double)] + [(name, _double_p) for name in ("decay", "wdecay", "fold_p", "fold_q")] + [
+        (name, ctypes.c_double) for name in ("prev_start", "prev_end", "w_start", "w_end")]
+
+
+RECENT_CAPACITY, COEFFICIENT_SLOTS = 64, 8   # kernel.h
+
+
+class Memory(ctypes.Structure):
+    """``Memory`` in kernel.h: the fast memory's record (kernel, history vector, recent intervals), for the
+    tests of the internals."""
+
+    _fields_ = [("size", ctypes.c_int)] + [
+        (name, ctypes.c_double) for name in ("alpha", "gamma1", "tau_min", "tau_max", "tolerance")] + [
+        (name, _double_p) for name in ("rates", "weights", "u", "backup")] + [
+        ("use", ctypes.POINTER(Coefficients)), ("slot", Coefficients * COEFFICIENT_SLOTS),
+        ("slots", ctypes.c_int), ("next_slot", ctypes.c_int), ("recent", ctypes.c_int)] + [
+        (name, ctypes.c_double * RECENT_CAPACITY) for name in ("length", "start", "end", "age")]
+
+
 def _load() -> ctypes.CDLL:
     build_hint = "build it with `fosusp build` (or python build_scripts/build_fmu.py)"
     if not LIBRARY.is_file():
@@ -80,12 +102,15 @@ def _load() -> ctypes.CDLL:
         "fosusp_state_restore": ([p, size, _double_p, ctypes.POINTER(p), _double_p, _double_p,
                                   ctypes.POINTER(i), p, size], i),
         "fosusp_fast_memory_new": ([d, d, d, d], p), "fosusp_fast_memory_free": ([p], None),
+        "fosusp_fast_memory_copy": ([p], p),
         "fosusp_fast_memory_history": ([p, d], d), "fosusp_fast_memory_push": ([p, d, d, d], None),
         "fosusp_fast_memory_kernel": ([p, ctypes.POINTER(_double_p), ctypes.POINTER(_double_p)], i),
-        "fosusp_fast_memory_vector": ([p], _double_p), "fosusp_model_memory": ([p], p),
+        "fosusp_fast_memory_vector": ([p], _double_p), "fosusp_model_memory": ([p], ctypes.POINTER(Memory)),
         "fosusp_exact_memory_new": ([d], p), "fosusp_exact_memory_free": ([p], None),
         "fosusp_exact_memory_history": ([p, d], d), "fosusp_exact_memory_push": ([p, d, d, d], i),
         "fosusp_exact_memory_steps": ([p], ll),
+        "fosusp_exact_memory_append": ([p, ll, _double_p, _double_p, _double_p], i),
+        "fosusp_right_limit": ([ctypes.POINTER(Car), d, d, d, _double_p], None),
         "fosusp_newest_weights": ([d, d, _double_p], None),
         "fosusp_interval_moments": ([d, d, d, d, _double_p], None),
     }

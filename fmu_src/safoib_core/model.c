@@ -288,7 +288,8 @@ FOSUSP_API void fosusp_fast_memory_free(Memory *m)
     }
 }
 
-static Memory *fast_memory_copy(const Memory *m)
+/* An independent copy of a fast memory (kernel, history, recent intervals, cached coefficients). */
+FOSUSP_API Memory *fosusp_fast_memory_copy(const Memory *m)
 {
     Memory *copy = fosusp_fast_memory_new(m->alpha, m->tau_min, m->tau_max, m->tolerance);
     if (copy == NULL)
@@ -429,6 +430,21 @@ FOSUSP_API int fosusp_exact_memory_push(ExactMemory *e, double dt, double start,
     exact_push(e, dt, start, end);
     return FOSUSP_OK;
 }
+/* Append n intervals given by their lengths, means and slopes of g (a long history built at once). */
+FOSUSP_API int fosusp_exact_memory_append(ExactMemory *e, long long n, const double *lengths, const double *sigma,
+                                          const double *kappa)
+{
+    if (n < 0 || fosusp_exact_memory_reserve(e, n) != FOSUSP_OK)
+        return FOSUSP_NO_MEMORY;
+    size_t bytes = (size_t)n * sizeof(double);
+    if (bytes) {
+        memcpy(e->lengths + e->steps, lengths, bytes);
+        memcpy(e->sigma + e->steps, sigma, bytes);
+        memcpy(e->kappa + e->steps, kappa, bytes);
+    }
+    e->steps += n;
+    return FOSUSP_OK;
+}
 
 /* --- the model ----------------------------------------------------------------------------------- */
 
@@ -524,7 +540,7 @@ FOSUSP_API FosuspModel *fosusp_model_copy(const FosuspModel *model)
     if (copy == NULL)
         return NULL;
     *copy = *model;
-    copy->memory = model->memory ? fast_memory_copy(model->memory) : NULL;
+    copy->memory = model->memory ? fosusp_fast_memory_copy(model->memory) : NULL;
     copy->exact = model->exact ? exact_memory_copy(model->exact) : NULL;
     if ((model->memory && !copy->memory) || (model->exact && !copy->exact)) {
         fosusp_model_free(copy);
@@ -839,8 +855,12 @@ FOSUSP_API int fosusp_state_restore(const unsigned char *buffer, size_t size, do
                                     double *x0, double *start_time, int *phase, char *message, size_t msize)
 {
     *model_out = NULL;
-    if (buffer == NULL || size < sizeof STATE_MAGIC + sizeof(uint64_t) ||
-        memcmp(buffer, STATE_MAGIC, sizeof STATE_MAGIC) != 0) {
+    if (buffer != NULL && size >= sizeof STATE_MAGIC && size < sizeof STATE_MAGIC + sizeof(uint64_t) + 16 &&
+        memcmp(buffer, STATE_MAGIC, sizeof STATE_MAGIC) == 0) {
+        say(message, msize, "the serialised state of %lu bytes is truncated", (unsigned long)size);
+        return FOSUSP_REFUSED;
+    }
+    if (buffer == NULL || size < sizeof STATE_MAGIC || memcmp(buffer, STATE_MAGIC, sizeof STATE_MAGIC) != 0) {
         say(message, msize, "the buffer of %lu bytes is not a serialised state of this model (it does not start "
             "with \"FOSUSPST\")", (unsigned long)size);
         return FOSUSP_REFUSED;

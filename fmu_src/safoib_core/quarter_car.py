@@ -66,7 +66,8 @@ from __future__ import annotations
 import ctypes
 from typing import Optional
 
-from .kernel import DIVERGED, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED, Car, message_buffer
+from .kernel import (DIVERGED, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED, Car, Memory,
+                     message_buffer)
 from .parameters import NAMES, SPECS, SuspensionParameters
 
 
@@ -132,14 +133,12 @@ class QuarterCar:
     def time(self) -> float:
         return LIB.fosusp_model_time(self._handle)
 
-    def memory_vector(self) -> ctypes.Array:
-        """The fast memory's history vector (a view into the core, writable; empty without a fast memory)."""
-        memory = LIB.fosusp_model_memory(self._handle)
-        if not memory:
-            return (ctypes.c_double * 0)()
-        size = LIB.fosusp_fast_memory_kernel(memory, ctypes.byref(ctypes.POINTER(ctypes.c_double)()),
-                                             ctypes.byref(ctypes.POINTER(ctypes.c_double)()))
-        return (ctypes.c_double * size).from_address(ctypes.addressof(LIB.fosusp_fast_memory_vector(memory).contents))
+    @property
+    def memory(self) -> Optional[Memory]:
+        """The fast memory's record (kernel, history vector, recent intervals; writable), None without a
+        fast memory: for the tests of the internals."""
+        pointer = LIB.fosusp_model_memory(self._handle)
+        return pointer.contents if pointer else None
 
     # --- physics at one time point -----------------------------------------------------------------
     def output_values(self, x0: float) -> list:
@@ -154,6 +153,14 @@ class QuarterCar:
         values = self._reals[:] + self._integers[:]
         self._output_cache = (x0, values)
         return values
+
+    def right_limit(self, x0: float, b: float, weight: float) -> tuple:
+        """``(a1, a2, F)`` just after a jump of the input to ``x0`` or of the inertance to ``b``, the jump of
+        the relative acceleration entering the fractional integral with ``weight`` (the node values when
+        nothing jumps)."""
+        out = (ctypes.c_double * 3)()
+        LIB.fosusp_right_limit(ctypes.byref(self.record), x0, b, weight, out)
+        return out[0], out[1], out[2]
 
     # --- time stepping -----------------------------------------------------------------------------
     def advance(self, x0: float, duration: float) -> None:
