@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import fields
 from pathlib import Path
 
@@ -17,6 +18,30 @@ def test_parameter_table_and_dataclass_agree():
     defaults = SuspensionParameters()
     for spec in PARAMETERS:
         assert getattr(defaults, spec.name) == spec.default, spec.name
+
+
+@pytest.mark.parametrize("spec", PARAMETERS, ids=lambda spec: spec.name)
+def test_each_allowed_text_states_the_range_the_core_enforces(spec):
+    """The allowed text of every parameter (written out once in the core's table, quoted by every message)
+    is its range: the bounds as %.10g writes them, each end open or closed as the check treats it; the check
+    accepts the closed bounds and the default, and refuses the next double beyond each bound."""
+    if spec.integer:
+        assert spec.allowed() == " or ".join(f"{k} ({label})" for k, label in spec.choices.items())
+        assert sorted(spec.choices) == list(range(int(spec.low), int(spec.high) + 1))
+        spec.check(spec.default)
+        for value in (spec.low - 1, spec.high + 1):
+            with pytest.raises(ParameterError, match=re.escape(spec.allowed())):
+                spec.check(int(value))
+        return
+    low_sign, high_sign = ("<" if spec.low_open else "<="), ("<" if spec.high_open else "<=")
+    assert spec.allowed() == f"{spec.low:.10g} {low_sign} {spec.name} {high_sign} {spec.high:.10g} (finite)"
+    spec.check(spec.default)
+    for bound, is_open, beyond in ((spec.low, spec.low_open, -math.inf), (spec.high, spec.high_open, math.inf)):
+        if not is_open:
+            spec.check(bound)
+        outside = bound if is_open else float(np.nextafter(bound, beyond))
+        with pytest.raises(ParameterError, match=re.escape(f"allowed: {spec.allowed()}")):
+            spec.check(outside)
 
 
 @pytest.mark.parametrize("changes, text", [
