@@ -18,35 +18,9 @@ from pythonfmu.enums import Fmi2Status
 
 from fmi_description import add_units, escape_log
 from safoib_core.parameters import NAMES, PARAMETERS, ParameterError, SuspensionParameters
-from safoib_core.quarter_car import (OUTPUT_NAMES, DivergenceError, InputError, QuarterCar, StateError,
-                                     restore_state, save_state)
-
-# name, unit, causality-independent variability, direct dependency on the input x0, description
-OUTPUTS = [
-    ("body_acceleration", "m/s2", "continuous", True,
-     "sprung-mass acceleration x1'' (a change of x0 acts through the inerter's implicit weight; fully at mu = 2)"),
-    ("suspension_deflection", "m", "continuous", False, "suspension dynamic deflection x1 - x2"),
-    ("wheel_dynamic_load", "N", "continuous", True, "wheel dynamic load kt (x2 - x0), from the input as last set"),
-    ("x1", "m", "continuous", False, "body displacement from static equilibrium"),
-    ("x2", "m", "continuous", False, "wheel displacement from static equilibrium"),
-    ("v1", "m/s", "continuous", False, "body velocity"),
-    ("v2", "m/s", "continuous", False, "wheel velocity"),
-    ("relative_velocity", "m/s", "continuous", False, "relative velocity vr = v1 - v2"),
-    ("relative_acceleration", "m/s2", "continuous", True, "relative acceleration ar = x1'' - x2''"),
-    ("inerter_force", "N", "continuous", True, "inerter force F = b D^mu xr"),
-    ("inertance", "kg", "continuous", False,
-     "inertance b the valve currently provides, always in [b_min, b_max] (the equivalent inertance while sliding)"),
-    ("inertance_command", "kg", "continuous", False,
-     "inertance the valve is told to provide: b_max, b_min, or the equivalent inertance while sliding "
-     "(equal to inertance for the ideal valve; with valve_time_constant > 0 the command inertance follows)"),
-    ("inertance_state", "", "discrete", False,
-     "1 while the valve is commanded to b_max, 0 otherwise (b_min or sliding)"),
-    ("valve_sliding", "", "discrete", False,
-     "1 while the AVS law is in its sliding regime (equivalent inertance between b_min and b_max)"),
-    ("switch_count", "", "discrete", False,
-     "number of valve events since the start: a switch between b_max and b_min, or entering the sliding regime"),
-]
-INTEGER_OUTPUTS = {"inertance_state", "valve_sliding", "switch_count"}
+from safoib_core.kernel import VERSION
+from safoib_core.quarter_car import (OUTPUTS, DivergenceError, InputError, QuarterCar, StateError, restore_state,
+                                     save_state)
 
 # SI base-unit exponents of every unit used above
 UNITS = {
@@ -79,7 +53,7 @@ class SAFOIBSuspension(Fmi2Slave):
     description = ("SA-FOIB quarter car: two masses, tyre spring, suspension spring and damper and a "
                    "fractional-order inerter (Caputo order 1 < mu <= 2) whose inertance switches between "
                    "lambda_max m1 and lambda_min m1 under acceleration-velocity switch control")
-    version = "0.2.0"
+    version = VERSION
     license = "MIT"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=1e-3)
 
@@ -104,15 +78,15 @@ class SAFOIBSuspension(Fmi2Slave):
         self.register_variable(Real(
             "x0", causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
             description="road displacement under the tyre", getter=lambda: self._x0, setter=self._set_input))
-        for name, _, variability, _, text in OUTPUTS:
-            kind = Integer if name in INTEGER_OUTPUTS else Real
-            self.register_variable(kind(
-                name, causality=Fmi2Causality.output, variability=Fmi2Variability[variability],
-                description=text, getter=(lambda i=OUTPUT_NAMES.index(name): self._outputs()[i])))
+        for i, spec in enumerate(OUTPUTS):
+            self.register_variable((Integer if spec.integer else Real)(
+                spec.name, causality=Fmi2Causality.output,
+                variability=Fmi2Variability.discrete if spec.discrete else Fmi2Variability.continuous,
+                description=spec.description, getter=(lambda i=i: self._outputs()[i])))
         # batched getters: value reference -> position in the model's output tuple
         references = {var.name: vr for vr, var in self.vars.items()}
-        self._real_outputs = {references[n]: OUTPUT_NAMES.index(n) for n, *_ in OUTPUTS if n not in INTEGER_OUTPUTS}
-        self._integer_outputs = {references[n]: OUTPUT_NAMES.index(n) for n in INTEGER_OUTPUTS}
+        self._real_outputs = {references[o.name]: i for i, o in enumerate(OUTPUTS) if not o.integer}
+        self._integer_outputs = {references[o.name]: i for i, o in enumerate(OUTPUTS) if o.integer}
         # requested references -> how to pick them from the output list (see _picker), per type
         self._real_pickers: Dict[tuple, Any] = {}
         self._integer_pickers: Dict[tuple, Any] = {}
@@ -275,7 +249,7 @@ class SAFOIBSuspension(Fmi2Slave):
         root.set("numberOfEventIndicators", "0")
         units = {spec.name: spec.unit for spec in PARAMETERS}
         units["x0"] = "m"
-        units.update({name: unit for name, unit, *_ in OUTPUTS})
+        units.update({spec.name: spec.unit for spec in OUTPUTS if spec.unit})
         index = add_units(root, units, UNITS)
 
         structure = root.find("ModelStructure")
@@ -284,10 +258,10 @@ class SAFOIBSuspension(Fmi2Slave):
         outputs = SubElement(structure, "Outputs")
         initial = SubElement(structure, "InitialUnknowns")
         inputs = str(index["x0"])
-        for name, _, _, feedthrough, _ in OUTPUTS:
-            SubElement(outputs, "Unknown", index=str(index[name]), dependencies=inputs if feedthrough else "")
+        for spec in OUTPUTS:
+            SubElement(outputs, "Unknown", index=str(index[spec.name]), dependencies=inputs if spec.feedthrough else "")
         # at initialisation every output may depend on the input and on every parameter
         knowns = " ".join(str(index[spec.name]) for spec in PARAMETERS) + " " + inputs
-        for name, *_ in OUTPUTS:
-            SubElement(initial, "Unknown", index=str(index[name]), dependencies=knowns)
+        for spec in OUTPUTS:
+            SubElement(initial, "Unknown", index=str(index[spec.name]), dependencies=knowns)
         return root

@@ -53,8 +53,23 @@ def test_simulate_fmu_reproduces_the_reference_result(fmu_path, tmp_path):
             assert np.max(np.abs(result[name] - reference[name])) <= 1e-9 * scale, name
 
 
+def test_one_version_names_the_package_the_fmus_and_their_states(fmu_path):
+    """The model core's version (its states carry it) is the package's and both FMUs' version."""
+    from importlib.metadata import version
+
+    from fmpy import read_model_description
+    from fosusp_fmu.road_fmu_build import ensure_road_fmu
+    from safoib_core.kernel import VERSION
+
+    assert version("fosusp") == VERSION
+    for fmu in (fmu_path, ensure_road_fmu()):
+        assert read_model_description(str(fmu)).version == VERSION, fmu
+
+
 def test_reference_files_pass_the_cross_check_rules(fmu_path, tmp_path):
-    folder = tmp_path / "fmus" / "2.0" / "cs" / "linux64" / "fosusp" / "0.2.0" / MODEL
+    from safoib_core.kernel import VERSION
+
+    folder = tmp_path / "fmus" / "2.0" / "cs" / "linux64" / "fosusp" / VERSION / MODEL
     folder.mkdir(parents=True)
     shutil.copy(fmu_path, folder / f"{MODEL}.fmu")
     for name in (f"{MODEL}_in.csv", f"{MODEL}_ref.csv", f"{MODEL}_ref.opt", "ReadMe.md"):

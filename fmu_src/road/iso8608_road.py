@@ -114,7 +114,7 @@ class ISO8608Road(Fmi2Slave):
     description = ("ISO 8608 random road (classes A-H) as an exactly sampled Ornstein-Uhlenbeck process at "
                    "constant speed, or a measured profile packed at build time; output x0 is the road at the "
                    "midpoint of the coming step")
-    version = "0.2.0"
+    version = "0.3.0"
     license = "MIT"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=1e-3)
 

@@ -64,9 +64,10 @@ links the same core.
 from __future__ import annotations
 
 import ctypes
+from dataclasses import dataclass
 from typing import Optional
 
-from .kernel import (DIVERGED, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED, Car, Memory,
+from .kernel import (DIVERGED, INTEGER, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED, Car, Memory,
                      message_buffer)
 from .parameters import NAMES, SPECS, SuspensionParameters
 
@@ -83,8 +84,27 @@ class StateError(ValueError):
     """A serialised state the model refuses; the message says why."""
 
 
-#: output names in the order of :meth:`QuarterCar.output_values` (the core's output table)
-OUTPUT_NAMES = tuple(LIB.fosusp_output(i).contents.name.decode() for i in range(OUTPUT_COUNT))
+@dataclass(frozen=True)
+class OutputSpec:
+    """Declaration of one output (a row of the core's output table)."""
+
+    name: str
+    unit: str            # "" for Integer outputs
+    description: str
+    integer: bool        # an FMI Integer (else Real)
+    discrete: bool       # variability discrete (else continuous)
+    feedthrough: bool    # depends directly on the road input x0
+
+
+def _outputs() -> tuple:
+    rows = (LIB.fosusp_output(i).contents for i in range(OUTPUT_COUNT))
+    return tuple(OutputSpec(row.name.decode(), row.unit.decode(), row.description.decode(), row.type == INTEGER,
+                            bool(row.discrete), bool(row.feedthrough)) for row in rows)
+
+
+#: the outputs in the order of :meth:`QuarterCar.output_values` (the core's output table)
+OUTPUTS = _outputs()
+OUTPUT_NAMES = tuple(spec.name for spec in OUTPUTS)
 
 
 def _new_model(values: ctypes.Array, start_time: float) -> int:
@@ -115,19 +135,6 @@ class QuarterCar:
         if getattr(self, "_handle", None):
             LIB.fosusp_model_free(self._handle)
             self._handle = None
-
-    def __getattr__(self, name: str):
-        """The record's fields (``x1``, ``b``, ``switch_count``, ...) read as attributes."""
-        if name in _RECORD_FIELDS:
-            return getattr(self.record, name)
-        raise AttributeError(name)
-
-    def __setattr__(self, name: str, value) -> None:
-        if name in _RECORD_FIELDS:   # tests set node values directly
-            setattr(self.record, name, value)
-            self._output_cache = None
-        else:
-            object.__setattr__(self, name, value)
 
     @property
     def time(self) -> float:
@@ -187,14 +194,28 @@ class QuarterCar:
         if car is None or parameters != self.p:
             raise StateError(f"the state is of other parameters ({parameters}), this model has {self.p}")
         LIB.fosusp_model_free(self._handle)
-        object.__setattr__(self, "_handle", car._handle)
+        self._handle = car._handle
         car._handle = None
         self._reference = ctypes.c_void_p(self._handle)
         self.record = LIB.fosusp_model_car(self._handle).contents
         self._output_cache = None
 
 
-_RECORD_FIELDS = {name for name, _ in Car._fields_}
+def _record_field(name: str) -> property:
+    """The record's field ``name`` as an attribute of the car (written by the tests of the internals; a write
+    drops the cached outputs)."""
+
+    def write(car: QuarterCar, value) -> None:
+        setattr(car.record, name, value)
+        car._output_cache = None
+
+    return property(lambda car: getattr(car.record, name), write, doc=f"the core record's {name}")
+
+
+for _name, _ in Car._fields_:
+    if not hasattr(QuarterCar, _name):   # time and memory are the car's own properties; exact is a pointer
+        setattr(QuarterCar, _name, _record_field(_name))
+del _name
 
 
 def save_state(values: ctypes.Array, car: Optional[QuarterCar], x0: float, start_time: float, phase: int) -> bytes:
