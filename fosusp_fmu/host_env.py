@@ -1,16 +1,17 @@
 """The environment a non-Python FMI host needs to run this project's pythonfmu FMUs, and a runner using it.
 
-A pythonfmu FMU's shared library embeds CPython: it calls the Python C API without linking libpython,
-and the model's Python code needs numpy and scipy.  A host that is not itself Python (a C program, a
-C++ master such as libcosim's ``cosim`` tool, any FMI tool) therefore needs, for the interpreter whose
-environment holds those packages (measured with a plain C host, ``tests/c_host/host.c``):
+A pythonfmu FMU's shared library embeds CPython: it calls the Python C API without linking libpython.
+The suspension FMU's Python code needs only the standard library (its model is the compiled core); the
+road FMU's needs numpy.  A host that is not itself Python (a C program, a C++ master such as libcosim's
+``cosim`` tool, any FMI tool) therefore needs, for the interpreter whose environment holds those
+packages (measured with a plain C host, ``tests/c_host/host.c``):
 
 * ``LD_PRELOAD`` = that interpreter's shared libpython (``LIBDIR/LDLIBRARY``), so its symbols are
   global before the FMU's library is loaded (otherwise: ``undefined symbol: _Py_NoneStruct``);
 * ``PYTHONHOME`` = its ``sys.base_prefix``, so the embedded interpreter takes the standard library
   that belongs to that libpython (otherwise it follows the ``python3`` first on ``PATH``);
 * ``PYTHONPATH`` = its site-packages (``site.getsitepackages()``: in a virtual environment, the
-  environment's own), otherwise the base interpreter's numpy and scipy are imported without a word.
+  environment's own), otherwise the base interpreter's numpy (the road FMU's) is imported without a word.
 
 :func:`host_environment` gives these for the running interpreter; :func:`format_environment` prints
 them plain or as an ``export`` block; :func:`run_with_host_environment` runs any command with them.
