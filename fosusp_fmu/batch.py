@@ -11,8 +11,9 @@ instances it inherited), spawned elsewhere.  Results come back in task order and
 number of workers: each run is deterministic.
 
 Ctrl-C: workers ignore SIGINT (a terminal sends it to the whole process group; the FMU's Python code
-must never see it, see :mod:`.interrupts`), and SIGINT is blocked while they are forked so none can
-arrive before they ignore it.  The parent handles the interrupt: it cancels what is queued and
+must never see it, see :mod:`.interrupts`) and end at once on SIGTERM (the default action, not the
+parent's handler they inherit), and both are blocked while they are forked so none can arrive before
+that is set.  The parent handles the interrupt: it cancels what is queued and
 terminates its workers before the exception leaves :func:`run_many`, so nothing keeps running.
 """
 from __future__ import annotations
@@ -31,6 +32,7 @@ from tqdm import tqdm
 from .fmu_build import process_fmu
 from .fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuError, FmuSession, Result
 from .interruptible_session import InterruptibleSession
+from .interrupts import STOP_SIGNALS
 from .roads import Road
 from .suspension import Suspension
 
@@ -75,10 +77,11 @@ def _end_with_parent() -> None:
 
 
 def _worker_init(fmu_path: str) -> None:
-    """A forked worker ignores Ctrl-C (its parent ends it) and gets its own session (not the parent's)."""
+    """A forked worker ignores Ctrl-C (its parent ends it), ends on SIGTERM and gets its own session."""
     global _SESSION
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, set(STOP_SIGNALS))
     _end_with_parent()
     _SESSION = FmuSession(Path(fmu_path))
 
@@ -123,9 +126,9 @@ def _run_in_pool(tasks: Sequence[Task], workers: int, fmu_path: str, errors: str
     pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init, initargs=(fmu_path,))
     before = set(multiprocessing.active_children())
     pool_workers: List[multiprocessing.process.BaseProcess] = []
-    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, set(STOP_SIGNALS))
     try:
-        try:  # the first submit forks every worker; a SIGINT meanwhile waits until they ignore it
+        try:  # the first submit forks every worker; a signal meanwhile waits until their policy is set
             futures = {pool.submit(_worker_run, task, errors): i for i, task in enumerate(tasks)}
         finally:
             pool_workers = [p for p in multiprocessing.active_children() if p not in before]

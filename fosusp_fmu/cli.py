@@ -14,9 +14,10 @@ names (``--params design.toml``, flags win), prints a machine-readable summary w
 progress on stderr.  Results are written atomically (:mod:`.outputs`): an ``--out`` folder is either a
 complete result with a ``summary.json`` naming every file, or absent.
 
-Exit status: 0 on success; 2 for a refused argument, option, input file, checkpoint or parameter (one
-line naming it and what is allowed, no traceback); 130 after Ctrl-C (one line saying what was kept;
-the FMU never sees the interrupt, see :mod:`.interrupts`).
+Exit status: 0 on success; 2 for a refused argument, option, input file, checkpoint or parameter, or
+an output that cannot be written (one line naming it and what is allowed, no traceback); 130 after
+Ctrl-C and 143 after SIGTERM (one line saying what was kept; the FMU never sees the signal, see
+:mod:`.interrupts`); 1 for an unexpected error, a bug (one line; ``fosusp --debug`` shows the traceback).
 """
 from __future__ import annotations
 
@@ -24,9 +25,13 @@ import argparse
 import csv
 import json
 import math
+import os
+import signal
 import sys
+import tempfile
 import time
 import tomllib
+import traceback
 from dataclasses import dataclass, fields
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -34,7 +39,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence,
 
 from . import host_env
 from .fmu_build import DIST, build_fmu, process_fmu
-from .interrupts import GUARD
+from .interrupts import GUARD, Interrupted
 from .outputs import OutputFolderError, ResultFolder
 from .suspension import Suspension
 
@@ -75,6 +80,13 @@ def _positive(text: str) -> float:
     return _number(text, positive=True)
 
 
+def _nonnegative(text: str) -> float:
+    value = _number(text, positive=False)
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be a finite number >= 0")
+    return value
+
+
 def _finite(text: str) -> float:
     return _number(text, positive=False)
 
@@ -92,7 +104,9 @@ def _count(minimum: int) -> Callable[[str], int]:
 
 
 # --- parameters ----------------------------------------------------------------------------------
-def _add_suspension_arguments(p: argparse.ArgumentParser) -> None:
+def _add_suspension_arguments(p: argparse.ArgumentParser, chosen: Sequence[str] = ()) -> None:
+    """The suspension and numerics options; those in ``chosen`` (the command sets them) are not listed
+    in the help, and refused with a message naming them when given (see :func:`parameters_from`)."""
     g = p.add_argument_group("suspension parameters (list them with 'fosusp params'; the FMU checks the ranges)")
     g.add_argument("--params", type=Path,
                    help="TOML or JSON file of FMU parameters, physical or numerics ('fosusp params --toml' "
@@ -101,7 +115,8 @@ def _add_suspension_arguments(p: argparse.ArgumentParser) -> None:
         if f.name == "control":
             g.add_argument("--control", choices=["avs", "passive"], help="valve control (default avs)")
         else:
-            g.add_argument(_flag(f.name), dest=f.name, type=_finite, help=f"default {f.default}")
+            g.add_argument(_flag(f.name), dest=f.name, type=_finite,
+                           help=argparse.SUPPRESS if f.name in chosen else f"default {f.default}")
     n = p.add_argument_group("FMU numerics")
     n.add_argument("--internal-step", type=_positive, help="largest internal step [s] (FMU default 5e-4)")
     n.add_argument("--memory", choices=["fast", "exact"], help="fractional memory method (default fast)")
@@ -109,6 +124,12 @@ def _add_suspension_arguments(p: argparse.ArgumentParser) -> None:
 
 def _add_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print a JSON summary on stdout instead of text")
+
+
+def _add_out(p, default: str) -> None:
+    p.add_argument("--out", default=default, help=f"output folder (default {default}); a previous result of "
+                                                  f"the same command there is replaced")
+    p.add_argument("--force", action="store_true", help="replace a --out folder holding another command's result")
 
 
 def _add_workers(p: argparse.ArgumentParser) -> None:
@@ -124,6 +145,9 @@ def _load_parameter_file(path: Path) -> Dict[str, Any]:
         text = path.read_text()
     except OSError as exc:
         raise UsageError(f"argument --params: cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise UsageError(f"argument --params: {path} is not a text file (not UTF-8); give a TOML or JSON "
+                         f"file of parameter = value") from None
     try:
         data = tomllib.loads(text) if kind == "TOML" else json.loads(text)
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
@@ -168,10 +192,28 @@ def parameters_from(args, refuse: Sequence[str] = ()) -> Tuple[Suspension, Dict[
         values["fractional_memory"] = {"fast": 0, "exact": 1}[args.memory]
     if "control" in values:
         values["control"] = {"avs": 1, "passive": 0}.get(values["control"], values["control"])
+    if values.get("control") == 0:
+        _refuse_valve_options(args, values)
     physical = {f.name for f in fields(Suspension)}
     suspension = Suspension(**{k: (int(v) if k == "control" else float(v)) for k, v in values.items() if k in physical})
     numerics = {k: v for k, v in values.items() if k not in physical}
     return suspension, numerics
+
+
+PASSIVE_UNUSED = ("lambda_min", "valve_time_constant")
+"""Parameters of the valve, which a passive suspension (inertance fixed at b_max) does not have."""
+
+
+def _refuse_valve_options(args, values: Dict[str, Any]) -> None:
+    """Exit 2 if a valve parameter is given with passive control: by flag, or in --params at another
+    value than its default (a full template at the defaults stays usable)."""
+    defaults = {f.name: f.default for f in fields(Suspension)}
+    given = [f"{_flag(name)}" for name in PASSIVE_UNUSED if getattr(args, name, None) is not None]
+    given += [f"{name} = {values[name]!r} in --params" for name in PASSIVE_UNUSED
+              if getattr(args, name, None) is None and name in values and values[name] != defaults[name]]
+    if given:
+        raise UsageError(f"{', '.join(given)} {_apply(given)} to --control passive (the inertance is fixed at "
+                         f"b_max = lambda_max m1: there is no valve)")
 
 
 def _refuse_options(args, names: Sequence[str], reason: str) -> None:
@@ -203,10 +245,24 @@ def _parameter_text(s: Suspension) -> str:
 
 # --- output helpers ------------------------------------------------------------------------------
 def _result_folder(args) -> ResultFolder:
+    """The hidden work folder of ``--out`` (refusals and leftovers of killed runs reported)."""
     try:
-        return ResultFolder(Path(args.out))
+        folder = ResultFolder(Path(args.out), args.command, args.force)
     except OutputFolderError as exc:
         raise UsageError(f"argument --out: {exc}") from None
+    if folder.removed:
+        print(f"fosusp: removed {len(folder.removed)} folder(s) left by earlier runs that were killed: "
+              f"{', '.join(str(path) for path in folder.removed)}", file=sys.stderr)
+    return folder
+
+
+def _writable(flag: str, folder: Path) -> None:
+    """Exit 2 unless files can be created in ``folder`` (made if missing): checked before any run."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError as exc:
+        raise UsageError(f"argument {flag}: cannot write into {folder}: {exc.strerror}") from None
 
 
 def _write_csv(path: Path, header, rows) -> None:
@@ -218,6 +274,7 @@ def _write_csv(path: Path, header, rows) -> None:
 
 def _finish(args, summary: Dict, text: str) -> int:
     print(json.dumps(summary, indent=2) if args.json else text)
+    sys.stdout.flush()  # a closed pipe shows here, where it is reported, not at exit
     return 0
 
 
@@ -254,6 +311,9 @@ def _run_fmu(runs: Dict[str, Suspension], samples, numerics: Dict[str, float], o
             session.on_step = bar = _TimeBar(duration, label, progress)
             try:
                 results[label] = session.run(suspension, samples, numerics=numerics, outputs=outputs)
+            except Interrupted as exc:
+                exc.run = label  # the message says which of the runs stopped
+                raise
             finally:
                 bar.close()
     return results
@@ -281,6 +341,7 @@ def _build(args) -> int:
     from .fmu_system import build_system
     from .road_fmu_build import build_road_fmu
 
+    _writable("--dest", args.dest)
     if not args.json:
         print(f"building the FMUs from fmu_src/ into {args.dest} ...", file=sys.stderr)
     path = build_fmu(args.dest)
@@ -313,11 +374,25 @@ def _params(args) -> int:
             f"  {'name':{width}s}  {'unit':6s}  {'default':>8s}  {'allowed':{allowed}s}  meaning"]
     text += [f"  {r['name']:{width}s}  {r['unit'] or '-':6s}  {r['default']:>8s}  {r['allowed']:{allowed}s}  "
              f"{r['meaning']}" for r in rows]
+    limits = cross_limits()
+    text += ["limits across parameters (the FMU refuses a run that breaks one):"]
+    text += [f"  {c['rule']}  ({c['meaning']})" for c in limits]
     text += ["outputs (time-series columns; choose with simulate --outputs):"]
     text += [f"  {r['name']:{width}s}  {r['unit'] or '-':6s}  {r['meaning']}" for r in series]
     if args.toml is not None:
         text.append(f"wrote the template {args.toml}")
-    return _finish(args, {"command": "params", "parameters": rows, "outputs": series}, "\n".join(text))
+    return _finish(args, {"command": "params", "parameters": rows, "limits": limits, "outputs": series},
+                   "\n".join(text))
+
+
+def cross_limits() -> List[Dict[str, str]]:
+    """The FMU's limits that tie several parameters together (each parameter's own range is in its row)."""
+    d = Suspension()
+    fastest = math.sqrt(d.k1 / d.m1 + (d.k1 + d.kt) / d.m2)
+    return [{"rule": "lambda_min <= lambda_max", "meaning": "the small inertance cannot exceed the large one"},
+            {"rule": "internal_step <= 1/sqrt(k1/m1 + (k1 + kt)/m2) with control = 1",
+             "meaning": f"AVS runs must resolve the fastest mode; {1.0 / fastest:.4g} s at the default masses "
+                        f"and stiffnesses"}]
 
 
 def _toml_value(v) -> str:
@@ -356,6 +431,9 @@ def _road_from(args):
         road = MeasuredRoad.from_csv(args.profile, value["speed"])
     except OSError as exc:
         raise UsageError(f"argument --profile: cannot read {args.profile}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise UsageError(f"argument --profile: {args.profile} is not a text file (not UTF-8); give a CSV of "
+                         f"distance,elevation lines in m") from None
     except ValueError as exc:
         raise UsageError(f"argument --profile: {exc}") from None
     span = float(np.ptp(road.elevation))
@@ -369,10 +447,14 @@ def _road_from(args):
     return road, duration
 
 
-def _output_stride(args) -> int:
-    """Communication steps per written row (``--output-interval`` must be a whole number of steps)."""
+def _output_stride(args, duration: float) -> int:
+    """Communication steps per written row (``--output-interval`` must be a whole number of steps, and
+    no longer than the run)."""
     if args.output_interval is None:
         return 1
+    if args.output_interval > duration:
+        raise UsageError(f"argument --output-interval: {args.output_interval} s is not allowed; it must not "
+                         f"exceed the run ({duration:g} s)")
     ratio = args.output_interval / args.step
     stride = round(ratio)
     if stride < 1 or abs(ratio - stride) > 1e-9 * ratio:
@@ -381,10 +463,15 @@ def _output_stride(args) -> int:
     return stride
 
 
+ROAD_COLUMN = "x0"
+"""The road input, a column of ``timeseries.csv`` beside the FMU's outputs."""
+
+
 def _chosen_outputs(args) -> List[str]:
+    """The columns of ``timeseries.csv`` after ``time``: the road and every output, or those chosen."""
     from .fmu_variables import outputs
 
-    available = [v.name for v in outputs(process_fmu())]
+    available = [ROAD_COLUMN, *(v.name for v in outputs(process_fmu()))]
     if args.outputs is None:
         return available
     chosen = [name.strip() for name in args.outputs.split(",") if name.strip()]
@@ -406,7 +493,9 @@ def _simulate(args) -> int:
     road, duration = _road_from(args)
     if args.transient >= duration:
         raise UsageError(f"argument --transient: {args.transient} s must be shorter than the run ({duration} s)")
-    stride, columns = _output_stride(args), _chosen_outputs(args)
+    stride, columns = _output_stride(args, duration), _chosen_outputs(args)
+    outputs = [c for c in columns if c != ROAD_COLUMN]
+    panels = list(INDICES) if args.outputs is None else columns  # the plot shows what was chosen
     try:
         samples = road.sample_steps(args.step, duration)
     except ValueError as exc:
@@ -418,7 +507,7 @@ def _simulate(args) -> int:
     if not args.no_baseline and suspension != suspension.traditional():
         base = "traditional"
         runs[base] = suspension.traditional()
-    recorded = list(dict.fromkeys([*INDICES, *VALVE_OUTPUTS, *columns]))
+    recorded = list(dict.fromkeys([*INDICES, *VALVE_OUTPUTS, *outputs]))
     with _result_folder(args) as folder:
         start = time.perf_counter()
         results = _run_fmu(runs, samples, numerics, recorded, progress=not args.json)
@@ -427,25 +516,29 @@ def _simulate(args) -> int:
                for label, r in results.items()}
         result = results[main]
         every = run_indices({"time": result.time, **result.outputs}, suspension, transient=args.transient)
-        header = ["time", "x0", *columns] + ([f"{n}_{base}" for n in INDICES] if base else [])
-        data = [result.time, samples.value, *(result[n] for n in columns)]
-        data += [results[base][n] for n in INDICES] if base else []
+        compared = [n for n in INDICES if n in outputs] if base else []  # the baseline's columns: the same indices
+        header = ["time", *columns, *(f"{n}_{base}" for n in compared)]
+        series = {ROAD_COLUMN: samples.value, **{n: result[n] for n in recorded}}
+        data = [result.time, *(series[c] for c in columns), *(results[base][n] for n in compared)]
         _write_csv(folder.path("timeseries.csv"), header, zip(*(np.asarray(d)[::stride] for d in data)))
         units = {"timeseries.csv": {h: unit_of(fmu, h.removesuffix(f"_{base}") if base else h) or
-                                    ("s" if h == "time" else "") for h in header}}
+                                    ("s" if h == "time" else "m" if h == ROAD_COLUMN else "") for h in header}}
         title = (f"{_parameter_text(suspension)}; {args.road} road {_road_text(args, road)}, "
                  f"{duration:g} s at {args.step:g} s; RMS after {args.transient:g} s")
         notes = {n: f"RMS {rms[main][n]:.4g} {INDEX_UNITS[n]}" +
                  (f", {base} {rms[base][n]:.4g} ({_rms_change(rms, main, base)[n]:+.1f} %)" if base else "")
                  for n in INDICES}
-        curves = [plots.Curve(main, result.time, {n: result[n] for n in INDICES}, color="C0", width=0.8)]
+        curves = [plots.Curve(main, result.time, {n: series[n] for n in panels}, color="C0", width=0.8)]
         if base:
             curves.insert(0, plots.Curve(f"{base} (passive, no inerter)", result.time,
-                                         {n: results[base][n] for n in INDICES}, color="0.6", width=0.8))
+                                         {n: results[base][n] for n in INDICES if n in panels}, color="0.6",
+                                         width=0.8))
         plots.index_figure(folder.path("timeseries.png"),
-                           [plots.Row(curves, "time [s]", {n: f"{n} [{INDEX_UNITS[n]}]" for n in INDICES},
+                           [plots.Row(curves, "time [s]",
+                                      {n: f"{n} [{unit_of(fmu, n) or ('m' if n == ROAD_COLUMN else '-')}]"
+                                       for n in panels},
                                       panel_notes=notes, shade=(0.0, args.transient, "start-up (not in the RMS)")
-                                      if args.transient > 0 else None)], title, vertical=True)
+                                      if args.transient > 0 else None)], title, vertical=True, names=panels)
         if args.road == "random":
             segment = min(20.0, duration - args.transient)
             spectra = {label: {n: psd(r.time, r[n], args.transient, segment) for n in INDICES}
@@ -474,8 +567,8 @@ def _simulate(args) -> int:
                    "indices": every.as_dict(), "switches": int(result["switch_count"][-1]),
                    "wall_time_s": round(wall, 3), "units": units}
         summary = folder.commit(summary)
-    text = "\n".join([f"{_parameter_text(suspension)}", f"{args.road} road, {duration:g} s at {args.step:g} s "
-                      f"steps; RMS after {args.transient:g} s:"]
+    text = "\n".join([f"{_parameter_text(suspension)}", f"{args.road} road {_road_text(args, road)}, "
+                      f"{duration:g} s at {args.step:g} s steps; RMS after {args.transient:g} s:"]
                      + _rms_lines(rms, main, base) + every.lines()
                      + [f"wrote {', '.join(summary['files'])} to {folder.final}"])
     return _finish(args, summary, text)
@@ -598,21 +691,18 @@ def _sweep(args, compare: bool = False) -> int:
 
 def _engine(args):
     """The evaluation engine of ``optimise``: a local pool, or a Dask client connected within the timeout."""
-    from .evaluation import DaskEngine, LocalEngine
+    from .evaluation import SCHEDULER_TIMEOUT, DaskEngine, LocalEngine, SchedulerError, connect_scheduler
 
     if args.scheduler is None:
         _refuse_options(args, ["scheduler_timeout"], "without --scheduler")
         return LocalEngine(args.workers), None
     _refuse_options(args, ["workers"], "with --scheduler (the cluster's workers run the FMU)")
-    from distributed import Client
-
-    timeout = args.scheduler_timeout if args.scheduler_timeout is not None else 10.0
+    timeout = args.scheduler_timeout if args.scheduler_timeout is not None else SCHEDULER_TIMEOUT
     try:
-        client = Client(args.scheduler, timeout=timeout)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise UsageError(f"argument --scheduler: cannot connect to the Dask scheduler {args.scheduler!r} within "
-                         f"{timeout:g} s ({type(exc).__name__}: {exc}); give a reachable address like "
-                         f"tcp://host:8786 or a longer --scheduler-timeout") from None
+        client = connect_scheduler(args.scheduler, timeout)
+    except SchedulerError as exc:
+        raise UsageError(f"argument --scheduler: {exc}; give the address of a running Dask scheduler like "
+                         f"tcp://host:8786 (or a longer --scheduler-timeout)") from None
     return DaskEngine(client), client
 
 
@@ -621,15 +711,22 @@ def _optimise(args) -> int:
     from pymoo.algorithms.soo.nonconvex.ga import GA
 
     from .batch import Task, run_task
-    from .design_problem import PaperDesignProblem, ParetoDesignProblem, Scenario
+    from .design_problem import DEFAULT_BOUNDS, PaperDesignProblem, ParetoDesignProblem, Scenario
     from .indices import run_indices
-    from .optimisation import CheckpointError, optimise
+    from .optimisation import CheckpointError, check_designs, load_checkpoint, optimise
     from .optimisation_report import rms_table, rms_table_markdown, save_result, table4_suspensions
     from .roads import RandomRoad
 
     if not 0.0 <= args.transient < args.duration:
         raise UsageError(f"argument --transient: {args.transient} s must lie in [0, --duration = {args.duration} s)")
     baseline, numerics = parameters_from(args, refuse=DESIGN_OPTIONS)
+    if args.checkpoint is not None:  # refused now, before anything is simulated
+        _writable("--checkpoint", args.checkpoint.parent)
+        if args.checkpoint.exists():
+            try:
+                check_designs(load_checkpoint(args.checkpoint), args.checkpoint, DEFAULT_BOUNDS)
+            except CheckpointError as exc:
+                raise UsageError(f"argument --checkpoint: {exc}") from None
     scenario = Scenario(RandomRoad(args.road_class, args.speed, args.convention, args.road_seed), args.step,
                         args.duration, args.transient, numerics, objective=args.objective)
     problem_class, algorithm = ((PaperDesignProblem, GA(pop_size=args.population)) if args.method == "ga" else
@@ -701,7 +798,7 @@ def _reproduce(args) -> int:
         for path in sorted(folder.work.rglob("*")):
             if path.is_file() and path.name != "summary.json":
                 folder.path(str(path.relative_to(folder.work)))
-        summary = folder.commit({**summary, "out_dir": str(folder.final.resolve())})
+        summary = folder.commit({"command": "reproduce", **summary, "out_dir": str(folder.final.resolve())})
     return _finish(args, summary, f"wrote the report {folder.final / 'report.md'} "
                                   f"({len(summary['figures'])} figures, {len(summary['tables'])} tables) "
                                   f"in {summary['wall_time_s']:.0f} s")
@@ -712,8 +809,14 @@ def _demo(args) -> int:
     from .roads import RandomRoad
     from .valve_duty import VALVE_OUTPUTS
 
+    if args.transient >= args.duration:
+        raise UsageError(f"argument --transient: {args.transient} s must be shorter than the run "
+                         f"(--duration {args.duration} s)")
     road = RandomRoad(road_class=args.road_class, speed=args.speed, seed=args.seed)
-    samples = road.sample_steps(args.step, args.duration)
+    try:
+        samples = road.sample_steps(args.step, args.duration)
+    except ValueError as exc:
+        raise UsageError(f"argument --step/--duration: {exc}") from None
     suspension = Suspension()
     start = time.perf_counter()
     results = _run_fmu({"SA-FOIB": suspension, "traditional": suspension.traditional()}, samples, {},
@@ -751,10 +854,11 @@ def _params_arguments(p: argparse.ArgumentParser) -> None:
 def _demo_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--road-class", default="C", choices=list("ABCDEFGH"), help="ISO 8608 class (default C)")
     p.add_argument("--speed", default=20.0, type=_positive, help="vehicle speed [m/s] (default 20)")
-    p.add_argument("--seed", default=0, type=int, help="road seed (default 0)")
+    p.add_argument("--seed", default=0, type=_count(0), help="road seed, an integer >= 0 (default 0)")
     p.add_argument("--duration", default=20.0, type=_positive, help="simulated time [s] (default 20)")
     p.add_argument("--step", default=1e-3, type=_positive, help="communication step [s] (default 1e-3)")
-    p.add_argument("--transient", default=2.0, type=_finite, help="start-up time left out of the RMS [s]")
+    p.add_argument("--transient", default=2.0, type=_nonnegative,
+                   help="start-up time left out of the RMS [s], shorter than --duration (default 2)")
     _add_json(p)
 
 
@@ -766,13 +870,14 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--frequency", type=_positive, help="harmonic: frequency [Hz] (default 1.5)")
     g.add_argument("--road-class", choices=list("ABCDEFGH"), help="random: ISO 8608 class (default C)")
     g.add_argument("--speed", type=_positive, help="random, profile: vehicle speed [m/s] (default 20)")
-    g.add_argument("--seed", type=int, help="random: road seed (default 0)")
+    g.add_argument("--seed", type=_count(0), help="random: road seed, an integer >= 0 (default 0)")
     g.add_argument("--convention", choices=["unit", "iso"],
                    help="random: white-noise intensity, unit (literature, PSD twice ISO) or iso (default unit)")
     g.add_argument("--profile", type=Path, help="profile: measured profile CSV (distance,elevation in m)")
     p.add_argument("--duration", type=_positive, help="simulated time [s] (default 20; profile: its length)")
     p.add_argument("--step", type=_positive, default=1e-3, help="communication step [s] (default 1e-3)")
-    p.add_argument("--transient", type=_finite, default=2.0, help="start-up time left out of RMS/PSD [s]")
+    p.add_argument("--transient", type=_nonnegative, default=2.0,
+                   help="start-up time left out of RMS/PSD [s], shorter than the run (default 2)")
     o = p.add_argument_group("output")
     o.add_argument("--output-interval", type=_positive,
                    help="time between written rows [s], a whole multiple of --step (default: every step)")
@@ -780,7 +885,7 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
                                      "(default all; 'fosusp params' lists them)")
     o.add_argument("--no-baseline", action="store_true",
                    help="do not also simulate the traditional suspension (no inerter) for comparison")
-    o.add_argument("--out", default="results/simulate", help="output folder (default results/simulate)")
+    _add_out(o, "results/simulate")
     _add_json(p)
 
 
@@ -792,43 +897,50 @@ def _sweep_arguments(name: str) -> Callable[[argparse.ArgumentParser], None]:
         p.add_argument("--points", type=_count(2), default=40, help="log-spaced frequencies (default 40)")
         p.add_argument("--amplitude", type=_positive, default=0.01, help="road amplitude [m] (default 0.01)")
         p.add_argument("--step", type=_positive, default=5e-4, help="communication step [s] (default 5e-4)")
+        p.add_argument("--skip-unresolved", action="store_true",
+                       help="leave out, with a warning, frequencies the internal step cannot resolve (default: "
+                            "refuse them)")
         _add_workers(p)
-        p.add_argument("--out", default=f"results/{name}", help=f"output folder (default results/{name})")
+        _add_out(p, f"results/{name}")
         _add_json(p)
     return add
 
 
 def _optimise_arguments(p: argparse.ArgumentParser) -> None:
-    _add_suspension_arguments(p)
+    _add_suspension_arguments(p, chosen=DESIGN_OPTIONS)
     p.add_argument("--method", choices=["ga", "pareto"], default="ga",
                    help="ga: minimise J = BA/BA_trad + WDL/WDL_trad; pareto: NSGA-II on BA, WDL, SDD (default ga)")
     p.add_argument("--population", type=_count(2), default=50, help="population size (default 50)")
     p.add_argument("--generations", type=_count(1), default=20,
                    help="generations, the first the initial one (default 20)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the algorithm (default 0)")
+    p.add_argument("--seed", type=_count(0), default=0, help="seed of the algorithm, an integer >= 0 (default 0)")
     p.add_argument("--road-class", choices=list("ABCDEFGH"), default="C", help="ISO 8608 class (default C)")
     p.add_argument("--speed", type=_positive, default=20.0, help="vehicle speed [m/s] (default 20)")
-    p.add_argument("--convention", choices=["unit", "iso"], default="unit", help="white-noise convention")
-    p.add_argument("--road-seed", type=int, default=0, help="seed of the one road every design sees")
+    p.add_argument("--convention", choices=["unit", "iso"], default="unit",
+                   help="white-noise intensity, unit (literature, PSD twice ISO) or iso (default unit)")
+    p.add_argument("--road-seed", type=_count(0), default=0,
+                   help="seed of the one road every design sees, an integer >= 0 (default 0)")
     p.add_argument("--duration", type=_positive, default=100.0, help="road duration [s] (default 100)")
     p.add_argument("--step", type=_positive, default=1e-3, help="communication step [s] (default 1e-3)")
-    p.add_argument("--transient", type=_finite, default=5.0, help="start-up time left out of the RMS [s]")
+    p.add_argument("--transient", type=_nonnegative, default=5.0,
+                   help="start-up time left out of the RMS [s], shorter than --duration (default 5)")
     p.add_argument("--objective", choices=["raw", "comfort"], default="raw",
                    help="body acceleration in the objectives as its raw RMS (the paper's; default) or as its "
                         "ISO 2631-1 frequency-weighted RMS a_w")
     _add_workers(p)
     p.add_argument("--scheduler", help="Dask scheduler address (tcp://host:8786): evaluate on that cluster")
-    p.add_argument("--scheduler-timeout", type=_positive, help="seconds to wait for the scheduler (default 10)")
+    p.add_argument("--scheduler-timeout", type=_positive,
+                   help="seconds to wait for the scheduler's connection and first answer (default 10)")
     p.add_argument("--checkpoint", type=Path,
                    help="checkpoint file (JSON): saved every generation, resumed from if present")
-    p.add_argument("--out", default="results/optimise", help="output folder (default results/optimise)")
+    _add_out(p, "results/optimise")
     _add_json(p)
 
 
 def _reproduce_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true", help="a reduced version fast enough for CI")
     _add_workers(p)
-    p.add_argument("--out", default="results/report", help="report folder (default results/report)")
+    _add_out(p, "results/report")
     _add_json(p)
 
 
@@ -874,8 +986,10 @@ def _version() -> str:
 def parser() -> argparse.ArgumentParser:
     """The argument parser of ``fosusp``."""
     p = argparse.ArgumentParser(prog="fosusp", description="SA-FOIB suspension FMU and its studies",
-                                epilog="exit status: 0 done, 2 refused argument or input, 130 interrupted (Ctrl-C)")
+                                epilog="exit status: 0 done, 2 refused argument, input or output, 130 interrupted "
+                                       "(Ctrl-C), 143 terminated (SIGTERM), 1 a bug (see --debug)")
     p.add_argument("--version", action="version", version=f"fosusp {_version()}")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error (a bug)")
     sub = p.add_subparsers(dest="command", required=True, metavar="command")
     for command in COMMANDS:
         s = sub.add_parser(command.name, help=command.help, description=command.help)
@@ -885,7 +999,10 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _interrupted_message(args, exc: KeyboardInterrupt) -> str:
-    """The one line printed after Ctrl-C: where the run stopped and what was kept."""
+    """The one line printed after Ctrl-C or SIGTERM: which run stopped, where, and what was kept."""
+    signum = getattr(exc, "signum", signal.SIGINT)
+    how = "interrupted" if signum == signal.SIGINT else f"terminated ({signal.Signals(signum).name})"
+    run = f" in the {exc.run} run" if getattr(exc, "run", None) else ""
     where = f" at t = {exc.time:.4g} s" if getattr(exc, "time", None) is not None else ""
     kept = "nothing written"
     checkpoint = getattr(args, "checkpoint", None)
@@ -895,29 +1012,66 @@ def _interrupted_message(args, exc: KeyboardInterrupt) -> str:
         except (OSError, ValueError, KeyError, TypeError):
             finished = "what it held before"
         kept = f"no results written; the checkpoint {checkpoint} keeps {finished} (run again to resume)"
-    return f"fosusp: interrupted{where}; {kept}"
+    return f"fosusp: {how}{run}{where}; {kept}"
+
+
+def _error(message: str) -> int:
+    sys.stderr.write(f"fosusp: error: {message}\n")
+    return 2
+
+
+def _closed_stdout() -> int:
+    """A reader that stopped reading (``fosusp params --json | head -1``): say so once, exit 2."""
+    try:  # later writes (and the flush at exit) go nowhere instead of failing again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return _error("the output pipe was closed before everything was written (the reader stopped early)")
 
 
 def main(argv=None) -> int:
-    """Run the command line; returns the exit status (2 refused argument or parameter, 130 interrupted)."""
+    """Run the command line; returns the exit status.
+
+    0 done; 2 for a refused argument, option, file, parameter, or a file that cannot be written, each in
+    one line; 130 after Ctrl-C and 143 after SIGTERM (one line); 1 for an unexpected error, which is a
+    bug: one line, and the traceback with ``fosusp --debug``.
+    """
     GUARD.install()  # first: a Ctrl-C during the slow imports below is handled too
     args = None
     try:
-        from .fmu_runner import FmuError
-
-        p = parser()
-        args = p.parse_args(argv)
         try:
-            status = args.func(args)
-        except UsageError as exc:
-            p.exit(2, f"fosusp: error: {exc}\n")
-        except FmuError as exc:
-            p.exit(2, f"fosusp: error: the FMU refused the run: {exc}\n")
-        GUARD.check()  # an interrupt Python swallowed (raised inside a finaliser, say) still counts
-        return status
+            from .fmu_runner import FmuError
+
+            p = parser()
+            args = p.parse_args(argv)
+            try:
+                status = args.func(args)
+            except UsageError as exc:
+                return _error(str(exc))
+            except FmuError as exc:
+                return _error(f"the FMU refused the run: {exc}")
+            except BrokenPipeError:
+                return _closed_stdout()
+            except OSError as exc:  # a file or folder the command could not write or read
+                where = f" {exc.filename}" if exc.filename is not None else ""
+                return _error(f"cannot use{where}: {exc.strerror or exc}")
+            GUARD.check()  # an interrupt Python swallowed (raised inside a finaliser, say) still counts
+            return status
+        except Exception as exc:
+            if not GUARD.requested:
+                raise
+            raise Interrupted(GUARD.time, GUARD.signum) from exc  # a failure the signal itself caused
     except KeyboardInterrupt as exc:
         sys.stderr.write("\n" + _interrupted_message(args, exc) + "\n")
-        return 130
+        return 128 + getattr(exc, "signum", signal.SIGINT)
+    except Exception as exc:  # a bug: one line, the traceback on request
+        debug = getattr(args, "debug", False)
+        if debug:
+            traceback.print_exc()
+        sys.stderr.write(f"fosusp: internal error (a bug, please report it): {type(exc).__name__}: {exc}"
+                         + ("" if debug else "; run with 'fosusp --debug ...' for the traceback") + "\n")
+        return 1
     finally:
         GUARD.uninstall()
 

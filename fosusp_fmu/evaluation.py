@@ -6,14 +6,19 @@ design problems or optimisers:
 
 * :class:`LocalEngine`: a pool of worker processes on this machine (:func:`fosusp_fmu.batch.run_many`).
 * :class:`DaskEngine`: the workers of a Dask distributed cluster, given its scheduler address (or a
-  ``distributed.Client``), for populations that outgrow one machine.
+  ``distributed.Client``), for populations that outgrow one machine.  :func:`connect_scheduler` makes
+  the connection: the address is parsed first, and one deadline covers connecting and the scheduler's
+  first answer, so a server that is not a Dask scheduler is refused by name instead of hanging.
 
 Each FMU run is deterministic, so both engines (and any number of workers) give identical results.
 :func:`evaluate` combines a design problem, a population and an engine.
 """
 from __future__ import annotations
 
+import asyncio
+import socket
 import threading
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, List, Optional, Protocol, Sequence, Union
 
@@ -63,6 +68,87 @@ class LocalEngine(_ClosingEngine):
         return f"LocalEngine(workers={self.workers!r})"
 
 
+# --- connecting to a Dask scheduler ----------------------------------------------------------------
+SCHEDULER_TIMEOUT = 10.0
+"""Default deadline for connecting to a Dask scheduler and hearing its first answer [s]."""
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss")
+"""Address schemes of a remote Dask scheduler (``tcp`` when the address names none)."""
+
+
+class SchedulerError(ValueError):
+    """A Dask scheduler address that is malformed, unreachable or not a Dask scheduler (message names it)."""
+
+
+def parse_scheduler_address(address: str) -> str:
+    """``address`` as ``scheme://host:port`` (``tcp`` if none given), the host resolved; else SchedulerError."""
+    scheme, sep, location = address.strip().rpartition("://")
+    scheme = scheme if sep else "tcp"
+    example = "like tcp://host:8786"
+    if scheme not in SCHEDULER_SCHEMES:
+        raise SchedulerError(f"{address!r} is not a Dask scheduler address: scheme {scheme!r} is not one of "
+                             f"{', '.join(SCHEDULER_SCHEMES)} ({example})")
+    host, colon, port = location.rpartition(":")
+    if not colon or not host or not port.isdigit():
+        raise SchedulerError(f"{address!r} is not a Dask scheduler address: it needs host:port ({example})")
+    if not 1 <= int(port) <= 65535:
+        raise SchedulerError(f"{address!r} is not a Dask scheduler address: port {port} is outside 1..65535")
+    try:
+        socket.getaddrinfo(host.strip("[]"), int(port), type=socket.SOCK_STREAM)
+    except (OSError, UnicodeError) as exc:
+        raise SchedulerError(f"{address!r}: the host {host!r} is not known ({exc})") from None
+    return f"{scheme}://{host}:{int(port)}"
+
+
+async def _identity(address: str, timeout: float, progress: Dict[str, bool]) -> Dict[str, Any]:
+    """The scheduler's answer to an ``identity`` request (connecting included; ``progress["connected"]``
+    says whether the connection was made)."""
+    from distributed.comm import connect
+
+    comm = await connect(address, timeout=timeout)
+    progress["connected"] = True
+    try:
+        await comm.write({"op": "identity", "reply": True})
+        return await comm.read()
+    finally:
+        comm.abort()
+
+
+def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> "Client":
+    """A ``distributed.Client`` of the Dask scheduler at ``address``, or :class:`SchedulerError`.
+
+    The address is parsed before anything waits; then one deadline of ``timeout`` seconds covers the
+    connection and the scheduler's answer to an identity request, which must say it is a scheduler (a web
+    server or any other program listening on the port is refused, naming the address).  The client then
+    connects within what is left of the deadline (at least 1 s: the scheduler has just answered).
+    """
+    from distributed import Client
+
+    if not (isinstance(timeout, (int, float)) and timeout > 0):
+        raise SchedulerError(f"timeout = {timeout!r} is not allowed; it must be a number of seconds > 0")
+    url = parse_scheduler_address(address)
+    start, progress = time.monotonic(), {"connected": False}
+    try:
+        answer = asyncio.run(asyncio.wait_for(_identity(url, timeout, progress), timeout))
+    except (asyncio.TimeoutError, TimeoutError, OSError) as exc:
+        if progress["connected"]:
+            raise SchedulerError(f"{address!r} accepted the connection but did not answer as a Dask scheduler "
+                                 f"within {timeout:g} s (is it another program's port?)") from None
+        raise SchedulerError(f"cannot connect to the Dask scheduler {address!r} within {timeout:g} s "
+                             f"({type(exc).__name__}: {exc or 'no answer'})") from None
+    except Exception as exc:  # what a non-Dask server's bytes make of Dask's protocol (MemoryError included)
+        raise SchedulerError(f"{address!r} answered, but not as a Dask scheduler ({type(exc).__name__}); is it "
+                             f"another program's port?") from None
+    if not (isinstance(answer, dict) and answer.get("type") == "Scheduler"):
+        raise SchedulerError(f"{address!r} answered, but not as a Dask scheduler (its identity is "
+                             f"{str(answer)[:80]!r})")
+    remaining = max(timeout - (time.monotonic() - start), 1.0)
+    try:
+        return Client(url, timeout=remaining)
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerError(f"cannot connect to the Dask scheduler {address!r} within {timeout:g} s "
+                             f"({type(exc).__name__}: {exc})") from None
+
+
 # --- on a Dask worker -------------------------------------------------------------------------------
 _WORKER_SESSIONS: Dict[str, FmuSession] = {}
 _WORKER_LOCK = threading.Lock()
@@ -101,7 +187,7 @@ class DaskEngine(_ClosingEngine):
         if isinstance(scheduler, Client):
             self.client, self._owns_client = scheduler, False
         else:
-            self.client, self._owns_client = Client(scheduler), True
+            self.client, self._owns_client = connect_scheduler(scheduler), True
         self.fmu_path = str(fmu_path if fmu_path is not None else process_fmu())
 
     def run(self, tasks: Sequence[Task]) -> List[Any]:

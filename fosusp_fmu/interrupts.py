@@ -1,11 +1,13 @@
-"""Ctrl-C that never reaches the FMU: a SIGINT handler that defers the interrupt while FMU code runs.
+"""Ctrl-C and SIGTERM that never reach the FMU: a handler that defers the interrupt while FMU code runs.
 
 The FMU runs in this interpreter (pythonfmu's library calls the model's Python code on the thread that
 called the FMI function), so Python would raise ``KeyboardInterrupt`` wherever the main thread happens
-to be when SIGINT arrives, most often inside the model's ``do_step``.  pythonfmu turns that exception
+to be when SIGINT arrives (and SIGTERM, the signal of ``kill``, ``timeout`` and batch systems, would end
+the process at once, leaving its hidden work folder behind), most often inside the model's ``do_step``.  pythonfmu turns that exception
 into ``fmi2Fatal``; the instance is then unusable and freeing it crashes the process.
 
-:class:`InterruptGuard` installs a SIGINT handler that looks at the interrupted stack:
+:class:`InterruptGuard` installs one handler for both signals (:data:`STOP_SIGNALS`) that looks at the
+interrupted stack:
 
 * harness code only (the loop between FMI calls, numpy, plotting, waiting for workers): it raises
   :class:`Interrupted` (a ``KeyboardInterrupt``) at once, as Python would;
@@ -15,7 +17,7 @@ into ``fmi2Fatal``; the instance is then unusable and freeing it crashes the pro
   right after every ``fmi2DoStep`` returns, so a run stops between two steps and its instance is
   terminated and freed normally.
 
-Later SIGINTs while one is being handled are ignored, so the clean-up cannot be interrupted itself.
+Later signals while one is being handled are ignored, so the clean-up cannot be interrupted itself.
 Python ignores an exception raised in a finaliser or weakref callback (where a signal handler may
 run), so code that is about to keep a result calls :meth:`InterruptGuard.check`, which raises again.
 This module imports the standard library only, so the command line can install the guard before it
@@ -32,14 +34,23 @@ from typing import Mapping, Optional, Set
 
 #: how often a deferred interrupt is re-checked while FMU code runs [s]
 RECHECK_INTERVAL = 0.005
+#: the signals that stop a run cleanly: Ctrl-C and the polite termination request
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 class Interrupted(KeyboardInterrupt):
-    """Ctrl-C, raised in harness code only; ``time`` is the simulated time of the run it stopped (if any)."""
+    """Ctrl-C or SIGTERM, raised in harness code only.
 
-    def __init__(self, time: Optional[float] = None):
+    ``time`` is the simulated time of the run it stopped (if any), ``signum`` the signal (the command
+    line exits with 128 + ``signum``: 130 for SIGINT, 143 for SIGTERM) and ``run`` the name of the run
+    it stopped, when the caller knows it.
+    """
+
+    def __init__(self, time: Optional[float] = None, signum: int = signal.SIGINT):
         super().__init__("interrupted" if time is None else f"interrupted at t = {time:.6g} s")
         self.time = time
+        self.signum = signum
+        self.run: Optional[str] = None
 
 
 def fmu_python_modules(fmu_path: Path) -> Set[str]:
@@ -57,11 +68,12 @@ def fmu_python_modules(fmu_path: Path) -> Set[str]:
 
 
 class InterruptGuard:
-    """The process's SIGINT policy: raise in harness code, defer while FMU code runs (see the module doc)."""
+    """The process's SIGINT/SIGTERM policy: raise in harness code, defer while FMU code runs (module doc)."""
 
     def __init__(self) -> None:
         self.fmu_modules: Set[str] = set()
         self.requested = False
+        self.signum: int = signal.SIGINT
         self.raised = False
         self.time: Optional[float] = None
         self._previous: Mapping[int, object] = {}
@@ -69,13 +81,13 @@ class InterruptGuard:
 
     # --- installation ------------------------------------------------------------------------------
     def install(self) -> None:
-        """Make this guard the SIGINT handler (and the SIGALRM handler it re-checks with)."""
-        self.requested, self.raised, self.time = False, False, None
+        """Make this guard the handler of :data:`STOP_SIGNALS` (and of the SIGALRM it re-checks with)."""
+        self.requested, self.raised, self.time, self.signum = False, False, None, signal.SIGINT
         root = sys._getframe()
         while root.f_back is not None:
             root = root.f_back
         self._root = root
-        self._previous = {signal.SIGINT: signal.signal(signal.SIGINT, self._on_signal)}
+        self._previous = {number: signal.signal(number, self._on_signal) for number in STOP_SIGNALS}
         if hasattr(signal, "setitimer"):
             self._previous[signal.SIGALRM] = signal.signal(signal.SIGALRM, self._on_signal)
 
@@ -113,8 +125,10 @@ class InterruptGuard:
         return True
 
     def _on_signal(self, signum: int, frame: Optional[FrameType]) -> None:
-        if self.raised or (signum != signal.SIGINT and not self.requested):
+        if self.raised or (signum not in STOP_SIGNALS and not self.requested):
             return
+        if not self.requested:
+            self.signum = signum
         self.requested = True
         if self.in_fmu_code(frame):
             if hasattr(signal, "setitimer"):  # elsewhere the next check between two steps raises it
@@ -126,10 +140,10 @@ class InterruptGuard:
         if hasattr(signal, "setitimer"):
             signal.setitimer(signal.ITIMER_REAL, 0.0)
         self.raised = True
-        raise Interrupted(self.time)
+        raise Interrupted(self.time, self.signum)
 
     def check(self, time: Optional[float] = None) -> None:
-        """Raise :class:`Interrupted` if Ctrl-C was pressed; call it where harness code may stop.
+        """Raise :class:`Interrupted` if Ctrl-C (or SIGTERM) came; call it where harness code may stop.
 
         It raises even if the interrupt was raised before: Python swallows an exception raised inside a
         finaliser or weakref callback, and such a run must still end as interrupted.

@@ -22,7 +22,9 @@ pymoo keeps on an individual).  Calling :func:`optimise` again with the same pat
 algorithm from that state and resumes after the last finished generation without re-evaluating
 anything, giving the same final result as an uninterrupted run; a larger ``generations`` extends a
 finished run.  A checkpoint that is not valid JSON of this schema and version, or was written for
-another run, is refused with a :class:`CheckpointError` naming the file and what differs.
+another run, or holds a design that is not a finite vector of the problem's variables inside its bounds
+(:func:`check_designs`, before anything is simulated), is refused with a :class:`CheckpointError` naming
+the file and what differs; a refused checkpoint is left as it is.
 
 Failed evaluations (the FMU refused or failed on a design) are logged and collected, with the design
 and the FMU's message, in :attr:`OptimisationResult.failures`; the design is infeasible for the
@@ -39,7 +41,7 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 from pymoo.core.algorithm import Algorithm
@@ -266,6 +268,36 @@ def load_checkpoint(path: Union[str, Path]) -> Dict[str, Any]:
     return state
 
 
+def check_designs(state: Dict[str, Any], path: Union[str, Path], bounds: Mapping[str, Tuple[float, float]]) -> None:
+    """Refuse (:class:`CheckpointError`) a checkpoint whose population holds a design ``X`` that is not a
+    float vector of the design variables (:data:`~fosusp_fmu.design_problem.DESIGN_VARIABLES`), finite and
+    inside ``bounds``.  Needs no simulation, so a bad file is refused before any run starts."""
+    xl = np.array([bounds[v][0] for v in DESIGN_VARIABLES])
+    xu = np.array([bounds[v][1] for v in DESIGN_VARIABLES])
+    try:
+        records = state["algorithm"]["population"]
+        designs = [record["core"]["X"] for record in records]
+    except (KeyError, TypeError) as exc:
+        raise CheckpointError(f"{path} is a corrupt checkpoint (its population has no designs: "
+                              f"{type(exc).__name__}: {exc})") from None
+    for k, encoded in enumerate(designs):
+        where = f"{path}: design {k} of the population"
+        if not (isinstance(encoded, dict) and encoded.get("dtype") == "float64"
+                and encoded.get("shape") == [len(DESIGN_VARIABLES)]):
+            raise CheckpointError(f"{where} is not a float64 vector of the {len(DESIGN_VARIABLES)} design variables "
+                                  f"{list(DESIGN_VARIABLES)}")
+        try:
+            x = _decode(encoded)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CheckpointError(f"{where} cannot be read ({type(exc).__name__}: {exc})") from None
+        bad = [f"{name} = {value!r}" for name, value, lo, hi in zip(DESIGN_VARIABLES, x.tolist(), xl, xu)
+               if not (math.isfinite(value) and lo <= value <= hi)]
+        if bad:
+            raise CheckpointError(f"{where} has {', '.join(bad)}, outside the problem's bounds "
+                                  + ", ".join(f"{lo:g} <= {name} <= {hi:g}" for name, lo, hi in zip(DESIGN_VARIABLES, xl, xu))
+                                  + "; the file is corrupt or was edited")
+
+
 def _differences(there: Any, here: Any, where: str = "") -> List[str]:
     """Where two run settings differ, as 'key: A there, B here' lines."""
     if isinstance(there, dict) and isinstance(here, dict):
@@ -353,8 +385,9 @@ def optimise(problem: SuspensionDesignProblem, algorithm: Algorithm, generations
     failures: List[EvaluationFailure] = []
     settings = run_settings(problem, algorithm, seed)
     if checkpoint is not None and Path(checkpoint).exists():
-        algorithm, history, failures = _restore(load_checkpoint(checkpoint), checkpoint, settings, algorithm,
-                                                problem, seed)
+        state = load_checkpoint(checkpoint)
+        check_designs(state, checkpoint, dict(zip(DESIGN_VARIABLES, zip(problem.xl, problem.xu))))
+        algorithm, history, failures = _restore(state, checkpoint, settings, algorithm, problem, seed)
         message = f"resumed from generation {len(history)} (checkpoint {checkpoint})"
         logger.info(message)
         if progress:

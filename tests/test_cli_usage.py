@@ -151,12 +151,12 @@ def test_output_interval_and_outputs_choose_rows_and_columns(tmp_path, capsys):
                        "--output-interval", "0.01", "--outputs", "body_acceleration,inertance", "--out", str(out))
     with open(out / "timeseries.csv", newline="") as handle:
         rows = list(csv.reader(handle))
-    assert rows[0] == ["time", "x0", "body_acceleration", "inertance", "body_acceleration_traditional",
-                       "suspension_deflection_traditional", "wheel_dynamic_load_traditional"]
+    # only what was chosen: no road column, the baseline only for the chosen index
+    assert rows[0] == ["time", "body_acceleration", "inertance", "body_acceleration_traditional"]
     assert len(rows) == 1 + 201 and float(rows[2][0]) == pytest.approx(0.01, abs=1e-12)
     assert summary["units"]["timeseries.csv"]["body_acceleration"] == "m/s2"
     assert summary["units"]["timeseries.csv"]["inertance"] == "kg"
-    assert summary["units"]["timeseries.csv"]["wheel_dynamic_load_traditional"] == "N"
+    assert summary["units"]["timeseries.csv"]["body_acceleration_traditional"] == "m/s2"
     # the RMS is computed on every step, not on the written rows
     full = run_json(capsys, "simulate", "--road", "harmonic", "--duration", "2", "--transient", "0.5",
                     "--out", str(tmp_path / "full"))

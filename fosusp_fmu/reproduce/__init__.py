@@ -103,6 +103,6 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
     report.csv("claims", cl.COLUMNS, [c.row() for c in claims])
     report.write(summary)
     if progress:
-        print(f"[fosusp reproduce] report written to {out_dir / 'report.md'} in {total:.1f} s", flush=True,
+        print(f"[fosusp reproduce] report complete in {total:.1f} s", flush=True,  # the caller says where
               file=sys.stderr)
     return summary
