@@ -595,6 +595,25 @@ def _frequencies(args) -> "np.ndarray":
     return np.geomspace(args.fmin, args.fmax, args.points)
 
 
+def _resolved(args, frequencies: "np.ndarray", numerics: Dict[str, float]) -> "np.ndarray":
+    """The frequencies the steps resolve: the others refused, or left out with a warning (--skip-unresolved)."""
+    from .sweeps import DEFAULT_INTERNAL_STEP, UnresolvedFrequencyError, check_resolved, resolved_frequency
+
+    internal_step = float(numerics.get("internal_step", DEFAULT_INTERNAL_STEP))
+    try:
+        check_resolved(frequencies, args.step, internal_step)
+        return frequencies
+    except UnresolvedFrequencyError as exc:
+        if not args.skip_unresolved:
+            raise UsageError(f"argument --fmax: {exc}; lower --fmax, shorten --step or --internal-step, or add "
+                             f"--skip-unresolved") from None
+        kept = frequencies[frequencies <= resolved_frequency(args.step, internal_step)]
+        if len(kept) == 0:
+            raise UsageError(f"argument --fmin: every frequency is unresolved: {exc}") from None
+        print(f"fosusp: warning: left out {len(frequencies) - len(kept)} frequencies: {exc}", file=sys.stderr)
+        return kept
+
+
 def _peaks(response) -> Dict:
     from .indices import INDICES
 
@@ -617,11 +636,11 @@ def _sweep(args, compare: bool = False) -> int:
     from .sweeps import compare_averaging, frequency_sweep
 
     suspension, numerics = parameters_from(args)
-    frequencies = _frequencies(args)
+    frequencies = _resolved(args, _frequencies(args), numerics)
     name = "compare" if compare else "sweep"
     main = describe(suspension)
     traditional = linear_gains(suspension.traditional(), frequencies)
-    dense = np.geomspace(args.fmin, args.fmax, DENSE_POINTS)  # closed-form curves are cheap: drawn smooth
+    dense = np.geomspace(frequencies[0], frequencies[-1], DENSE_POINTS)  # closed-form curves are cheap: drawn smooth
     curves = {"traditional": linear_gains(suspension.traditional(), dense)}
     if compare:
         curves["averaging"] = averaging_gains(suspension, dense)
@@ -675,7 +694,7 @@ def _sweep(args, compare: bool = False) -> int:
                                                   for n in INDICES}
         summary = folder.commit(summary)
     lines = [f"{name}: {_parameter_text(suspension)}; {len(frequencies)} frequencies "
-             f"{args.fmin:g}-{args.fmax:g} Hz in {wall:.1f} s"]
+             f"{frequencies[0]:g}-{frequencies[-1]:g} Hz in {wall:.1f} s"]
     for n, p in summary["peaks"].items():
         if "low" in p:
             lines.append(f"  {n:22s} peaks {p['low']['frequency']:.3f} Hz ({p['low']['value']:.4g} {GAIN_UNITS[n]}), "

@@ -99,3 +99,34 @@ def test_nsga2_resumed_from_a_json_checkpoint_gives_the_uninterrupted_front(tmp_
     assert resumed.resumed_from == 2
     assert resumed.X.tolist() == whole.X.tolist() and resumed.F.tolist() == whole.F.tolist()
     assert [asdict(r) | {"seconds": 0} for r in resumed.history] == [asdict(r) | {"seconds": 0} for r in whole.history]
+
+
+@pytest.fixture(scope="module")
+def good_checkpoint(tmp_path_factory):
+    """The JSON text of a real one-generation checkpoint of TINY."""
+    folder = tmp_path_factory.mktemp("good")
+    assert fosusp(*TINY, "--generations", "1", "--checkpoint", "ga.json", "--out", "a", cwd=folder).returncode == 0
+    return (folder / "ga.json").read_text()
+
+
+@pytest.mark.parametrize("design, words", [
+    ({"value": [float("nan"), 0.1, 0.0, 1.7]}, "design 0 of the population has c = nan, outside the problem's bounds"),
+    ({"value": [1e300, 0.1, 0.0, 1.7]}, "design 0 of the population has c = 1e+300, outside"),
+    ({"value": [1500.0, 0.1, 0.0, 99.0]}, "design 0 of the population has mu = 99.0, outside the problem's bounds "
+                                          "500 <= c <= 3000, 0 <= lambda_max <= 0.5, 0 <= lambda_min <= 0.5, "
+                                          "1.05 <= mu <= 2"),
+    ({"value": [1500.0, 0.1, 1.7], "shape": [3]}, "design 0 of the population is not a float64 vector of the 4"),
+    ({"value": [1500, 0, 0, 2], "dtype": "int64"}, "design 0 of the population is not a float64 vector of the 4"),
+], ids=["nan", "huge-c", "mu-99", "shape", "dtype"])
+def test_a_checkpoint_with_a_bad_design_is_refused_before_any_run_and_kept(tmp_path, good_checkpoint, design, words):
+    state = json.loads(good_checkpoint)
+    x = state["algorithm"]["population"][0]["core"]["X"]
+    x.update(ndarray=design["value"], shape=design.get("shape", x["shape"]), dtype=design.get("dtype", x["dtype"]))
+    checkpoint = tmp_path / "ga.json"
+    checkpoint.write_text(json.dumps(state))  # NaN written as JSON's NaN, as the checkpoint writer does
+    before = checkpoint.read_bytes()
+    proc = fosusp(*TINY, "--generations", "2", "--checkpoint", str(checkpoint), "--out", "out", cwd=tmp_path)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert f"argument --checkpoint: {checkpoint}: {words}" in proc.stderr
+    assert "simulating" not in proc.stderr  # refused before the traditional reference was simulated
+    assert checkpoint.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["ga.json"]

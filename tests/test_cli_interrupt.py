@@ -97,8 +97,8 @@ def interrupted(argv, cwd: Path, delay: Optional[float] = None, stage: Optional[
 def test_simulate_interrupted_exits_130_and_writes_nothing(tmp_path, fmu_path, moment):
     last = interrupted(["simulate", "--duration", "300", "--out", "out"], tmp_path, **moment)
     assert "nothing written" in last
-    if moment.get("after", 0.0) > 0.0:  # well inside a run: stopped between two steps, and says where
-        assert " at t = " in last
+    if moment.get("after", 0.0) > 0.0:  # well inside a run: stopped between two steps, says which and where
+        assert f"in the {moment['stage'].rstrip(':')} run at t = " in last
 
 
 def test_an_interrupted_run_leaves_the_previous_result_whole(tmp_path, fmu_path):
@@ -217,3 +217,59 @@ def test_the_interruptible_session_reports_progress_and_stops_between_two_steps(
         assert len(seen) == len(expected) + 4
         again = session.run(Suspension(), samples)  # the stopped instance was freed: the session goes on
     assert again["body_acceleration"].tolist() == result["body_acceleration"].tolist()
+
+
+# --- SIGTERM (kill, timeout, batch systems) -----------------------------------------------------
+def test_sigterm_to_the_process_exits_143_says_which_run_and_writes_nothing(tmp_path, fmu_path):
+    """``timeout`` and ``kill`` send SIGTERM to the process alone; it stops like Ctrl-C, between two steps."""
+    command = Command(["simulate", "--duration", "300", "--out", "out"], tmp_path)
+    command.wait_for("traditional:")
+    time.sleep(0.5)
+    os.kill(command.proc.pid, signal.SIGTERM)
+    status = command.proc.wait(EXIT_TIMEOUT)
+    command._reader.join(5.0)
+    command.proc.stdout.close()
+    assert status == 143, command.stderr
+    assert "Traceback" not in command.stderr
+    last = command.stderr.strip().splitlines()[-1]
+    assert last.startswith("fosusp: terminated (SIGTERM) in the traditional run at t = ") and \
+        last.endswith("; nothing written"), command.stderr
+    assert command.group_is_empty()
+    assert list(tmp_path.iterdir()) == []  # no hidden .out.partial folder either
+
+
+def test_sigterm_to_the_group_ends_a_sweep_and_its_workers(tmp_path, fmu_path):
+    """A batch system signals the whole process group: the workers end at once, the parent cleans up."""
+    command = Command(["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "24", "--workers", "2", "--out", "out"],
+                      tmp_path)
+    command.wait_for("frequency sweep")
+    time.sleep(1.0)
+    os.killpg(command.proc.pid, signal.SIGTERM)
+    status = command.proc.wait(EXIT_TIMEOUT)
+    command._reader.join(5.0)
+    command.proc.stdout.close()
+    assert status == 143, command.stderr
+    assert "Traceback" not in command.stderr
+    assert command.stderr.strip().splitlines()[-1].startswith("fosusp: terminated (SIGTERM)")
+    assert command.group_is_empty(), "a process of the terminated run is still alive"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_next_run_removes_what_killed_runs_left_and_says_so(tmp_path, fmu_path):
+    """SIGKILL cannot be handled: its hidden folder stays until the next run into the same parent folder,
+    which removes the folders of processes that no longer exist (and leaves those of running ones)."""
+    ended = subprocess.Popen([sys.executable, "-c", "pass"])
+    ended.wait()  # a process id that no longer exists
+    dead = tmp_path / f".out.partial-{ended.pid}-abc123"
+    alive = tmp_path / f".out.partial-{os.getpid()}-def456"  # this test process: a run still going
+    other = tmp_path / f".other.partial-{ended.pid}-ghi789"  # another destination's: not ours to touch
+    for folder in (dead, alive, other):
+        folder.mkdir()
+        (folder / "timeseries.csv").write_text("time\n")
+    proc = subprocess.run([*FOSUSP, "simulate", "--road", "harmonic", "--duration", "0.5", "--transient", "0.1",
+                           "--no-baseline", "--out", "out"], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert f"fosusp: removed 1 folder(s) left by earlier runs that were killed: {dead.relative_to(tmp_path)}" \
+        in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["out", alive.name, other.name])

@@ -1,5 +1,5 @@
 """The command line in daily use: refusals of options that do not apply, result folders, parameters,
-``--version``, output interval and choice, units, and the Dask scheduler timeout.
+``--version``, output interval and choice, units (the Dask scheduler: tests/test_cli_dask.py).
 
 Refusals are checked on a real ``fosusp`` process (exit status 2, the message names the option, no
 traceback); runs are tiny (1-2 s of simulated time).
@@ -171,15 +171,6 @@ def test_simulate_text_gives_rms_and_change_against_the_traditional_suspension(t
     ratio = summary["rms"]["body_acceleration"] / summary["baseline"]["rms"]["body_acceleration"]
     assert change == pytest.approx(100.0 * (ratio - 1.0), rel=1e-12)
     assert f"{change:+.1f} %" in proc.stdout and "traditional" in proc.stdout
-
-
-# --- Dask scheduler -----------------------------------------------------------------------------
-@pytest.mark.parametrize("address", ["tcp://127.0.0.1:9", "not an address"])
-def test_an_unreachable_or_malformed_scheduler_is_refused_within_the_timeout(tmp_path, address):
-    stderr = refused("optimise", "--scheduler", address, "--scheduler-timeout", "2", "--population", "2",
-                     "--generations", "1", "--duration", "1", "--transient", "0.2", "--out", str(tmp_path / "o"))
-    assert f"argument --scheduler: cannot connect to the Dask scheduler {address!r} within 2 s" in stderr
-    assert not (tmp_path / "o").exists()
 
 
 def test_sweep_text_says_when_an_index_has_no_two_peaks_in_range(tmp_path):

@@ -185,6 +185,8 @@ SLOW_FLOW_FREQUENCY = 1.4
 """Excitation [Hz] of the slow-flow start-up example: near the body resonance, where it is slowest."""
 SLOW_FLOW_DURATION = 6.0
 """Simulated time [s] of the slow-flow example."""
+SLOW_FLOW_DETAIL = 0.4
+"""Start of the slow-flow figure [s] drawn at every step (its fast transient decays within it)."""
 
 
 def averaging_check(settings: Settings, runs: Runs) -> AveragingCheck:
@@ -198,12 +200,15 @@ def averaging_check(settings: Settings, runs: Runs) -> AveragingCheck:
     task = Task(s, HarmonicRoad(HARMONIC_AMPLITUDE, SLOW_FLOW_FREQUENCY), HARMONIC_STEP, SLOW_FLOW_DURATION,
                 outputs=INDICES)
     (result,) = run_many([task], workers=1, progress=False)
-    t = result.time[::10]
+    # every 10th step, and every step over the start, where the slow flow's fast transient (the wheel mode,
+    # tens of Hz) would look jagged on a coarse grid
+    shown = np.union1d(np.flatnonzero(result.time <= SLOW_FLOW_DETAIL), np.arange(0, len(result.time), 10))
+    t = result.time[shown]
     flow = slow_flow(s, SLOW_FLOW_FREQUENCY, HARMONIC_AMPLITUDE, (0.0, SLOW_FLOW_DURATION), t_eval=t)
     return AveragingCheck(curve, {n: float(abs(rel[n][worst[n]])) for n in INDICES},
                           {n: float(sweep.frequency[worst[n]]) for n in INDICES}, t,
                           {n: HARMONIC_AMPLITUDE * np.abs(getattr(flow.gains, n)) for n in INDICES},
-                          {n: result[n][::10] for n in INDICES}, SLOW_FLOW_FREQUENCY, flow.decay_rate)
+                          {n: result[n][shown] for n in INDICES}, SLOW_FLOW_FREQUENCY, flow.decay_rate)
 
 
 def harmonic_studies(settings: Settings, runs: Runs) -> HarmonicStudies:

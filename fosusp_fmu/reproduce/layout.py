@@ -29,6 +29,8 @@ UNITS = {"body_acceleration": "m/s^2", "suspension_deflection": "m", "wheel_dyna
 GAIN_LABELS = {"body_acceleration": "|J_BA| [1/s^2]", "suspension_deflection": "|J_SDD| [-]",
                "wheel_dynamic_load": "|J_WDL| [N/m]"}
 RMS_LABELS = {n: f"RMS {SHORT[n]} [{UNITS[n]}]" for n in INDICES}
+TIME_LABELS = {n: f"{SHORT[n]} [{UNITS[n]}]" for n in INDICES}
+"""Y labels of time series (instantaneous values, not RMS)."""
 PSD_LABELS = {n: f"PSD {SHORT[n]} [({UNITS[n]})^2/Hz]" for n in INDICES}
 SYMBOL = {"mu": "μ", "lambda_max": "λmax", "lambda_min": "λmin", "frequency": "f"}
 SWEEP_HEADER = ("curve", "source", "frequency_hz", *(f"{n}_gain" for n in INDICES))
@@ -109,7 +111,7 @@ def ours_section(r: Report, match: ParameterMatch, h: HarmonicStudies) -> None:
            Curve("slow-flow amplitude", a.slow_flow_time, a.slow_flow_envelope, style="dashed", color="C3")]
     text = (f"Figure 7b (ours): start-up from rest at {r.n(a.slow_flow_frequency, 'g')} Hz, FMU time series and the "
             "slow-flow amplitude of the averaged equations.")
-    r.figure("fig07b_ours_slow_flow", partial(plots.index_figure, rows=[Row(env, "time [s]", RMS_LABELS)],
+    r.figure("fig07b_ours_slow_flow", partial(plots.index_figure, rows=[Row(env, "time [s]", TIME_LABELS)],
                                                title=text, vertical=True), text,
              ("time_s", *(f"fmu_{n}" for n in INDICES), *(f"slow_flow_amplitude_{n}" for n in INDICES)),
              [(t, *(a.fmu_time_series[n][k] for n in INDICES), *(a.slow_flow_envelope[n][k] for n in INDICES))
@@ -301,9 +303,10 @@ def random_road_section(r: Report, studies: Dict[str, RandomRoadStudy], settings
             sweep = study.sweeps[figure]
             x = np.array(sweep.values)
             col = study.column.name
-            for k, (label, lo_hi) in enumerate((("SA-FOIB (FMU)", 0), ("low", 1), ("high", 2))):
+            interval = f"{col}: SA-FOIB {r.n(100 * CONFIDENCE, 'g')} % interval"
+            for k, (label, lo_hi) in enumerate(((f"{col}: SA-FOIB (FMU)", 0), (interval, 1), (None, 2))):
                 y = {n: np.array([_ci_cells(run, n)[lo_hi] for run in sweep.runs]) for n in INDICES}
-                curves.append(Curve(f"{col}: {label}" if k == 0 else None, x, y,
+                curves.append(Curve(label, x, y,
                                     style="linemarkers" if k == 0 else "dotted", color=f"C{2 * i}"))
             exact = {n: np.array([getattr(e, n) for e in sweep.passive_exact]) for n in INDICES}
             curves.append(Curve(f"{col}: P-FOIB exact", x, exact, style="dashed", color=f"C{2 * i + 1}"))
@@ -432,7 +435,7 @@ def _time_and_psd(r: Report, studies: Dict[str, DesignStudy], settings: Settings
                 psd_curves.append(Curve(None, f, exact, style="dotted", color=f"C{k}", width=1.0))
                 psd_rows += [(name, row, "exact", fk, *(exact[n][j] for n in INDICES)) for j, fk in enumerate(f)]
     text = f"Figure 17: {r.n(EXCERPT, 'g')} s of the four suspensions' time series (solid: defaults, dashed: matched)."
-    r.figure("fig17_time_series", partial(plots.index_figure, rows=[Row(curves, "time [s]", RMS_LABELS)], title=text,
+    r.figure("fig17_time_series", partial(plots.index_figure, rows=[Row(curves, "time [s]", TIME_LABELS)], title=text,
                                           vertical=True), text, ("column", "suspension", "time_s", *INDICES), rows)
     text = (f"Figure 18: PSD of the four suspensions on logarithmic axes, Welch, {r.n(settings.psd_segment, 'g')} s "
             "segments (solid: defaults, dashed: matched, dotted: exact for the linear ones, defaults).")
