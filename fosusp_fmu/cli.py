@@ -40,7 +40,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence,
 from . import host_env
 from .fmu_build import DIST, build_fmu, process_fmu
 from .interrupts import GUARD, Interrupted
-from .outputs import OutputFolderError, ResultFolder
+from .outputs import OutputFolderError, ResultFolder, check_destination
 from .suspension import Suspension
 
 if TYPE_CHECKING:
@@ -244,6 +244,14 @@ def _parameter_text(s: Suspension) -> str:
 
 
 # --- output helpers ------------------------------------------------------------------------------
+def _check_out(args) -> None:
+    """Exit 2 if ``--out`` cannot take this command's result (see :func:`.outputs.check_destination`)."""
+    try:
+        check_destination(Path(args.out), args.command, args.force)
+    except OutputFolderError as exc:
+        raise UsageError(f"argument --out: {exc}") from None
+
+
 def _result_folder(args) -> ResultFolder:
     """The hidden work folder of ``--out`` (refusals and leftovers of killed runs reported)."""
     try:
@@ -279,24 +287,30 @@ def _finish(args, summary: Dict, text: str) -> int:
 
 
 class _TimeBar:
-    """A progress bar over simulated time, fed by :class:`~fosusp_fmu.interruptible_session.InterruptibleSession`."""
+    """A progress bar over simulated time, fed by :class:`~fosusp_fmu.interruptible_session.InterruptibleSession`.
+
+    It appears at the first step, so a run the FMU refuses when it starts shows only its one error line.
+    """
 
     def __init__(self, total: float, description: str, enabled: bool):
-        from tqdm import tqdm
-
-        self.total = total
-        self.bar = tqdm(total=total, desc=description, unit="s", disable=not enabled, leave=False,
-                        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated "
-                                   "[{elapsed}<{remaining}]")
+        self.total, self.description, self.enabled = total, description, enabled
+        self.bar = None
         self.chunk, self.shown = total / 200.0, 0.0
 
     def __call__(self, t: float) -> None:
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=self.total, desc=self.description, unit="s", disable=not self.enabled, leave=False,
+                            bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated "
+                                       "[{elapsed}<{remaining}]")
         if t - self.shown >= self.chunk:
             self.bar.update(t - self.shown)
             self.shown = t
 
     def close(self) -> None:
-        self.bar.close()
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _run_fmu(runs: Dict[str, Suspension], samples, numerics: Dict[str, float], outputs: Sequence[str],
@@ -708,14 +722,28 @@ def _sweep(args, compare: bool = False) -> int:
     return _finish(args, summary, "\n".join(lines))
 
 
-def _engine(args):
-    """The evaluation engine of ``optimise``: a local pool, or a Dask client connected within the timeout."""
-    from .evaluation import SCHEDULER_TIMEOUT, DaskEngine, LocalEngine, SchedulerError, connect_scheduler
+def _check_engine_options(args) -> None:
+    """Exit 2 for engine options that do not go together or a scheduler address that does not parse:
+    at once, before the slow imports (and before any wait for a scheduler)."""
+    from .scheduler_address import SchedulerAddressError, scheduler_location
 
     if args.scheduler is None:
         _refuse_options(args, ["scheduler_timeout"], "without --scheduler")
-        return LocalEngine(args.workers), None
+        return
     _refuse_options(args, ["workers"], "with --scheduler (the cluster's workers run the FMU)")
+    try:
+        scheduler_location(args.scheduler)
+    except SchedulerAddressError as exc:
+        raise UsageError(f"argument --scheduler: {exc}") from None
+
+
+def _engine(args):
+    """The evaluation engine of ``optimise``: a local pool, or a Dask client connected within the timeout
+    (the options checked by :func:`_check_engine_options`)."""
+    from .evaluation import SCHEDULER_TIMEOUT, DaskEngine, LocalEngine, SchedulerError, connect_scheduler
+
+    if args.scheduler is None:
+        return LocalEngine(args.workers), None
     timeout = args.scheduler_timeout if args.scheduler_timeout is not None else SCHEDULER_TIMEOUT
     try:
         client = connect_scheduler(args.scheduler, timeout)
@@ -726,70 +754,73 @@ def _engine(args):
 
 
 def _optimise(args) -> int:
+    _check_engine_options(args)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.algorithms.soo.nonconvex.ga import GA
 
     from .batch import Task, run_task
-    from .design_problem import DEFAULT_BOUNDS, PaperDesignProblem, ParetoDesignProblem, Scenario
+    from .design_problem import PaperDesignProblem, ParetoDesignProblem, Scenario
     from .indices import run_indices
-    from .optimisation import CheckpointError, check_designs, load_checkpoint, optimise
+    from .optimisation import CheckpointError, check_checkpoint, load_checkpoint, optimise, recorded_reference
     from .optimisation_report import rms_table, rms_table_markdown, save_result, table4_suspensions
     from .roads import RandomRoad
 
     if not 0.0 <= args.transient < args.duration:
         raise UsageError(f"argument --transient: {args.transient} s must lie in [0, --duration = {args.duration} s)")
     baseline, numerics = parameters_from(args, refuse=DESIGN_OPTIONS)
-    if args.checkpoint is not None:  # refused now, before anything is simulated
-        _writable("--checkpoint", args.checkpoint.parent)
-        if args.checkpoint.exists():
-            try:
-                check_designs(load_checkpoint(args.checkpoint), args.checkpoint, DEFAULT_BOUNDS)
-            except CheckpointError as exc:
-                raise UsageError(f"argument --checkpoint: {exc}") from None
     scenario = Scenario(RandomRoad(args.road_class, args.speed, args.convention, args.road_seed), args.step,
                         args.duration, args.transient, numerics, objective=args.objective)
     problem_class, algorithm = ((PaperDesignProblem, GA(pop_size=args.population)) if args.method == "ga" else
                                 (ParetoDesignProblem, NSGA2(pop_size=args.population)))
-    with _result_folder(args) as folder:
-        engine, client = _engine(args)
-        try:
-            with engine:
+    if args.checkpoint is not None:  # refused now, before anything is simulated
+        _writable("--checkpoint", args.checkpoint.parent)
+        if args.checkpoint.exists():
+            try:  # against this run's settings with the checkpoint's reference (simulated later, then compared)
+                state = load_checkpoint(args.checkpoint)
+                recorded = problem_class(scenario, baseline, reference=recorded_reference(state, args.checkpoint))
+                check_checkpoint(state, args.checkpoint, recorded, algorithm, args.seed)
+            except CheckpointError as exc:
+                raise UsageError(f"argument --checkpoint: {exc}") from None
+    _check_out(args)  # before waiting for a scheduler, which may take --scheduler-timeout
+    engine, client = _engine(args)
+    try:
+        with engine, _result_folder(args) as folder:
+            if not args.json:
+                print(f"simulating the traditional reference ({args.duration:g} s road) ...", file=sys.stderr)
+            problem = problem_class(scenario, baseline)
+            try:
+                result = optimise(problem, algorithm, args.generations, engine=engine, seed=args.seed,
+                                  checkpoint=args.checkpoint, progress=not args.json)
+            except CheckpointError as exc:
+                raise UsageError(f"argument --checkpoint: {exc}") from None
+            extra = {}
+            if args.method == "ga":
                 if not args.json:
-                    print(f"simulating the traditional reference ({args.duration:g} s road) ...", file=sys.stderr)
-                problem = problem_class(scenario, baseline)
-                try:
-                    result = optimise(problem, algorithm, args.generations, engine=engine, seed=args.seed,
-                                      checkpoint=args.checkpoint, progress=not args.json)
-                except CheckpointError as exc:
-                    raise UsageError(f"argument --checkpoint: {exc}") from None
-                extra = {}
-                if args.method == "ga":
-                    if not args.json:
-                        print("simulating the five suspensions of Table 4 on the same road ...", file=sys.stderr)
-                    table = rms_table(scenario, table4_suspensions(result.suspensions[0], baseline), engine)
-                    extra["table4"] = {k: v.as_dict() for k, v in table.items()}
-                    folder.path("table4.md").write_text(rms_table_markdown(table) + "\n")
-                best = result.suspensions[0]
-                if not args.json:
-                    print("simulating the first design once more for its comfort, road holding and valve duty ...",
-                          file=sys.stderr)
-                best_run = run_task(Task(best, scenario.road, scenario.step, scenario.duration,
-                                         numerics=dict(scenario.numerics)))
-                best_indices = run_indices({"time": best_run.time, **best_run.outputs}, best, scenario.transient)
-                extra["first_design_indices"] = best_indices.as_dict()
-        finally:
-            if client is not None:
-                client.close()
-        paths = save_result(result, folder.work, name=args.method, extra=extra)
-        for path in paths.values():
-            folder.path(path.name)
-        design_units = {"c": "N.s/m", "lambda_max": "1", "lambda_min": "1", "mu": "1",
-                        **{o: "1" for o in result.objective_names},
-                        **{f"rms_{n}": INDEX_UNITS[n] for n in INDEX_UNITS}}
-        summary = folder.commit({"command": "optimise", **result.to_dict(),
-                                 "checkpoint": str(args.checkpoint) if args.checkpoint else None,
-                                 "units": {f"{args.method}_optimum.csv": design_units,
-                                           f"{args.method}_population.csv": design_units}})
+                    print("simulating the five suspensions of Table 4 on the same road ...", file=sys.stderr)
+                table = rms_table(scenario, table4_suspensions(result.suspensions[0], baseline), engine)
+                extra["table4"] = {k: v.as_dict() for k, v in table.items()}
+                folder.path("table4.md").write_text(rms_table_markdown(table) + "\n")
+            best = result.suspensions[0]
+            if not args.json:
+                print("simulating the first design once more for its comfort, road holding and valve duty ...",
+                      file=sys.stderr)
+            best_run = run_task(Task(best, scenario.road, scenario.step, scenario.duration,
+                                     numerics=dict(scenario.numerics)))
+            best_indices = run_indices({"time": best_run.time, **best_run.outputs}, best, scenario.transient)
+            extra["first_design_indices"] = best_indices.as_dict()
+            paths = save_result(result, folder.work, name=args.method, extra=extra)
+            for path in paths.values():
+                folder.path(path.name)
+            design_units = {"c": "N.s/m", "lambda_max": "1", "lambda_min": "1", "mu": "1",
+                            **{o: "1" for o in result.objective_names},
+                            **{f"rms_{n}": INDEX_UNITS[n] for n in INDEX_UNITS}}
+            summary = folder.commit({"command": "optimise", **result.to_dict(),
+                                     "checkpoint": str(args.checkpoint) if args.checkpoint else None,
+                                     "units": {f"{args.method}_optimum.csv": design_units,
+                                               f"{args.method}_population.csv": design_units}})
+    finally:
+        if client is not None:
+            client.close()
     objectives = result.objective_names
     lines = [f"{type(algorithm).__name__}: {result.generations} generations of {args.population} in "
              f"{result.wall_time:.1f} s, {len(result.failures)} failed evaluation(s)"
@@ -899,9 +930,10 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
                    help="start-up time left out of RMS/PSD [s], shorter than the run (default 2)")
     o = p.add_argument_group("output")
     o.add_argument("--output-interval", type=_positive,
-                   help="time between written rows [s], a whole multiple of --step (default: every step)")
-    o.add_argument("--outputs", help="comma-separated FMU outputs to write, e.g. body_acceleration,inertance "
-                                     "(default all; 'fosusp params' lists them)")
+                   help="time between written rows [s], a whole multiple of --step and no longer than the run "
+                        "(default: every step)")
+    o.add_argument("--outputs", help="comma-separated columns to write and plot: FMU outputs ('fosusp params' lists "
+                                     "them) and x0, the road; e.g. body_acceleration,inertance (default all)")
     o.add_argument("--no-baseline", action="store_true",
                    help="do not also simulate the traditional suspension (no inerter) for comparison")
     _add_out(o, "results/simulate")
@@ -1049,6 +1081,14 @@ def _closed_stdout() -> int:
     return _error("the output pipe was closed before everything was written (the reader stopped early)")
 
 
+def _fmu_errors() -> tuple:
+    """The exception classes of an FMU's refusal, for an ``except`` clause (evaluated when an exception is
+    matched): :class:`.fmu_runner.FmuError` once that slow module (numpy, scipy, fmpy) is imported, none
+    before, when no FmuError can have been raised.  So a refused argument is reported at once."""
+    runner = sys.modules.get("fosusp_fmu.fmu_runner")
+    return (runner.FmuError,) if runner is not None else ()
+
+
 def main(argv=None) -> int:
     """Run the command line; returns the exit status.
 
@@ -1060,15 +1100,12 @@ def main(argv=None) -> int:
     args = None
     try:
         try:
-            from .fmu_runner import FmuError
-
-            p = parser()
-            args = p.parse_args(argv)
+            args = parser().parse_args(argv)
             try:
                 status = args.func(args)
             except UsageError as exc:
                 return _error(str(exc))
-            except FmuError as exc:
+            except _fmu_errors() as exc:
                 return _error(f"the FMU refused the run: {exc}")
             except BrokenPipeError:
                 return _closed_stdout()

@@ -20,7 +20,7 @@ import socket
 import threading
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Protocol, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Protocol, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -28,6 +28,7 @@ from .batch import Task, run_many, run_task
 from .design_problem import Outcome, SuspensionDesignProblem
 from .fmu_build import process_fmu
 from .fmu_runner import FmuSession
+from .scheduler_address import SchedulerError, scheduler_location
 
 if TYPE_CHECKING:
     from distributed import Client
@@ -71,41 +72,11 @@ class LocalEngine(_ClosingEngine):
 # --- connecting to a Dask scheduler ----------------------------------------------------------------
 SCHEDULER_TIMEOUT = 10.0
 """Default deadline for connecting to a Dask scheduler and hearing its first answer [s]."""
-SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss")
-"""Address schemes of a remote Dask scheduler (``tcp`` when the address names none)."""
-
-
-class SchedulerError(ValueError):
-    """A Dask scheduler address that is malformed, unreachable or not a Dask scheduler (message names it)."""
-
-
-def parse_scheduler_address(address: str) -> str:
-    """``address`` as ``scheme://host:port`` (``tcp`` if none given), the host resolved; else SchedulerError."""
-    scheme, sep, location = address.strip().rpartition("://")
-    scheme = scheme if sep else "tcp"
-    example = "like tcp://host:8786"
-    if scheme not in SCHEDULER_SCHEMES:
-        raise SchedulerError(f"{address!r} is not a Dask scheduler address: scheme {scheme!r} is not one of "
-                             f"{', '.join(SCHEDULER_SCHEMES)} ({example})")
-    host, colon, port = location.rpartition(":")
-    if not colon or not host or not port.isdigit():
-        raise SchedulerError(f"{address!r} is not a Dask scheduler address: it needs host:port ({example})")
-    if not 1 <= int(port) <= 65535:
-        raise SchedulerError(f"{address!r} is not a Dask scheduler address: port {port} is outside 1..65535")
-    try:
-        socket.getaddrinfo(host.strip("[]"), int(port), type=socket.SOCK_STREAM)
-    except (OSError, UnicodeError) as exc:
-        raise SchedulerError(f"{address!r}: the host {host!r} is not known ({exc})") from None
-    return f"{scheme}://{host}:{int(port)}"
-
-
-async def _identity(address: str, timeout: float, progress: Dict[str, bool]) -> Dict[str, Any]:
-    """The scheduler's answer to an ``identity`` request (connecting included; ``progress["connected"]``
-    says whether the connection was made)."""
+async def _identity(address: str, timeout: float) -> Dict[str, Any]:
+    """The scheduler's answer to an ``identity`` request (Dask's handshake and connecting included)."""
     from distributed.comm import connect
 
     comm = await connect(address, timeout=timeout)
-    progress["connected"] = True
     try:
         await comm.write({"op": "identity", "reply": True})
         return await comm.read()
@@ -116,34 +87,39 @@ async def _identity(address: str, timeout: float, progress: Dict[str, bool]) -> 
 def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> "Client":
     """A ``distributed.Client`` of the Dask scheduler at ``address``, or :class:`SchedulerError`.
 
-    The address is parsed before anything waits; then one deadline of ``timeout`` seconds covers the
-    connection and the scheduler's answer to an identity request, which must say it is a scheduler (a web
-    server or any other program listening on the port is refused, naming the address).  The client then
-    connects within what is left of the deadline (at least 1 s: the scheduler has just answered).
+    The address is parsed before anything waits; then one deadline of ``timeout`` seconds covers
+    connecting (a plain TCP connection first, so that "nothing listens" and "something listens but is
+    not a scheduler" are told apart) and the scheduler's answer to an identity request, which must say
+    it is a scheduler (a web server or any other program listening on the port is refused, naming the
+    address).  The client then connects within what is left of the deadline (at least 1 s: the scheduler
+    has just answered).
     """
     from distributed import Client
 
     if not (isinstance(timeout, (int, float)) and timeout > 0):
         raise SchedulerError(f"timeout = {timeout!r} is not allowed; it must be a number of seconds > 0")
-    url = parse_scheduler_address(address)
-    start, progress = time.monotonic(), {"connected": False}
+    scheme, host, port = scheduler_location(address)
+    url = f"{scheme}://{host}:{port}"
+    deadline = time.monotonic() + timeout
     try:
-        answer = asyncio.run(asyncio.wait_for(_identity(url, timeout, progress), timeout))
-    except (asyncio.TimeoutError, TimeoutError, OSError) as exc:
-        if progress["connected"]:
-            raise SchedulerError(f"{address!r} accepted the connection but did not answer as a Dask scheduler "
-                                 f"within {timeout:g} s (is it another program's port?)") from None
+        socket.create_connection((host.strip("[]"), port), timeout=timeout).close()
+    except OSError as exc:
         raise SchedulerError(f"cannot connect to the Dask scheduler {address!r} within {timeout:g} s "
                              f"({type(exc).__name__}: {exc or 'no answer'})") from None
+    left = max(deadline - time.monotonic(), 1e-3)
+    try:
+        answer = asyncio.run(asyncio.wait_for(_identity(url, left), left))
+    except (asyncio.TimeoutError, TimeoutError, OSError):
+        raise SchedulerError(f"{address!r} accepted the connection but did not answer as a Dask scheduler "
+                             f"within {timeout:g} s (is it another program's port?)") from None
     except Exception as exc:  # what a non-Dask server's bytes make of Dask's protocol (MemoryError included)
         raise SchedulerError(f"{address!r} answered, but not as a Dask scheduler ({type(exc).__name__}); is it "
                              f"another program's port?") from None
     if not (isinstance(answer, dict) and answer.get("type") == "Scheduler"):
         raise SchedulerError(f"{address!r} answered, but not as a Dask scheduler (its identity is "
                              f"{str(answer)[:80]!r})")
-    remaining = max(timeout - (time.monotonic() - start), 1.0)
     try:
-        return Client(url, timeout=remaining)
+        return Client(url, timeout=max(deadline - time.monotonic(), 1.0))
     except (OSError, TimeoutError) as exc:
         raise SchedulerError(f"cannot connect to the Dask scheduler {address!r} within {timeout:g} s "
                              f"({type(exc).__name__}: {exc})") from None

@@ -22,9 +22,12 @@ pymoo keeps on an individual).  Calling :func:`optimise` again with the same pat
 algorithm from that state and resumes after the last finished generation without re-evaluating
 anything, giving the same final result as an uninterrupted run; a larger ``generations`` extends a
 finished run.  A checkpoint that is not valid JSON of this schema and version, or was written for
-another run, or holds a design that is not a finite vector of the problem's variables inside its bounds
-(:func:`check_designs`, before anything is simulated), is refused with a :class:`CheckpointError` naming
-the file and what differs; a refused checkpoint is left as it is.
+another run, or holds a design that is not a finite vector of the problem's variables inside its bounds,
+is refused with a :class:`CheckpointError` naming the file and what differs; a refused checkpoint is
+left as it is.  :func:`check_checkpoint` makes these checks without simulating anything; given a
+problem made with the checkpoint's own reference (:func:`recorded_reference`) a caller refuses a
+checkpoint before the traditional reference is simulated (only a reference that differs, from a model
+that changed, shows after it).
 
 Failed evaluations (the FMU refused or failed on a design) are logged and collected, with the design
 and the FMU's message, in :attr:`OptimisationResult.failures`; the design is infeasible for the
@@ -54,7 +57,7 @@ from tqdm import tqdm
 
 from .design_problem import DESIGN_VARIABLES, SuspensionDesignProblem
 from .evaluation import Engine, LocalEngine, evaluate
-from .indices import INDICES
+from .indices import INDICES, IndexRMS
 from .suspension import Suspension
 
 logger = logging.getLogger(__name__)
@@ -306,15 +309,38 @@ def _differences(there: Any, here: Any, where: str = "") -> List[str]:
     return [] if there == here else [f"{where}: {there!r} there, {here!r} here"]
 
 
-def _restore(state: Dict[str, Any], path: Union[str, Path], settings: Dict[str, Any], algorithm: Algorithm,
-             problem: SuspensionDesignProblem, seed: int) -> Tuple[Algorithm, List[GenerationRecord],
-                                                                   List[EvaluationFailure]]:
-    """The algorithm, history and failures of a checkpoint of this very run (else :class:`CheckpointError`)."""
-    differences = sorted(_differences(state["run"], settings), key=lambda d: d.partition(":")[0].count("."))
+def recorded_reference(state: Dict[str, Any], path: Union[str, Path]) -> IndexRMS:
+    """The traditional suspension's RMS a checkpoint's run was written with.
+
+    A problem made with it (``reference=``) has the checkpoint's settings if everything else matches, so
+    :func:`check_checkpoint` can refuse a checkpoint of another run before the reference is simulated.
+    """
+    try:
+        recorded = state["run"]["problem"]["reference_traditional_rms"]
+        return IndexRMS(**{name: float(recorded[name]) for name in INDICES})
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CheckpointError(f"{path} is a corrupt checkpoint (no reference RMS in its settings: "
+                              f"{type(exc).__name__}: {exc})") from None
+
+
+def check_checkpoint(state: Dict[str, Any], path: Union[str, Path], problem: SuspensionDesignProblem,
+                     algorithm: Algorithm, seed: int) -> None:
+    """Refuse (:class:`CheckpointError`) a checkpoint written for another run, naming what differs, or
+    holding a bad design (:func:`check_designs`).  Simulates nothing."""
+    differences = sorted(_differences(state["run"], run_settings(problem, algorithm, seed)),
+                         key=lambda d: d.partition(":")[0].count("."))
     if differences:  # the run's own settings (seed, population) first, the problem's details after
         shown = "; ".join(differences[:6]) + (f"; and {len(differences) - 6} more" if len(differences) > 6 else "")
         raise CheckpointError(f"{path} was written for another run ({shown}); use another checkpoint file or "
                               f"the settings it was written with")
+    check_designs(state, path, dict(zip(DESIGN_VARIABLES, zip(problem.xl, problem.xu))))
+
+
+def _restore(state: Dict[str, Any], path: Union[str, Path], settings: Dict[str, Any], algorithm: Algorithm,
+             problem: SuspensionDesignProblem, seed: int) -> Tuple[Algorithm, List[GenerationRecord],
+                                                                   List[EvaluationFailure]]:
+    """The algorithm, history and failures of a checkpoint already checked against this run
+    (:func:`check_checkpoint`); :class:`CheckpointError` if its state cannot be rebuilt."""
     try:
         saved = state["algorithm"]
         history = [GenerationRecord(**{**r, "best": tuple(r["best"]), "mean": tuple(r["mean"])})
@@ -386,7 +412,7 @@ def optimise(problem: SuspensionDesignProblem, algorithm: Algorithm, generations
     settings = run_settings(problem, algorithm, seed)
     if checkpoint is not None and Path(checkpoint).exists():
         state = load_checkpoint(checkpoint)
-        check_designs(state, checkpoint, dict(zip(DESIGN_VARIABLES, zip(problem.xl, problem.xu))))
+        check_checkpoint(state, checkpoint, problem, algorithm, seed)
         algorithm, history, failures = _restore(state, checkpoint, settings, algorithm, problem, seed)
         message = f"resumed from generation {len(history)} (checkpoint {checkpoint})"
         logger.info(message)

@@ -3,9 +3,10 @@
 A :class:`ResultFolder` collects a run's files in a fresh hidden folder beside the destination
 (``.<name>.partial-<pid>-XXXX``, on the same file system) and only :meth:`ResultFolder.commit` moves it
 into place, after writing ``summary.json``.  If the run fails or is interrupted the hidden folder is
-deleted, so nothing partial is ever left under the destination's name.  A process killed outright
-(SIGKILL, a power cut) cannot delete it; the next run into the same parent folder removes such
-leftovers, the hidden folders of processes that no longer exist (:attr:`ResultFolder.removed`).
+deleted (with the parent folders made for it, if still empty), so nothing partial is ever left under
+the destination's name.  A process killed outright (SIGKILL, a power cut) cannot delete it; the next
+run into the same parent folder removes such leftovers, the hidden folders of processes that no longer
+exist (:attr:`ResultFolder.removed`).
 
 An existing destination is replaced as a whole if it is a previous result of the same command (its
 ``summary.json`` names the command) or is empty; a result of another command only with ``force``, and
@@ -103,6 +104,8 @@ class ResultFolder:
         self.command, self.force = command, force
         check_destination(self.final, command, force)
         started = time.time()
+        parent = self.final.parent.absolute()
+        self._made = [folder for folder in (parent, *parent.parents) if not folder.exists()]  # deepest first
         try:
             self.final.parent.mkdir(parents=True, exist_ok=True)
             self.removed = remove_leftovers(self.final, started)
@@ -112,6 +115,7 @@ class ResultFolder:
             os.umask(umask)
             self.work.chmod(0o777 & ~umask)  # mkdtemp's folder is private; a result folder is not
         except OSError as exc:
+            self._remove_made()
             raise OutputFolderError(f"cannot write into {self.final.parent}: {exc.strerror}") from None
         self.files: List[str] = []
         self.committed = False
@@ -146,9 +150,18 @@ class ResultFolder:
         return summary
 
     def discard(self) -> None:
-        """Delete the hidden folder (nothing is left of this run)."""
+        """Delete the hidden folder and the parent folders made for it (nothing is left of this run)."""
         if not self.committed:
             shutil.rmtree(self.work, ignore_errors=True)
+            self._remove_made()
+
+    def _remove_made(self) -> None:
+        """Remove the parent folders this run made, deepest first, while they are empty."""
+        for folder in self._made:  # only while empty: another run may have written there meanwhile
+            try:
+                folder.rmdir()
+            except OSError:
+                return
 
     def __enter__(self) -> "ResultFolder":
         return self

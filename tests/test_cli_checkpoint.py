@@ -74,6 +74,8 @@ def test_a_checkpoint_of_another_run_is_refused_naming_what_differs(tmp_path):
     assert "was written for another run (" in proc.stderr
     assert "problem.scenario.road.seed: 0 there, 2 here" in proc.stderr and "seed: 0 there, 5 here" in proc.stderr
     assert len(proc.stderr) < 800
+    assert "simulating" not in proc.stderr  # refused before the traditional reference was simulated
+    assert not (tmp_path / "b").exists()
 
 
 def test_resume_says_from_which_generation(tmp_path):
@@ -130,3 +132,32 @@ def test_a_checkpoint_with_a_bad_design_is_refused_before_any_run_and_kept(tmp_p
     assert f"argument --checkpoint: {checkpoint}: {words}" in proc.stderr
     assert "simulating" not in proc.stderr  # refused before the traditional reference was simulated
     assert checkpoint.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["ga.json"]
+
+
+def test_a_checkpoint_with_another_reference_is_refused_once_the_reference_is_simulated(tmp_path, good_checkpoint):
+    """Every other setting is compared before anything runs; the reference RMS only after it is simulated
+    (a checkpoint of a model that has changed since), and the checkpoint is left as it was."""
+    state = json.loads(good_checkpoint)
+    reference = state["run"]["problem"]["reference_traditional_rms"]
+    written = reference["body_acceleration"]
+    reference["body_acceleration"] = 2.0 * written
+    checkpoint = tmp_path / "ga.json"
+    checkpoint.write_text(json.dumps(state))
+    before = checkpoint.read_bytes()
+    proc = fosusp(*TINY, "--generations", "2", "--checkpoint", str(checkpoint), "--out", "out", cwd=tmp_path)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert "simulating the traditional reference" in proc.stderr
+    assert (f"was written for another run (problem.reference_traditional_rms.body_acceleration: {2.0 * written!r} "
+            f"there, {written!r} here)") in proc.stderr
+    assert checkpoint.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["ga.json"]
+
+
+def test_a_checkpoint_without_its_reference_is_refused_as_corrupt_before_any_run(tmp_path, good_checkpoint):
+    state = json.loads(good_checkpoint)
+    del state["run"]["problem"]["reference_traditional_rms"]
+    checkpoint = tmp_path / "ga.json"
+    checkpoint.write_text(json.dumps(state))
+    proc = fosusp(*TINY, "--generations", "2", "--checkpoint", str(checkpoint), "--out", "out", cwd=tmp_path)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert f"argument --checkpoint: {checkpoint} is a corrupt checkpoint (no reference RMS in its settings" in proc.stderr
+    assert "simulating" not in proc.stderr

@@ -47,10 +47,10 @@ class FakeServer:
 def refused(address, tmp_path) -> str:
     proc = subprocess.run([*FOSUSP, "optimise", "--scheduler", address, "--scheduler-timeout", TIMEOUT,
                            "--population", "2", "--generations", "1", "--duration", "1", "--transient", "0.2",
-                           "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
+                           "--out", str(tmp_path / "sub" / "o")], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
-    assert list(tmp_path.iterdir()) == []  # refused before anything ran or was written
+    assert list(tmp_path.iterdir()) == []  # refused before anything ran or was written, even --out's parent
     return proc.stderr
 
 
@@ -74,9 +74,10 @@ def test_a_server_that_is_not_a_scheduler_is_refused_naming_it(tmp_path, answer,
     ("http://127.0.0.1:8786", "scheme 'http' is not one of tcp, tls, ws, wss"),
 ])
 def test_a_malformed_address_is_refused_by_parsing_before_any_wait(tmp_path, address, words):
-    """The message is the parser's (a connection attempt would say 'cannot connect ... within')."""
+    """The message is the parser's (a connection attempt would say 'cannot connect ... within'), with no
+    advice about the timeout, which has nothing to do with it."""
     stderr = refused(address, tmp_path)
-    assert words in stderr and "within" not in stderr.split("; give")[0]
+    assert words in stderr and "within" not in stderr and "--scheduler-timeout" not in stderr
 
 
 def test_a_port_nobody_listens_on_is_refused_within_the_deadline(tmp_path):

@@ -66,6 +66,15 @@ def test_a_valve_parameter_in_a_file_is_refused_with_passive_control_unless_at_i
     assert proc.returncode == 0, proc.stderr
 
 
+def test_a_run_the_fmu_refuses_leaves_nothing_not_even_the_folders_made_for_out(tmp_path):
+    """The FMU checks its parameters' ranges when the run starts: one line, exit 2, and the parent
+    folders made for --out are removed again (they would be empty)."""
+    line = refused("simulate", "--lambda-min", "0.5", "--lambda-max", "0.1", "--duration", "1", "--transient",
+                   "0.1", "--out", str(tmp_path / "deep" / "er" / "out"))
+    assert "the FMU refused the run" in line and "lambda_min = 0.5 exceeds lambda_max = 0.1" in line
+    assert list(tmp_path.iterdir()) == []
+
+
 @pytest.mark.parametrize("argv, flag", [(["build", "--dest"], "--dest"),
                                         ([*TINY_OPTIMISE, "--checkpoint"], "--checkpoint")])
 def test_an_unwritable_destination_is_refused_before_anything_runs(tmp_path, argv, flag):

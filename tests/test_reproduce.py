@@ -13,6 +13,7 @@ import json
 import math
 import re
 import struct
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -36,12 +37,37 @@ DISCUSSED = [f"Figure {k}" for k in (2, 3, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 
 """Every figure and table the paper's text discusses (Figures 1 and 4-6 are drawings of the hardware)."""
 
 
+DRAWN: dict = {}
+"""What the report run drew, per figure name: each panel's title, scales, y label and y tick labels,
+and each legend's entries with whether it overlaps a panel (filled by the ``report`` fixture)."""
+
+
+def _recording(save):
+    """plots._save that first records what the figure shows (see DRAWN)."""
+    def record(fig, path):
+        fig.canvas.draw()
+        legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+        DRAWN[Path(path).stem] = {
+            "panels": [{"title": ax.get_title(), "xscale": ax.get_xscale(), "yscale": ax.get_yscale(),
+                        "ylabel": ax.get_ylabel(), "ylim": ax.get_ylim(),
+                        "yticks": [t for t in ax.get_yticks() if min(ax.get_ylim()) <= t <= max(ax.get_ylim())]}
+                       for ax in fig.axes],
+            "legends": [[text.get_text() for text in legend.get_texts()] for legend in legends],
+            "covering": [legend.get_window_extent().overlaps(ax.get_window_extent())
+                         for legend in legends for ax in fig.axes]}
+        return save(fig, path)
+    return record
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     """The quick report through ``fosusp reproduce --quick --json``: (folder, printed summary)."""
+    from fosusp_fmu import plots
+
     out = tmp_path_factory.mktemp("report")
     printed = io.StringIO()
-    with contextlib.redirect_stdout(printed):
+    with contextlib.redirect_stdout(printed), pytest.MonkeyPatch.context() as patch:
+        patch.setattr(plots, "_save", _recording(plots._save))
         assert main(["reproduce", "--quick", "--workers", "2", "--json", "--out", str(out)]) == 0
     return out, json.loads(printed.getvalue())
 
@@ -71,6 +97,37 @@ def test_every_figure_is_a_png_with_its_data_and_every_table_a_csv(report):
         assert f"]({name}.csv)" in text and _dicts(out / f"{name}.csv")
     assert sorted(summary["figures"]) == sorted(f"{n}.png" for n in FIGURES)
     assert set(summary["tables"]) == {f"{n}.csv" for n in TABLES}
+
+
+def test_figures_label_time_series_as_such_and_keep_legends_off_the_data(report):
+    assert set(DRAWN) == set(FIGURES)
+    for name in ("fig07b_ours_slow_flow", "fig17_time_series"):  # instantaneous values, not RMS
+        labels = [panel["ylabel"] for panel in DRAWN[name]["panels"]]
+        assert labels and not any("RMS" in label for label in labels), (name, labels)
+    for name, drawn in DRAWN.items():
+        assert drawn["legends"] and not any(drawn["covering"]), name  # every legend outside every panel
+
+
+def test_rms_figures_use_linear_axes_on_narrow_ranges_and_name_the_interval_lines(report):
+    """fig13-15: the RMS over mu, lambda_max, lambda_min varies by a few per cent: linear axes with
+    readable ticks; the dotted 95 % interval lines have an entry in the legend."""
+    for name in ("fig13_rms_mu", "fig14_rms_lambda_max", "fig15_rms_lambda_min"):
+        drawn = DRAWN[name]
+        for panel in drawn["panels"]:
+            low, high = panel["ylim"]
+            assert high < 10.0 * low and panel["yscale"] == "linear", (name, panel["title"])
+            assert len(panel["yticks"]) >= 3, (name, panel["title"], panel["yticks"])
+        entries = [entry for legend in drawn["legends"] for entry in legend]
+        assert any(entry.endswith("SA-FOIB 95 % interval") for entry in entries), (name, entries)
+
+
+def test_the_slow_flow_figure_is_drawn_at_every_step_over_its_start(report):
+    """fig07b: the first 0.4 s (the fast transient) at every 0.5 ms step, then every 10th step."""
+    out, _ = report
+    t = np.array([float(row["time_s"]) for row in _dicts(out / "fig07b_ours_slow_flow.csv")])
+    steps = np.diff(t)
+    assert np.allclose(steps[t[1:] <= 0.4], 5e-4, rtol=1e-6)
+    assert np.allclose(steps[t[:-1] >= 0.5], 5e-3, rtol=1e-6)
 
 
 def test_summary_json_records_wall_and_cpu_time_per_study(report):
