@@ -7,6 +7,7 @@ The servers that are not schedulers run in this test process: one accepts connec
 """
 from __future__ import annotations
 
+import json
 import socket
 import subprocess
 import sys
@@ -86,3 +87,16 @@ def test_a_port_nobody_listens_on_is_refused_within_the_deadline(tmp_path):
         port = probe.getsockname()[1]
     stderr = refused(f"tcp://127.0.0.1:{port}", tmp_path)
     assert f"argument --scheduler: cannot connect to the Dask scheduler 'tcp://127.0.0.1:{port}' within 2 s" in stderr
+
+
+def test_a_running_scheduler_is_accepted_and_its_workers_run_the_designs(tmp_path):
+    """The positive case of the checks above: a real Dask scheduler answers the identity request."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        proc = subprocess.run([*FOSUSP, "optimise", "--scheduler", cluster.scheduler_address, "--scheduler-timeout",
+                               TIMEOUT, "--population", "2", "--generations", "1", "--duration", "1", "--transient",
+                               "0.2", "--json", "--out", str(tmp_path / "o")], capture_output=True, text=True,
+                              timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["generations"] == 1

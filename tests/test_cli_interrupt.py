@@ -1,10 +1,10 @@
 """Ctrl-C on a real ``fosusp`` process group, as a terminal sends it, at several moments of a run.
 
-Each test starts the command in its own session (process group), waits for a moment (a fixed delay
-or a line on stderr that shows which stage is running), sends SIGINT to the whole group and checks:
-exit status 130, one ``fosusp: interrupted`` line and no traceback on stderr, no process of the group
-left (workers included) within 10 s, and no partial output (neither the ``--out`` folder nor a hidden
-``.partial`` folder).  The runs are long enough not to finish before the signal; waits are bounded.
+Each test starts the command in its own session (process group), waits for a moment (the signal
+guard installed, or a line on stderr that shows which stage is running), sends SIGINT to the whole
+group and checks: exit status 130, one ``fosusp: interrupted`` line and no traceback on stderr, no
+process of the group left (workers included) within 10 s, and no partial output (neither the
+``--out`` folder nor a hidden ``.partial`` folder).  The runs are long enough not to finish before the signal; waits are bounded.
 """
 from __future__ import annotations
 
@@ -50,6 +50,23 @@ class Command:
             assert time.monotonic() < deadline, f"{text!r} did not show within {STAGE_TIMEOUT} s: {self.stderr}"
             time.sleep(0.02)
 
+    def wait_for_guard(self) -> None:
+        """Wait until the command's signal guard is installed: the kernel lists SIGTERM among the signals
+        it catches (Python itself catches SIGINT from its start, SIGTERM only through the guard).  Before
+        that moment the interpreter is still starting, where no program can handle Ctrl-C."""
+        status = Path(f"/proc/{self.proc.pid}/status")
+        if not status.exists():
+            pytest.skip("needs /proc to see when the signal handlers are installed")
+        deadline = time.monotonic() + STAGE_TIMEOUT
+        while True:
+            caught = next(int(line.split()[1], 16) for line in status.read_text().splitlines()
+                          if line.startswith("SigCgt:"))
+            if caught & (1 << (signal.SIGTERM - 1)):
+                return
+            assert self.proc.poll() is None, f"ended before its guard was installed: {self.stderr}"
+            assert time.monotonic() < deadline, f"no guard within {STAGE_TIMEOUT} s: {self.stderr}"
+            time.sleep(0.005)
+
     def interrupt(self) -> int:
         assert self.proc.poll() is None, f"the run ended before the interrupt: {self.stderr}"
         os.killpg(self.proc.pid, signal.SIGINT)
@@ -73,13 +90,16 @@ class Command:
         return False
 
 
-def interrupted(argv, cwd: Path, delay: Optional[float] = None, stage: Optional[str] = None,
-                after: float = 0.0) -> str:
-    """Run, interrupt at the moment given, check the common promises and return stderr."""
+def interrupted(argv, cwd: Path, stage: Optional[str] = None, after: float = 0.0) -> str:
+    """Run, interrupt at the moment given (``after`` seconds past the line ``stage`` on stderr, or past
+    the installation of the signal guard, the earliest moment, when the slow imports run), check the
+    common promises and return stderr."""
     command = Command(argv, cwd)
     if stage is not None:
         command.wait_for(stage)
-    time.sleep(delay if delay is not None else after)
+    else:
+        command.wait_for_guard()
+    time.sleep(after)
     status = command.interrupt()
     assert status == 130, command.stderr
     assert "Traceback" not in command.stderr and "Exception ignored" not in command.stderr, command.stderr
@@ -91,7 +111,7 @@ def interrupted(argv, cwd: Path, delay: Optional[float] = None, stage: Optional[
     return last
 
 
-@pytest.mark.parametrize("moment", [dict(delay=0.3), dict(stage="SA-FOIB:", after=0.0),
+@pytest.mark.parametrize("moment", [dict(), dict(stage="SA-FOIB:", after=0.0),
                                     dict(stage="SA-FOIB:", after=1.0), dict(stage="traditional:", after=0.3)],
                          ids=["starting", "first-run-start", "first-run", "baseline-run"])
 def test_simulate_interrupted_exits_130_and_writes_nothing(tmp_path, fmu_path, moment):
@@ -113,7 +133,7 @@ def test_an_interrupted_run_leaves_the_previous_result_whole(tmp_path, fmu_path)
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
-@pytest.mark.parametrize("moment", [dict(delay=0.5), dict(stage="frequency sweep", after=1.0)],
+@pytest.mark.parametrize("moment", [dict(after=0.2), dict(stage="frequency sweep", after=1.0)],
                          ids=["starting", "workers-running"])
 def test_sweep_with_two_workers_interrupted_leaves_no_worker(tmp_path, fmu_path, moment):
     interrupted(["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "24", "--workers", "2", "--out", "out"],
@@ -124,7 +144,8 @@ OPTIMISE = ["optimise", "--population", "6", "--generations", "20", "--duration"
             "--workers", "2", "--out", "out"]
 
 
-@pytest.mark.parametrize("moment", [dict(delay=0.8), dict(stage="GA on", after=1.5)],
+@pytest.mark.parametrize("moment", [dict(stage="simulating the traditional reference", after=0.3),
+                                    dict(stage="GA on", after=1.5)],
                          ids=["reference-run", "first-generation"])
 def test_optimise_interrupted_exits_130(tmp_path, fmu_path, moment):
     interrupted(OPTIMISE, tmp_path, **moment)
