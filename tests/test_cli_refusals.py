@@ -88,6 +88,13 @@ def test_an_unwritable_destination_is_refused_before_anything_runs(tmp_path, arg
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
 
 
+def test_a_template_that_cannot_be_written_is_refused_naming_it(tmp_path):
+    (tmp_path / "file").write_text("in the way")
+    target = tmp_path / "file" / "all.toml"
+    assert f"argument --toml: cannot write {target}: Not a directory" in refused("params", "--toml", str(target))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
 def test_a_closed_output_pipe_is_one_line_and_exit_2():
     proc = subprocess.Popen([*FOSUSP, "params", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     proc.stdout.close()  # the reader is gone before fosusp writes (like `| head -1` after its line)
