@@ -6,14 +6,19 @@ design problems or optimisers:
 
 * :class:`LocalEngine`: a pool of worker processes on this machine (:func:`fosusp_fmu.batch.run_many`).
 * :class:`DaskEngine`: the workers of a Dask distributed cluster, given its scheduler address (or a
-  ``distributed.Client``), for populations that outgrow one machine.
+  ``distributed.Client``), for populations that outgrow one machine.  :func:`connect_scheduler` makes
+  the connection: the address is parsed first, and one deadline covers connecting and the scheduler's
+  first answer, so a server that is not a Dask scheduler is refused by name instead of hanging.
 
 Each FMU run is deterministic, so both engines (and any number of workers) give identical results.
 :func:`evaluate` combines a design problem, a population and an engine.
 """
 from __future__ import annotations
 
+import asyncio
+import socket
 import threading
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Dict, List, Optional, Protocol, Sequence, Union
 
@@ -23,6 +28,7 @@ from .batch import Task, run_many, run_task
 from .design_problem import Outcome, SuspensionDesignProblem
 from .fmu_build import process_fmu
 from .fmu_runner import FmuSession
+from .scheduler_address import SchedulerError, scheduler_location
 
 if TYPE_CHECKING:
     from distributed import Client
@@ -63,6 +69,62 @@ class LocalEngine(_ClosingEngine):
         return f"LocalEngine(workers={self.workers!r})"
 
 
+# --- connecting to a Dask scheduler ----------------------------------------------------------------
+SCHEDULER_TIMEOUT = 10.0
+"""Default deadline for connecting to a Dask scheduler and hearing its first answer [s]."""
+async def _identity(address: str, timeout: float) -> Dict[str, Any]:
+    """The scheduler's answer to an ``identity`` request (Dask's handshake and connecting included)."""
+    from distributed.comm import connect
+
+    comm = await connect(address, timeout=timeout)
+    try:
+        await comm.write({"op": "identity", "reply": True})
+        return await comm.read()
+    finally:
+        comm.abort()
+
+
+def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> "Client":
+    """A ``distributed.Client`` of the Dask scheduler at ``address``, or :class:`SchedulerError`.
+
+    The address is parsed before anything waits; then one deadline of ``timeout`` seconds covers
+    connecting (a plain TCP connection first, so that "nothing listens" and "something listens but is
+    not a scheduler" are told apart) and the scheduler's answer to an identity request, which must say
+    it is a scheduler (a web server or any other program listening on the port is refused, naming the
+    address).  The client then connects within what is left of the deadline (at least 1 s: the scheduler
+    has just answered).
+    """
+    from distributed import Client
+
+    if not (isinstance(timeout, (int, float)) and timeout > 0):
+        raise SchedulerError(f"timeout = {timeout!r} is not allowed; it must be a number of seconds > 0")
+    scheme, host, port = scheduler_location(address)
+    url = f"{scheme}://{host}:{port}"
+    deadline = time.monotonic() + timeout
+    try:
+        socket.create_connection((host.strip("[]"), port), timeout=timeout).close()
+    except OSError as exc:
+        raise SchedulerError(f"cannot connect to the Dask scheduler {address!r} within {timeout:g} s "
+                             f"({type(exc).__name__}: {exc or 'no answer'})") from None
+    left = max(deadline - time.monotonic(), 1e-3)
+    try:
+        answer = asyncio.run(asyncio.wait_for(_identity(url, left), left))
+    except (asyncio.TimeoutError, TimeoutError, OSError):
+        raise SchedulerError(f"{address!r} accepted the connection but did not answer as a Dask scheduler "
+                             f"within {timeout:g} s (is it another program's port?)") from None
+    except Exception as exc:  # what a non-Dask server's bytes make of Dask's protocol (MemoryError included)
+        raise SchedulerError(f"{address!r} answered, but not as a Dask scheduler ({type(exc).__name__}); is it "
+                             f"another program's port?") from None
+    if not (isinstance(answer, dict) and answer.get("type") == "Scheduler"):
+        raise SchedulerError(f"{address!r} answered, but not as a Dask scheduler (its identity is "
+                             f"{str(answer)[:80]!r})")
+    try:
+        return Client(url, timeout=max(deadline - time.monotonic(), 1.0))
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerError(f"cannot connect to the Dask scheduler {address!r} within {timeout:g} s "
+                             f"({type(exc).__name__}: {exc})") from None
+
+
 # --- on a Dask worker -------------------------------------------------------------------------------
 _WORKER_SESSIONS: Dict[str, FmuSession] = {}
 _WORKER_LOCK = threading.Lock()
@@ -101,7 +163,7 @@ class DaskEngine(_ClosingEngine):
         if isinstance(scheduler, Client):
             self.client, self._owns_client = scheduler, False
         else:
-            self.client, self._owns_client = Client(scheduler), True
+            self.client, self._owns_client = connect_scheduler(scheduler), True
         self.fmu_path = str(fmu_path if fmu_path is not None else process_fmu())
 
     def run(self, tasks: Sequence[Task]) -> List[Any]:
