@@ -1,4 +1,4 @@
-"""Model-description and logging helpers for pythonfmu FMUs: units, variable indices, log escaping.
+"""Model-description and logging helpers for pythonfmu FMUs: units, variable indices, refusal messages.
 
 pythonfmu 0.7.0 writes no units and no unit definitions; FMI tools use them to check connections and
 to label results.  Packed into an FMU's resources beside its script (the road FMU's build does so).
@@ -8,10 +8,24 @@ from __future__ import annotations
 from typing import Dict, Mapping, Optional
 from xml.etree.ElementTree import Element, SubElement
 
+from pythonfmu.enums import Fmi2Status
+
 
 def escape_log(message: str) -> str:
     """Escape a log message for hosts that treat it as a printf format (and '#' for FMI Library hosts)."""
     return message.replace("%", "%%").replace("#", "##")
+
+
+def log_refusal(slave, message: str, discard: bool = False) -> bool:
+    """Log why ``slave`` (a pythonfmu Fmi2Slave) refuses a call, prefixed with its instance name.
+
+    A call that returns fmi2Discard leaves the instance usable: the message is a warning (category
+    ``logStatusDiscard``).  One that ends in fmi2Error or fmi2Fatal is an error (``logStatusError``).
+    Returns False, what ``do_step`` returns to refuse a step with fmi2Discard.
+    """
+    status, category = (Fmi2Status.warning, "logStatusDiscard") if discard else (Fmi2Status.error, "logStatusError")
+    slave.log(escape_log(f"[{slave.instance_name}] {message}"), status, category)
+    return False
 
 
 def add_units(root: Element, units: Mapping[str, Optional[str]], definitions: Mapping[str, Mapping[str, int]]) -> Dict[str, int]:

@@ -17,7 +17,7 @@ from xml.etree.ElementTree import Element, SubElement
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
-from fmi_description import add_units, escape_log
+from fmi_description import add_units, escape_log, log_refusal
 from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
 from safoib_core.quarter_car import OUTPUT_NAMES, DivergenceError, InputError, QuarterCar
 
@@ -118,7 +118,12 @@ class SAFOIBSuspension(Fmi2Slave):
 
     # --- logging -----------------------------------------------------------------------------------
     def _error(self, message: str) -> None:
-        self.log(escape_log(f"[{self.instance_name}] {message}"), Fmi2Status.error)
+        """Log why a call ends in fmi2Error or fmi2Fatal (an error)."""
+        log_refusal(self, message)
+
+    def _discard(self, message: str) -> None:
+        """Log why a call returns fmi2Discard (a warning: the instance stays usable)."""
+        log_refusal(self, message, discard=True)
 
     def _unknown_reference(self, vr) -> None:
         self._error(f"value reference {vr} is not a variable of this FMU "
@@ -221,21 +226,21 @@ class SAFOIBSuspension(Fmi2Slave):
     def do_step(self, current_time: float, step_size: float) -> bool:
         car = self._car
         if car is None or self._terminated or not self._initialized:
-            self._error("doStep called before initialisation finished (call exitInitializationMode first)"
-                        if car is None or not self._initialized else
-                        "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
+            self._discard("doStep called before initialisation finished (call exitInitializationMode first)"
+                          if car is None or not self._initialized else
+                          "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
         now = car.record.time
         if not abs(current_time - now) <= 1e-9 * max(1.0, abs(now)):  # NaN-safe
-            self._error(f"doStep at current time {current_time!r} s, but the FMU is at {now!r} s")
+            self._discard(f"doStep at current time {current_time!r} s, but the FMU is at {now!r} s")
             return False
         try:
             car.advance(self._x0, step_size)
         except InputError as exc:
-            self._error(str(exc))
+            self._discard(str(exc))
             return False
         except DivergenceError as exc:
-            self._error(f"{exc}; the parameters {self._values} cannot be integrated from this state")
+            self._discard(f"{exc}; the parameters {self._values} cannot be integrated from this state")
             return False
         self._cache = None
         return True

@@ -33,7 +33,7 @@ import numpy as np
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
-from fmi_description import add_units, escape_log
+from fmi_description import add_units, escape_log, log_refusal
 from iso8608_ou import CONVENTIONS, ROAD_CLASSES, STARTS, ISO8608Process, check_choice, check_speed
 from road_profile import profile_duration, profile_elevation, read_profile_csv
 
@@ -137,7 +137,12 @@ class ISO8608Road(Fmi2Slave):
 
     # --- logging and parameters ----------------------------------------------------------------------
     def _error(self, message: str) -> None:
-        self.log(escape_log(f"[{self.instance_name}] {message}"), Fmi2Status.error)
+        """Log why a call ends in fmi2Error or fmi2Fatal (an error)."""
+        log_refusal(self, message)
+
+    def _discard(self, message: str) -> None:
+        """Log why a call returns fmi2Discard (a warning: the instance stays usable)."""
+        log_refusal(self, message, discard=True)
 
     def _set_parameter(self, name: str, value) -> None:
         if self._initialized:
@@ -195,24 +200,24 @@ class ISO8608Road(Fmi2Slave):
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if not self._initialized:
-            self._error("doStep called before initialisation finished (call exitInitializationMode first)")
+            self._discard("doStep called before initialisation finished (call exitInitializationMode first)")
             return False
         if self._terminated:
-            self._error("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
+            self._discard("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
         step = self._values["step"]
         if not abs(step_size - step) <= STEP_RTOL * step:  # NaN-safe
-            self._error(f"doStep with communication step {step_size!r} s, but the road is realised on "
-                        f"step = {step!r} s (set the parameter step to the master's communication step)")
+            self._discard(f"doStep with communication step {step_size!r} s, but the road is realised on "
+                          f"step = {step!r} s (set the parameter step to the master's communication step)")
             return False
         now = self._start_time + self._k * step
         if not abs(current_time - now) <= STEP_RTOL * max(step, abs(now)):
-            self._error(f"doStep at current time {current_time!r} s, but the road is at {now!r} s")
+            self._discard(f"doStep at current time {current_time!r} s, but the road is at {now!r} s")
             return False
         end = self._source.end
         if (self._k + 1) * step > end * (1.0 + STEP_RTOL):
-            self._error(f"doStep from {current_time!r} s by {step_size!r} s leaves the measured profile, which "
-                        f"ends at {end!r} s (its length over the speed)")
+            self._discard(f"doStep from {current_time!r} s by {step_size!r} s leaves the measured profile, which "
+                          f"ends at {end!r} s (its length over the speed)")
             return False
         self._k += 1
         return True
