@@ -1,13 +1,16 @@
 """The road FMU driving the suspension FMU, as a system for FMI tools: OSP system structure and SSP 1.0.
 
-Both files describe one system: a simulator ``road`` (``ISO8608Road.fmu``) whose output ``x0`` is
+Both files describe one system: a simulator ``roadProfile`` (``ISO8608Road.fmu``) whose output ``x0`` is
 connected to the input ``x0`` of a simulator ``suspension`` (``SAFOIBSuspension.fmu``), a fixed-step
-master at the road's ``step``, and the parameter values given.
+master at the road's ``step``, and the parameter values given.  No simulator is named like a variable
+of either FMU: tools that map connector names through component names (OMSimulator) lose a signal whose
+component shares a variable's name (the road FMU has a parameter ``road``), and the builders refuse it.
 
 * ``OspSystemStructure.xml`` (Open Simulation Platform, read by libcosim and its ``cosim`` tool)
   names the FMUs by paths relative to itself: it is written beside them.
 * ``SuspensionOnISO8608Road.ssp`` (SSP 1.0) is a zip holding ``SystemStructure.ssd`` and both FMUs
-  under ``resources/``: one self-contained file.  The step is in the default experiment's OSP
+  under ``resources/``: one self-contained file.  Its default experiment has a start and a stop time
+  (the suspension FMU's default experiment's; OMSimulator needs the stop time) and the step in its OSP
   annotation (libcosim reads it; other tools take their own step, which must equal the road's).
 
 Timing under such a master: it reads every output at t_k and holds it over [t_k, t_k + step], so the
@@ -30,11 +33,29 @@ from .road_fmu_build import ROAD_FMU_NAME
 
 OSP_NAME = "OspSystemStructure.xml"
 SSP_NAME = "SuspensionOnISO8608Road.ssp"
-ROAD, SUSPENSION = "road", "suspension"
-"""Simulator (component) names in both descriptions."""
+ROAD, SUSPENSION = "roadProfile", "suspension"
+"""Simulator (component) names in both descriptions (none is a variable name of either FMU)."""
 
 DEFAULT_ROAD = {"road": "random", "road_class": "C", "speed": 20.0, "seed": 0, "convention": "unit", "start": "zero", "step": 1e-3}
 """Road parameters of the system ``dist/`` gets (the road FMU's own defaults, written out)."""
+
+def _check_component_names(*fmus: Path) -> None:
+    """Refuse a simulator name that is also a variable name of one of ``fmus`` (see the module doc)."""
+    from fmpy import read_model_description
+
+    for fmu in fmus:
+        clashes = sorted({ROAD, SUSPENSION} & {v.name for v in read_model_description(str(fmu)).modelVariables})
+        if clashes:
+            raise ValueError(f"simulator name(s) {clashes} equal variable names of {fmu.name}; tools that map "
+                             f"connectors through component names lose such signals: rename the simulator")
+
+
+def _stop_time(suspension_fmu: Path) -> float:
+    """The stop time of the suspension FMU's default experiment [s]."""
+    from fmpy import read_model_description
+
+    return float(read_model_description(str(suspension_fmu)).defaultExperiment.stopTime)
+
 
 def _typed(fmu: Path, values: Mapping[str, object]) -> Dict[str, Tuple[str, str]]:
     """name -> (FMI type, value as text) for ``values``, checked against the FMU's parameters and inputs."""
@@ -73,6 +94,7 @@ def osp_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[s
                   suspension: Optional[Mapping[str, object]] = None, sources: Tuple[str, str] = (ROAD_FMU_NAME, FMU_NAME)) -> bytes:
     """The OSP system structure (XML bytes); ``sources`` are the FMU paths as written into it."""
     road_values = _road_values(road)
+    _check_component_names(road_fmu, suspension_fmu)
     root = Element("OspSystemStructure", xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure",
                    version="0.1")
     SubElement(root, "StartTime").text = "0.0"
@@ -97,6 +119,7 @@ def ssd_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[s
                   suspension: Optional[Mapping[str, object]] = None) -> bytes:
     """The SSP 1.0 ``SystemStructure.ssd`` (XML bytes) for FMUs under ``resources/`` of the package."""
     road_values = _road_values(road)
+    _check_component_names(road_fmu, suspension_fmu)
     ns = {"xmlns:ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
           "xmlns:ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
           "xmlns:ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
@@ -123,7 +146,8 @@ def ssd_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[s
                endElement=SUSPENSION, endConnector="x0")
     units = SubElement(root, "ssd:Units")
     SubElement(SubElement(units, "ssc:Unit", name="m"), "ssc:BaseUnit", m="1")
-    experiment = SubElement(root, "ssd:DefaultExperiment", startTime="0.0")
+    experiment = SubElement(root, "ssd:DefaultExperiment", startTime="0.0",
+                            stopTime=repr(_stop_time(suspension_fmu)))
     annotation = SubElement(SubElement(experiment, "ssd:Annotations"), "ssc:Annotation", type="com.opensimulationplatform")
     SubElement(SubElement(annotation, "osp:Algorithm"), "osp:FixedStepAlgorithm",
                baseStepSize=repr(float(road_values["step"])))

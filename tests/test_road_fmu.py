@@ -125,6 +125,33 @@ def test_road_fmu_refuses_a_step_other_than_its_parameter_and_carries_on(road_se
     np.testing.assert_array_equal(np.array(values)[:, 1], harness.value[1:6])
 
 
+def test_road_fmu_takes_a_step_that_ends_on_its_grid_point_and_stays_there(road_session):
+    """A master that accumulates t += h and clips its last step to the stop time ends 10 s of 1 ms steps
+    with a step of 1.03e-13 s from 9.9999999999999 s: it ends on the grid point the road is at, so it is
+    taken (fmi2OK) and the road stays there; a zero step is refused, like any other length."""
+    fmu = initialise(road_session, {"seed": 3})
+    fmu.exitInitializationMode()
+    vrs = [road_session.vr["x0"], road_session.vr["x0_point"]]
+    t = 0.0
+    for _ in range(1007):
+        fmu.doStep(t, 1e-3)
+        t += 1e-3
+    before = fmu.getReal(vrs)
+    sliver = 1007 * 1e-3 - t
+    assert 0.0 < sliver < 1e-15   # the accumulated clock is short of the grid point 1.007 s
+    fmu.doStep(t, sliver)
+    assert fmu.getReal(vrs) == before
+    with pytest.raises(FMICallException) as refused:
+        fmu.doStep(t + sliver, 0.0)
+    assert refused.value.status == 2
+    fmu.doStep(t + sliver, 1e-3)
+    values = fmu.getReal(vrs)
+    fmu.terminate()
+    road_session.free(fmu)
+    harness = RandomRoad(seed=3).sample_steps(1e-3, 1.009)
+    assert values == [harness.midpoint[1008], harness.value[1008]]
+
+
 @pytest.mark.parametrize("name, value, message", [
     ("road_class", "Z", "road_class = 'Z' is not allowed; allowed: 'A', 'B', 'C', 'D', 'E', 'F', 'G', 'H'"),
     ("convention", "ISO", "convention = 'ISO' is not allowed; allowed: 'unit', 'iso'"),

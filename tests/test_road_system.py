@@ -1,12 +1,12 @@
 """The road FMU driving the suspension FMU under libcosim, from the OSP system structure and the SSP package.
 
 libcosim (``libcosimpy``) builds the system from each file itself: simulators, parameter values and
-the connection road.x0 -> suspension.x0, stepped by its fixed-step master.  It runs in a subprocess
+the connection roadProfile.x0 -> suspension.x0, stepped by its fixed-step master.  It runs in a subprocess
 (``tests/interop/libcosim_system_run.py``).  The result is compared with the harness
 (``FmuSession.run`` of the same suspension FMU on ``RandomRoad.sample_steps`` of the same seed and step):
 
-* the road: libcosim's ``road.x0`` and ``road.x0_point`` are the harness's midpoint and point values,
-  bit for bit; the suspension's input is the midpoint value of each step, as the harness holds it
+* the road: libcosim's ``roadProfile.x0`` and ``roadProfile.x0_point`` are the harness's midpoint and
+  point values, bit for bit; the suspension's input is the midpoint value of each step, as the harness holds it
   (at t_0 it already holds the first step's, which libcosim passes on during initialisation);
 * the master's input timing: libcosim reads the suspension's outputs at t_{k+1} right after the step,
   with the input still at the value held over [t_k, t_{k+1}], while the harness sets the point value
@@ -43,6 +43,7 @@ except ImportError as exc:  # pragma: no cover - depends on the environment
 
 from fosusp_fmu.fmu_build import FMU_NAME, ensure_fmu
 from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.fmu_system import ROAD as ROAD_SIMULATOR
 from fosusp_fmu.fmu_system import SSP_NAME, build_system, write_osp_structure, write_ssp
 from fosusp_fmu.road_fmu_build import ROAD_FMU_NAME, ensure_road_fmu
 from fosusp_fmu.roads import RandomRoad, RoadSamples
@@ -88,7 +89,7 @@ def harness(system_dir, road_samples):
 
 def run_libcosim(system: Path, workdir: Path) -> dict:
     out = workdir / f"{system.stem}.npz"
-    records = ["road:x0", "road:x0_point", "suspension:x0"] + [f"suspension:{n}" for n in STATES + DIRECT + INTEGERS]
+    records = [f"{ROAD_SIMULATOR}:x0", f"{ROAD_SIMULATOR}:x0_point", "suspension:x0"] + [f"suspension:{n}" for n in STATES + DIRECT + INTEGERS]
     cmd = [sys.executable, str(SCRIPT), str(system), "--steps", str(N_STEPS), "--out", str(out)]
     for record in records:
         cmd += ["--record", record]
@@ -112,8 +113,8 @@ def test_libcosim_runs_the_system_and_gives_the_harness_result(description, syst
     np.testing.assert_array_equal(lc["time_ns"], np.arange(N_STEPS + 1) * 1_000_000)
 
     # the road: the harness's realisation, bit for bit, and the suspension holds its midpoint values
-    np.testing.assert_array_equal(lc["road:x0"][:-1], road_samples.midpoint)
-    np.testing.assert_array_equal(lc["road:x0_point"], road_samples.value)
+    np.testing.assert_array_equal(lc[f"{ROAD_SIMULATOR}:x0"][:-1], road_samples.midpoint)
+    np.testing.assert_array_equal(lc[f"{ROAD_SIMULATOR}:x0_point"], road_samples.value)
     held = road_samples.midpoint
     np.testing.assert_array_equal(lc["suspension:x0"], np.concatenate([held[:1], held]))
 

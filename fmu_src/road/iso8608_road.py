@@ -19,8 +19,11 @@ communication point t_k = k step the FMU outputs
 
 This is exactly what the harness feeds the suspension (midpoint held over each step, point value set
 when the outputs at t_k are read).  Because the midpoint needs the length of the next step before it
-is taken, the step is a parameter, and every doStep must be exactly that long.  A profile ends: a
-step past its end is refused, and ``x0`` at the last point, whose step would leave the profile, is NaN.
+is taken, the step is a parameter, and every doStep must be exactly that long, with one exception: a
+step that ends, within the clock tolerance, at the grid point the road is at already leaves the road
+there.  A master that accumulates t += h and clips its last step to the stop time sends such a step
+(about 1e-13 s after 10 s of 1 ms steps).  A profile ends: a step past its end is refused, and ``x0`` at
+the last point, whose step would leave the profile, is NaN.
 """
 from __future__ import annotations
 
@@ -206,12 +209,15 @@ class ISO8608Road(Fmi2Slave):
             self._discard("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
         step = self._values["step"]
+        now = self._start_time + self._k * step
+        clock = STEP_RTOL * max(step, abs(now))
+        if step_size > 0.0 and abs(current_time - now) <= clock and abs(current_time + step_size - now) <= clock:
+            return True   # the master's clock catching up with the grid point the road is at
         if not abs(step_size - step) <= STEP_RTOL * step:  # NaN-safe
             self._discard(f"doStep with communication step {step_size!r} s, but the road is realised on "
                           f"step = {step!r} s (set the parameter step to the master's communication step)")
             return False
-        now = self._start_time + self._k * step
-        if not abs(current_time - now) <= STEP_RTOL * max(step, abs(now)):
+        if not abs(current_time - now) <= clock:
             self._discard(f"doStep at current time {current_time!r} s, but the road is at {now!r} s")
             return False
         end = self._source.end

@@ -9,7 +9,7 @@ also says why this runs in a subprocess).
 Usage::
 
     python libcosim_system_run.py SYSTEM --steps 1000 --out result.npz \
-        --record road:x0 --record road:x0_point --record suspension:x1 ...
+        --record roadProfile:x0 --record roadProfile:x0_point --record suspension:x1 ...
 
 ``SYSTEM`` ending in ``.ssp`` is loaded with ``CosimExecution.from_ssp_file``, anything else with
 ``from_osp_config_file``.  Each ``--record SIMULATOR:VARIABLE`` is saved in the ``.npz`` under
