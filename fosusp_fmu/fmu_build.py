@@ -19,6 +19,8 @@ import tempfile
 from pathlib import Path
 from typing import Iterable, Optional
 
+from .fmu_packages import isolate_modules
+
 ROOT = Path(__file__).resolve().parents[1]
 SOURCE = ROOT / "fmu_src"
 DIST = ROOT / "dist"
@@ -28,9 +30,8 @@ FMU_NAME = "SAFOIBSuspension.fmu"
 #: what goes into the FMU (fmu_src/reference/ holds the cross-check result and is not packed)
 PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "documentation")
 
-
-KERNEL_SOURCE = SOURCE / "safoib_core" / "kernel.c"
-KERNEL_LIBRARY = KERNEL_SOURCE.with_name("_kernel.so")
+KERNEL = Path("safoib_core") / "kernel.c"
+"""The model's kernel source, relative to the FMU sources; compiled into ``_kernel.so`` beside it."""
 
 
 def digest_files(files: Iterable[Path], root: Path) -> str:
@@ -51,6 +52,8 @@ def source_digest(source: Path = SOURCE) -> str:
 def build_validated(script: Path, target: Path, project_files: Iterable[Path], digest: str, **options) -> Path:
     """Build the pythonfmu FMU of ``script`` into ``target``, validate it with fmpy, stamp it with ``digest``.
 
+    The FMU's Python code is renamed into a package of this build (:func:`.fmu_packages.isolate_modules`,
+    named after the FMU and :func:`build_digest`), so two builds never share a module in one process.
     ``options`` go to pythonfmu's ``FmuBuilder.build_FMU``.  Raises RuntimeError listing the
     validator's problems if there are any (``target`` is then left as it was).
     """
@@ -60,12 +63,13 @@ def build_validated(script: Path, target: Path, project_files: Iterable[Path], d
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=".build-") as scratch:
         built = Path(scratch) / target.name
         run_builder(script, built, project_files, options)
+        isolate_modules(built, build_digest(digest))
         problems = validate_fmu(str(built))
         if problems:
             raise RuntimeError(f"fmpy validation of the FMU built from {script} reported {len(problems)} "
                                f"problem(s):\n" + "\n".join(problems))
         os.replace(built, target)  # atomic: a reader sees the old FMU or the new one, never half of one
-    _stamp(target).write_text(digest + "\n")
+    _stamp(target).write_text(build_digest(digest) + "\n")
     return target
 
 
@@ -89,6 +93,18 @@ def run_builder(script: Path, built: Path, project_files: Iterable[Path], option
                            f"{proc.stderr.strip() or proc.stdout.strip()}")
 
 
+BUILD_CODE = (Path(__file__).resolve(), Path(__file__).resolve().with_name("fmu_packages.py"))
+"""The modules whose code shapes every FMU build (what is packed, and how it is renamed)."""
+
+
+def build_digest(digest: str) -> str:
+    """What identifies a build: the ``digest`` of its sources and the digest of :data:`BUILD_CODE`.
+
+    The FMU is stamped with it (a change of the build code rebuilds too) and its packages are named after it.
+    """
+    return f"{digest} build:{digest_files(BUILD_CODE, ROOT)}"
+
+
 def _stamp(target: Path) -> Path:
     return target.with_name(target.name + ".sha256")
 
@@ -96,51 +112,56 @@ def _stamp(target: Path) -> Path:
 def is_current(target: Path, digest: str) -> bool:
     """True when ``target`` exists and was built from sources of this ``digest``."""
     stamp = _stamp(target)
-    return target.is_file() and stamp.is_file() and stamp.read_text().strip() == digest
+    return target.is_file() and stamp.is_file() and stamp.read_text().strip() == build_digest(digest)
 
 
-def compile_kernel() -> Path:
-    """Compile the model's kernel into ``_kernel.so`` unless it was compiled from the current source.
+def compile_kernel(source: Path = SOURCE) -> Path:
+    """Compile the kernel of the FMU sources ``source`` into ``_kernel.so`` unless it was compiled from the
+    current kernel source.
 
     The library embeds the SHA-256 of the source it was compiled from (the loader refuses any other);
     a stamp beside it records the same digest for this check.  IEEE arithmetic: no fast-math, no
     contraction into fused multiply-adds, so results do not depend on the compiler's choices.
     Raises RuntimeError with the compiler's message when compiling fails.
     """
-    digest = hashlib.sha256(KERNEL_SOURCE.read_bytes()).hexdigest()
-    stamp = KERNEL_LIBRARY.with_name(KERNEL_LIBRARY.name + ".sha256")
-    if KERNEL_LIBRARY.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
-        return KERNEL_LIBRARY
+    kernel_source = Path(source) / KERNEL
+    kernel_library = kernel_source.with_name("_kernel.so")
+    digest = hashlib.sha256(kernel_source.read_bytes()).hexdigest()
+    stamp = kernel_library.with_name(kernel_library.name + ".sha256")
+    if kernel_library.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
+        return kernel_library
     compiler = os.environ.get("CC", "cc")
-    scratch = KERNEL_LIBRARY.with_name(f".{KERNEL_LIBRARY.name}.{os.getpid()}")
+    scratch = kernel_library.with_name(f".{kernel_library.name}.{os.getpid()}")
     command = [compiler, "-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
-               f'-DFOSUSP_KERNEL_SOURCE="{digest}"', "-o", str(scratch), str(KERNEL_SOURCE), "-lm"]
+               f'-DFOSUSP_KERNEL_SOURCE="{digest}"', "-o", str(scratch), str(kernel_source), "-lm"]
     try:
         proc = subprocess.run(command, capture_output=True, text=True)
     except FileNotFoundError:
         raise RuntimeError(f"no C compiler {compiler!r} found: building the FMU compiles its kernel "
-                           f"{KERNEL_SOURCE}; install one (e.g. apt-get install gcc) or name it in $CC") from None
+                           f"{kernel_source}; install one (e.g. apt-get install gcc) or name it in $CC") from None
     if proc.returncode != 0:
         scratch.unlink(missing_ok=True)
-        raise RuntimeError(f"compiling {KERNEL_SOURCE} failed ({' '.join(command)}):\n{proc.stderr.strip()}")
-    os.replace(scratch, KERNEL_LIBRARY)   # atomic: a process that loaded the old library keeps its copy
+        raise RuntimeError(f"compiling {kernel_source} failed ({' '.join(command)}):\n{proc.stderr.strip()}")
+    os.replace(scratch, kernel_library)   # atomic: a process that loaded the old library keeps its copy
     stamp.write_text(digest + "\n")
-    return KERNEL_LIBRARY
+    return kernel_library
 
 
-def build_fmu(dest: Path = DIST) -> Path:
-    """Compile the kernel, build the FMU into ``dest``, validate it with fmpy and return its path.
+def build_fmu(dest: Path = DIST, source: Path = SOURCE) -> Path:
+    """Compile the kernel, build the FMU from the sources ``source`` (``fmu_src/`` or a copy of it) into
+    ``dest``, validate it with fmpy and return its path.
 
     Raises RuntimeError listing the validator's problems if there are any.
     """
-    if not (SOURCE / "safoib_fmu.py").exists():
-        raise RuntimeError(f"FMU sources not found under {SOURCE}; install fosusp in editable mode "
+    source = Path(source)
+    if not (source / "safoib_fmu.py").exists():
+        raise RuntimeError(f"FMU sources not found under {source}; install fosusp in editable mode "
                            f"(pip install -e .) from a checkout")
-    compile_kernel()
+    compile_kernel(source)
     return build_validated(
-        SOURCE / "safoib_fmu.py", dest / FMU_NAME, [SOURCE / "safoib_core", SOURCE / "fmi_description.py"],
-        source_digest(),
-        documentation_folder=SOURCE / "documentation",
+        source / "safoib_fmu.py", dest / FMU_NAME, [source / "safoib_core", source / "fmi_description.py"],
+        source_digest(source),
+        documentation_folder=source / "documentation",
         canGetAndSetFMUstate=True, canSerializeFMUstate=True, canHandleVariableCommunicationStepSize=True)
 
 

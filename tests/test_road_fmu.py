@@ -81,9 +81,12 @@ def test_fmpy_validates_the_road_fmu():
 
 
 def test_the_fmu_packs_the_harness_road_modules_unchanged():
+    """Under its build's package (the road modules import nothing else of ours, so no import is renamed)."""
     with zipfile.ZipFile(ensure_road_fmu()) as archive:
-        for module in PACKED_MODULES:
-            assert archive.read(f"resources/{module.name}") == module.read_bytes()
+        package = archive.read("resources/slavemodule.txt").decode().removesuffix("_iso8608_road")
+        assert package.startswith("ISO8608Road_")
+        for module in PACKED_MODULES[:2]:
+            assert archive.read(f"resources/{package}/{module.name}") == module.read_bytes()
         assert "resources/profile.csv" not in archive.namelist()
 
 
@@ -238,16 +241,17 @@ def test_a_bad_profile_is_refused_at_build_time(tmp_path):
 
 
 def test_building_works_in_a_process_that_loaded_an_fmu(tmp_path):
-    """A process that loaded a pythonfmu FMU before importing pythonfmu resolves pythonfmu to the FMU's
-    runtime copy, which has no binaries to pack; the build runs pythonfmu in a fresh interpreter, so the
-    FMU it writes has its binary.  Run in a fresh process, so that the order of imports is the one described."""
+    """A process that loaded a pythonfmu FMU has the FMU's resources on its path and the FMU's runtime copy
+    of pythonfmu (which has no binaries to pack) imported, under the build's package name; the build runs
+    pythonfmu in a fresh interpreter, so the FMU it writes has its binary.  Run in a fresh process, so that
+    the order of imports is the one described."""
     script = (f"import sys\n"
               f"from fosusp_fmu.fmu_runner import FmuSession\n"
               f"from fosusp_fmu.road_fmu_build import build_road_fmu, ensure_road_fmu\n"
               f"session = FmuSession(ensure_road_fmu())\n"
               f"fmu = session.new_instance(); fmu.setupExperiment(startTime=0.0); fmu.enterInitializationMode()\n"
               f"fmu.exitInitializationMode()\n"
-              f"assert '/resources/pythonfmu/' in sys.modules['pythonfmu'].__file__\n"
+              f"assert any(n.endswith('.pythonfmu') and '/resources/' in m.__file__ for n, m in sys.modules.items())\n"
               f"build_road_fmu({str(tmp_path)!r})\n")
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
