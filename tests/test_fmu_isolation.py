@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import shutil
 import sys
+import tempfile
 import zipfile
 from pathlib import Path
 
@@ -62,21 +63,29 @@ def test_two_builds_in_one_process_each_run_their_own_code(session, second_build
 
 
 def test_the_road_and_the_suspension_fmu_load_their_own_fmi_description(session):
+    """Each FMU's slave module and helpers are its own build's (an earlier session of the same build in this
+    process may have imported them from its own, since removed, unpack folder: same build, same code)."""
     with FmuSession(ensure_road_fmu()) as road:
         instance = road.instantiate({})
-        modules = {}
+        modules, packages = {}, set()
         for fmu in (session, road):
             slave = slave_module(fmu)
             helpers = sys.modules[slave.log_refusal.__module__]
-            assert Path(slave.__file__).is_relative_to(fmu.unzip_dir)
-            assert Path(helpers.__file__).is_relative_to(fmu.unzip_dir)
+            package = helpers.__name__.split(".")[0]
+            assert slave.__name__.startswith(package + "_") and Path(slave.__file__).stem == slave.__name__
+            assert helpers.__name__ == f"{package}.fmi_description"
+            assert Path(helpers.__file__).parts[-3:] == ("resources", package, "fmi_description.py")
+            with zipfile.ZipFile(fmu.fmu_path) as archive:
+                assert f"resources/{package}/fmi_description.py" in archive.namelist()
             modules[fmu.fmu_path] = helpers
+            packages |= {package, slave.__name__}
         assert len({id(m) for m in modules.values()}) == 2
         # nothing an FMU ships is importable under a plain name: only its package and its slave module
-        shipped = {name: m for name, m in list(sys.modules.items())
-                   if any(Path(getattr(m, "__file__", None) or "/").is_relative_to(f.unzip_dir) for f in (session, road))}
-        tops = {name.split(".")[0] for name in shipped}
-        assert len(tops) == 4 and all(top.startswith(("SAFOIBSuspension_", "ISO8608Road_")) for top in tops), tops
+        unpacked = [name for name, m in list(sys.modules.items())
+                    if "resources" in Path(getattr(m, "__file__", None) or "/").parts
+                    and Path(m.__file__).is_relative_to(tempfile.gettempdir())]
+        tops = {name.split(".")[0] for name in unpacked}
+        assert packages <= tops and all(top.startswith(("SAFOIBSuspension_", "ISO8608Road_")) for top in tops), tops
         road.free(instance)
 
 

@@ -158,8 +158,6 @@ def test_an_accumulated_clock_gives_the_regular_run_up_to_the_clipped_step(runs)
         np.testing.assert_array_equal(outputs[name][:full_steps + 1], regular[name], err_msg=name)
 
 
-@pytest.mark.xfail(strict=True, reason="the suspension FMU refuses communication steps shorter than "
-                                       "internal_step/64, so the clipped last step (1.03e-13 s) is discarded")
 def test_the_clipped_last_step_is_taken_and_moves_the_state_by_its_length(runs):
     (time, outputs, statuses), (_, regular, _), master = runs
     refused = [m for m in master.messages if m[1] != 0]
