@@ -54,6 +54,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 from fmpy.logging import addLoggerProxy  # noqa: E402
 
 from fosusp_fmu.fmu_build import ensure_fmu  # noqa: E402
+from fosusp_fmu.pythonfmu_exit import finalize_at_exit  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -94,6 +95,7 @@ class Loaded:
     def __init__(self, path: Path):
         self.md = read_model_description(str(path))
         self.dir = extract(str(path))
+        finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
         self.instances = []

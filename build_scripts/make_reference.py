@@ -25,6 +25,7 @@ import numpy as np
 from fmpy import read_model_description, simulate_fmu
 
 from fosusp_fmu.fmu_build import ensure_fmu
+from fosusp_fmu.pythonfmu_exit import finalize_at_exit
 from fosusp_fmu.roads import RandomRoad
 
 REFERENCE = Path(__file__).resolve().parents[1] / "fmu_src" / "reference"
@@ -84,6 +85,7 @@ def main(argv=None) -> int:
     parser.add_argument("--fmu", type=Path, default=None, help="FMU to run (default: dist/, built if stale)")
     args = parser.parse_args(argv)
     fmu = args.fmu or ensure_fmu()
+    finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
     REFERENCE.mkdir(parents=True, exist_ok=True)
     signals = reference_input()
     write_csv(REFERENCE / f"{MODEL}_in.csv", signals)

@@ -21,13 +21,15 @@ from pathlib import Path
 from typing import Dict, Iterable, Mapping, Optional
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.fmi1 import calloc, free
 from fmpy.logging import addLoggerProxy
 
 from .fmu_build import process_fmu
+from .fmu_unpack import unpack
+from .pythonfmu_exit import finalize_at_exit
 from .roads import RoadSamples
 from .suspension import Suspension
 
@@ -105,10 +107,11 @@ class FmuSession:
     def __init__(self, fmu_path: Optional[Path] = None):
         self.fmu_path = Path(fmu_path) if fmu_path is not None else process_fmu()
         self.model_description = read_model_description(str(self.fmu_path))
-        self.unzip_dir = extract(str(self.fmu_path))
+        self.unzip_dir = unpack(self.fmu_path)
         self.vr = {v.name: v.valueReference for v in self.model_description.modelVariables}
         self.types = {v.name: v.type for v in self.model_description.modelVariables}
         self.log: list[str] = []
+        finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
         # holds the shared library open for the session's lifetime; instances get wrappers of their own
         self._library = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
                                   modelIdentifier=self.model_description.coSimulation.modelIdentifier)

@@ -8,10 +8,12 @@ from pathlib import Path
 import pytest
 
 from fosusp_fmu.fmu_build import compile_kernel
+from fosusp_fmu.pythonfmu_exit import finalize_at_exit
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src"))
 compile_kernel()   # the core's compiled kernel, as the FMU build makes it
+finalize_at_exit()   # tests load FMUs through fmpy directly too: keep pythonfmu's exit from writing into freed memory
 
 
 @pytest.fixture(scope="session")

@@ -26,6 +26,8 @@ import sys
 import numpy as np
 from fmpy import read_model_description, simulate_fmu
 from fmpy.util import read_ref_opt_file
+from fosusp_fmu.pythonfmu_exit import finalize_at_exit
+finalize_at_exit()
 fmu, folder, out = sys.argv[1:]
 options = read_ref_opt_file(f"{folder}/SAFOIBSuspension_ref.opt")
 signals = np.genfromtxt(f"{folder}/SAFOIBSuspension_in.csv", delimiter=",", names=True)

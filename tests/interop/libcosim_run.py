@@ -63,12 +63,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
+
+from fosusp_fmu.pythonfmu_exit import finalize_at_exit
 
 #: outputs saved, by default
 OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2",
@@ -203,20 +204,18 @@ def main(argv=None) -> int:
 
 
 def run_and_save(program: str, simulate: Callable[[], dict], out: str) -> int:
-    """Save what ``simulate`` returns to the ``.npz`` file ``out`` and end the process with status 0, or
-    return 2 (message on stderr) when libcosim or the input refused the run."""
+    """Save what ``simulate`` returns to the ``.npz`` file ``out`` and return 0, or return 2 (message on
+    stderr) when libcosim or the input refused the run.  The process then exits normally: the exit
+    handler registered here (``fosusp_fmu.pythonfmu_exit``) keeps the pythonfmu library libcosim loaded
+    from writing into freed memory at exit (before it, about 1 in 15 runs aborted there)."""
+    finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
     try:
         data = simulate()
     except (LibcosimError, ValueError) as exc:
         print(f"{program}: {exc}", file=sys.stderr)
         return 2
     np.savez(out, **data)
-    # libcosimpy 0.0.6 with pythonfmu FMUs sometimes aborts in its teardown at interpreter exit ("corrupted
-    # double-linked list", measured in about 1 of 14 runs of the SSP system, always after the results were
-    # complete); leave without running it, the result being saved and flushed
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(0)
+    return 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,54 @@
+"""Unpack an FMU into a folder whose path pythonfmu FMUs can find their resources under.
+
+fmpy passes an FMU its resources as a ``file:`` URI (``Path.as_uri()``), which percent-encodes every
+character but ASCII letters, digits, ``-._~`` and ``/``.  pythonfmu 0.7.0's library decodes only
+``%20`` (a space) and then looks for its Python code under the still-encoded path: it does not find it
+and the host process dies (SIGSEGV, measured for ``+ @ , = : ; ! ' & $ ( [ ? % #`` and non-ASCII
+letters in a folder name).  The harness therefore unpacks into a folder of the system's temporary
+folder (``TMPDIR``) only when that path has none of those characters, and otherwise into the first safe
+one of :data:`FALLBACKS`; the folder's own name (``tempfile.mkdtemp``) is safe by construction.
+"""
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from pathlib import Path
+from typing import Optional, Sequence
+
+from fmpy import extract
+
+SAFE_PATH = re.compile(r"/[A-Za-z0-9._~/ -]*")
+"""An absolute path whose ``file:`` URI pythonfmu 0.7.0 decodes correctly."""
+
+FALLBACKS = ("/tmp", "/var/tmp", "/dev/shm")
+"""Where to unpack when the system's temporary folder has a path pythonfmu cannot decode."""
+
+
+def is_safe_folder(path: str) -> bool:
+    """Whether pythonfmu's FMUs find their resources when unpacked under the absolute ``path``."""
+    return SAFE_PATH.fullmatch(path) is not None
+
+
+def unpack_root(candidates: Optional[Sequence[str]] = None) -> str:
+    """The first writable folder with a safe path among ``candidates`` (default: the system's temporary
+    folder, then :data:`FALLBACKS`); a ValueError naming each candidate and why it was passed over if none."""
+    if candidates is None:
+        candidates = (tempfile.gettempdir(), *FALLBACKS)
+    reasons = []
+    for folder in candidates:
+        folder = os.path.abspath(folder)
+        if not is_safe_folder(folder):
+            reasons.append(f"{folder!r}: a character other than ASCII letters, digits, space and -._~/")
+        elif not (os.path.isdir(folder) and os.access(folder, os.W_OK | os.X_OK)):
+            reasons.append(f"{folder!r}: not a writable folder")
+        else:
+            return folder
+    raise ValueError("no folder to unpack a pythonfmu FMU into (its library cannot decode such a path): "
+                     + "; ".join(reasons) + "; set TMPDIR to a writable folder whose path has only ASCII "
+                     "letters, digits, space and -._~/")
+
+
+def unpack(fmu: Path) -> str:
+    """Extract ``fmu`` into a new folder under :func:`unpack_root`; the folder's path."""
+    return extract(str(fmu), unzipdir=tempfile.mkdtemp(prefix="fosusp-", dir=unpack_root()))
