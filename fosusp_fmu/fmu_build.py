@@ -30,8 +30,16 @@ FMU_NAME = "SAFOIBSuspension.fmu"
 #: what goes into the FMU (fmu_src/reference/ holds the cross-check result and is not packed)
 PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "documentation")
 
-KERNEL = Path("safoib_core") / "kernel.c"
-"""The model's kernel source, relative to the FMU sources; compiled into ``_kernel.so`` beside it."""
+
+def core_sources(source: Path = SOURCE):
+    """The model core's source list and digest of the FMU sources ``source`` (``safoib_core/sources.py``
+    there, read without loading the core, whose library this module builds)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_fosusp_core_sources", Path(source) / "safoib_core" / "sources.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def digest_files(files: Iterable[Path], root: Path) -> str:
@@ -116,32 +124,33 @@ def is_current(target: Path, digest: str) -> bool:
 
 
 def compile_kernel(source: Path = SOURCE) -> Path:
-    """Compile the kernel of the FMU sources ``source`` into ``_kernel.so`` unless it was compiled from the
-    current kernel source.
+    """Compile the model core of the FMU sources ``source`` into ``_kernel.so`` unless it was compiled from
+    the current sources.
 
-    The library embeds the SHA-256 of the source it was compiled from (the loader refuses any other);
+    The library embeds the SHA-256 of the sources it was compiled from (the loader refuses any other);
     a stamp beside it records the same digest for this check.  IEEE arithmetic: no fast-math, no
     contraction into fused multiply-adds, so results do not depend on the compiler's choices.
     Raises RuntimeError with the compiler's message when compiling fails.
     """
-    kernel_source = Path(source) / KERNEL
-    kernel_library = kernel_source.with_name("_kernel.so")
-    digest = hashlib.sha256(kernel_source.read_bytes()).hexdigest()
+    core = core_sources(source)
+    kernel_library = core.LIBRARY
+    digest = core.source_digest()
     stamp = kernel_library.with_name(kernel_library.name + ".sha256")
     if kernel_library.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
         return kernel_library
     compiler = os.environ.get("CC", "cc")
     scratch = kernel_library.with_name(f".{kernel_library.name}.{os.getpid()}")
     command = [compiler, "-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
-               f'-DFOSUSP_KERNEL_SOURCE="{digest}"', "-o", str(scratch), str(kernel_source), "-lm"]
+               "-fvisibility=hidden", f'-DFOSUSP_SOURCE_DIGEST="{digest}"', "-o", str(scratch),
+               *(str(path) for path in core.SOURCES), "-lm"]
     try:
         proc = subprocess.run(command, capture_output=True, text=True)
     except FileNotFoundError:
         raise RuntimeError(f"no C compiler {compiler!r} found: building the FMU compiles its kernel "
-                           f"{kernel_source}; install one (e.g. apt-get install gcc) or name it in $CC") from None
+                           f"{core.SOURCES[0].parent}; install one (e.g. apt-get install gcc) or name it in $CC") from None
     if proc.returncode != 0:
         scratch.unlink(missing_ok=True)
-        raise RuntimeError(f"compiling {kernel_source} failed ({' '.join(command)}):\n{proc.stderr.strip()}")
+        raise RuntimeError(f"compiling the model core failed ({' '.join(command)}):\n{proc.stderr.strip()}")
     os.replace(scratch, kernel_library)   # atomic: a process that loaded the old library keeps its copy
     stamp.write_text(digest + "\n")
     return kernel_library

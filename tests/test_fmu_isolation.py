@@ -1,11 +1,11 @@
-"""Each FMU build runs its own Python code, even beside other builds in one process.
+"""Each FMU build runs its own Python code and its own compiled core, even beside other builds in one process.
 
 The build renames the FMU's Python code into a package named after the FMU and the digest of its
 sources (``fosusp_fmu/fmu_packages.py``).  Checked through fmpy in this (pytest) process, which already
 has the source tree's ``safoib_core`` and ``fmi_description`` on its path:
 
-* two builds whose sources differ in one message (a copy of ``fmu_src/`` with the parameter refusal
-  reworded) each give their own message, whichever was loaded first;
+* two builds whose sources differ in one message (a copy of ``fmu_src/`` with the core's parameter
+  refusal reworded) each give their own message, whichever was loaded first;
 * the road FMU and the suspension FMU, both packing ``fmi_description``, each run their own copy;
 * no module an FMU ships is registered under a plain name.
 """
@@ -26,17 +26,18 @@ from fosusp_fmu.road_fmu_build import ensure_road_fmu
 
 ORIGINAL = "is not allowed; allowed:"
 REWORDED = "is not allowed in the second build; allowed:"
+REFUSAL_FORMAT = '"%s = %s is not allowed; allowed: %s"'   # the core's parameter refusal (model.c)
 
 
 @pytest.fixture(scope="module")
 def second_build(tmp_path_factory) -> Path:
-    """The suspension FMU built from a copy of fmu_src/ whose parameter refusal is reworded."""
+    """The suspension FMU built from a copy of fmu_src/ whose parameter refusal (in the C core) is reworded."""
     source = tmp_path_factory.mktemp("second") / "fmu_src"
-    shutil.copytree(SOURCE, source, ignore=shutil.ignore_patterns("__pycache__", "reference"))
-    parameters = source / "safoib_core" / "parameters.py"
-    text = parameters.read_text()
-    assert text.count(ORIGINAL) == 1
-    parameters.write_text(text.replace(ORIGINAL, REWORDED))
+    shutil.copytree(SOURCE, source, ignore=shutil.ignore_patterns("__pycache__", "reference", "*.so", "*.so.sha256"))
+    model = source / "safoib_core" / "model.c"
+    text = model.read_text()
+    assert text.count(REFUSAL_FORMAT) == 1
+    model.write_text(text.replace(REFUSAL_FORMAT, REFUSAL_FORMAT.replace(ORIGINAL, REWORDED)))
     return build_fmu(tmp_path_factory.mktemp("second_dist"), source)
 
 
