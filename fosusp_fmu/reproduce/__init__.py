@@ -16,6 +16,7 @@ import hashlib
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
@@ -31,7 +32,8 @@ from .parameter_match import match_parameters
 from .random_road import random_road_study
 from .report import Report
 from .runs import Runs, StudyClock
-from .settings import CAPTIONS, FULL, QUICK
+from .settings import CAPTIONS, FULL, QUICK, SECOND_ROAD_SEED
+from .tolerances import measure
 
 __all__ = ["reproduce", "FULL", "QUICK"]
 
@@ -74,13 +76,27 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
     design = {name: clock.run(f"Figures 16-18, Table 4 ({name})",
                               lambda c=c: design_study(c, settings, runs, workers, progress), progress)
               for name, c in columns.items()}
-    claims = clock.run("claims", lambda: cl.build_claims(cl.Data(settings, harmonic, road, design), columns), progress)
+    family = [m.column(f"matched: {m.name}") for m in match.family]
+    second_road = {name: replace(c, name=f"{name}, second road", road=replace(c.road, seed=SECOND_ROAD_SEED))
+                   for name, c in columns.items()}
+    for c in family + list(second_road.values()):
+        road[c.name] = clock.run(f"robustness: {c.name}", lambda c=c: random_road_study(c, settings, runs), progress)
+        design[c.name] = clock.run(f"robustness: {c.name}, Table 4",
+                                   lambda c=c: design_study(c, settings, runs, workers, progress, with_ga=False),
+                                   progress)
+    linear = [(s.suspensions[n], s.validation_road, s.runs[n]) for s in design.values() for n in s.runs
+              if s.suspensions[n].is_linear]
+    tolerances = measure(harmonic, linear, cl.PSD_BANDS)
+    claims = clock.run("claims", lambda: cl.build_claims(cl.Data(settings, harmonic, road, design, tolerances),
+                                                         columns, family, second_road), progress)
+    design = {name: design[name] for name in columns}
+    road = {name: road[name] for name in columns}
 
     report = Report(out_dir)
 
     def lay_out() -> None:
         layout.introduction(report, settings, match, columns)
-        layout.claims_section(report, claims)
+        layout.claims_section(report, claims, tolerances)
         layout.harmonic_section(report, harmonic, settings)
         layout.random_road_section(report, road, settings)
         layout.design_section(report, design, settings)
@@ -97,7 +113,7 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
         "figure_data": report.data, "settings": settings.describe(),
         "captions": {k: {"fixed": dict(c.fixed), "values": c.values, "passive_references": c.passive_references,
                          "printed": dict(c.printed), "correction": c.correction} for k, c in CAPTIONS.items()},
-        "study_times_s": clock.times, "key_numbers": _key_numbers(match, design, claims),
+        "tolerances": tolerances.describe(), "study_times_s": clock.times, "key_numbers": _key_numbers(match, design, claims),
         "wall_time_s": total,
     })
     report.csv("claims", cl.COLUMNS, [c.row() for c in claims])

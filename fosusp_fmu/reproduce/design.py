@@ -12,7 +12,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import numpy as np
 from pymoo.algorithms.soo.nonconvex.ga import GA
@@ -30,9 +30,13 @@ from .settings import GA_SEED, ROAD_STEP, TRANSIENT, Settings
 from .uncertainty import Interval, mean_interval
 
 RETUNED = "retuned passive damper"
-COMPARED = ("traditional", "P-FOIB", "SA-FOIB", "GA optimum", "paper's GA design", RETUNED)
-"""The suspensions of Table 4 and Figures 17-18, in order (the paper's four first)."""
+OUR_OPTIMUM, PAPER_DESIGN = "GA optimum", "paper's GA design"
+COMPARED = ("traditional", "P-FOIB", "SA-FOIB", OUR_OPTIMUM, PAPER_DESIGN, RETUNED)
+"""The suspensions of Table 4 and Figures 17-18, in order (the paper's four first, our GA optimum in the
+place of the paper's optimised one)."""
 PAPERS_FOUR = COMPARED[:4]
+OTHER_THREE = COMPARED[:3]
+"""The suspensions the paper sets its optimised SA-FOIB against."""
 
 
 def batch_objective(run: RoadRun, reference: RoadRun) -> np.ndarray:
@@ -61,15 +65,18 @@ class DesignStudy:
     ``objective[name]`` is J with its interval on the validation record, ``versus_retuned[name]`` the
     paired interval of J(name) - J(retuned damper); ``ga_noise`` the half-width of the interval of the
     GA optimum's J on the GA's own record (the objective's noise level as the GA saw it).
+
+    ``ga`` and ``ga_record_objective`` are None (and the GA optimum absent) in a study run without the GA
+    (a robustness variant, which compares the paper's suspensions only).
     """
 
     column: ModelColumn
-    ga: OptimisationResult
+    ga: Optional[OptimisationResult]
     suspensions: Dict[str, Suspension]
     runs: Dict[str, RoadRun]
     objective: Dict[str, Interval]
     versus_retuned: Dict[str, Interval]
-    ga_record_objective: Interval
+    ga_record_objective: Optional[Interval]
     validation_road: RandomRoad
 
     @property
@@ -79,26 +86,31 @@ class DesignStudy:
     @property
     def beats_retuned(self) -> List[str]:
         """The semi-active designs whose J is below the retuned damper's beyond the noise."""
-        return [n for n in ("SA-FOIB", "GA optimum", "paper's GA design") if self.versus_retuned[n].high < 0.0]
+        return [n for n in ("SA-FOIB", OUR_OPTIMUM, PAPER_DESIGN) if n in self.runs and self.versus_retuned[n].high < 0.0]
 
 
-def design_study(column: ModelColumn, settings: Settings, runs: Runs, workers: int, progress: bool) -> DesignStudy:
-    """Run the GA in ``column`` and compare the suspensions on an independent road realisation."""
-    scenario = Scenario(road=column.road, step=ROAD_STEP, duration=settings.ga_duration, transient=TRANSIENT)
-    problem = PaperDesignProblem(scenario, baseline=column.baseline)
-    ga = optimise(problem, GA(pop_size=settings.ga_population), settings.ga_generations,
-                  engine=LocalEngine(workers), seed=GA_SEED, progress=progress)
-    optimum = ga.suspensions[0]
-    trad_ga, opt_ga = runs.road([column.traditional, optimum], column.road, settings.ga_batches,
-                                settings.ga_batch_length)
+def design_study(column: ModelColumn, settings: Settings, runs: Runs, workers: int, progress: bool,
+                 with_ga: bool = True) -> DesignStudy:
+    """Run the GA in ``column`` (unless not ``with_ga``) and compare the suspensions on an independent
+    road realisation."""
     suspensions = {"traditional": column.traditional, "P-FOIB": column.p_foib, "SA-FOIB": column.sa_foib,
-                   "GA optimum": optimum, "paper's GA design": column.baseline.with_(**PAPER_OPTIMUM, control=1),
-                   RETUNED: retuned_damper(column)}
+                   PAPER_DESIGN: column.baseline.with_(**PAPER_OPTIMUM, control=1), RETUNED: retuned_damper(column)}
+    ga = ga_record = None
+    if with_ga:
+        scenario = Scenario(road=column.road, step=ROAD_STEP, duration=settings.ga_duration, transient=TRANSIENT)
+        problem = PaperDesignProblem(scenario, baseline=column.baseline)
+        ga = optimise(problem, GA(pop_size=settings.ga_population), settings.ga_generations,
+                      engine=LocalEngine(workers), seed=GA_SEED, progress=progress)
+        suspensions[OUR_OPTIMUM] = ga.suspensions[0]
+        trad_ga, opt_ga = runs.road([column.traditional, ga.suspensions[0]], column.road, settings.ga_batches,
+                                    settings.ga_batch_length)
+        ga_record = mean_interval(batch_objective(opt_ga, trad_ga))
+    names = [n for n in COMPARED if n in suspensions]
     validation = replace(column.road, seed=column.road.seed + 1)
-    done = dict(zip(COMPARED, runs.road([suspensions[n] for n in COMPARED], validation, settings.batches,
-                                        settings.batch_length)))
-    per_batch = {n: batch_objective(done[n], done["traditional"]) for n in COMPARED}
-    return DesignStudy(column, ga, suspensions, done, {n: mean_interval(per_batch[n]) for n in COMPARED},
-                       {n: mean_interval(per_batch[n] - per_batch[RETUNED]) for n in COMPARED},
-                       mean_interval(batch_objective(opt_ga, trad_ga)), validation)
+    done = dict(zip(names, runs.road([suspensions[n] for n in names], validation, settings.batches,
+                                     settings.batch_length)))
+    per_batch = {n: batch_objective(done[n], done["traditional"]) for n in names}
+    return DesignStudy(column, ga, {n: suspensions[n] for n in names}, done,
+                       {n: mean_interval(per_batch[n]) for n in names},
+                       {n: mean_interval(per_batch[n] - per_batch[RETUNED]) for n in names}, ga_record, validation)
 

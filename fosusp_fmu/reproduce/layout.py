@@ -22,6 +22,7 @@ from .harmonic import CurveSet, HarmonicFigure, HarmonicStudies, PeakFigure
 from .parameter_match import BOUNDS, MATCH_TOLERANCE, ParameterMatch
 from .random_road import RandomRoadStudy, exact_rms
 from .report import Report
+from .tolerances import Tolerances
 from .settings import CAPTIONS, CONFIDENCE, EXCERPT, HARMONIC_FREQUENCIES, ROAD_STEP, TRANSIENT, Settings
 
 SHORT = cl.SHORT
@@ -145,25 +146,52 @@ def parameter_match_section(r: Report, match: ParameterMatch) -> None:
 
 
 # --- claims ----------------------------------------------------------------------------------------------
-def claims_section(r: Report, claims: Sequence[cl.Claim]) -> None:
+def claims_section(r: Report, claims: Sequence[cl.Claim], tolerances: Tolerances) -> None:
     r.heading("The paper's claims against our data")
-    counts = {v: sum(c.verdict == v for c in claims) for v in cl.VERDICTS}
-    matched = {v: sum(c.verdict_matched == v for c in claims) for v in cl.VERDICTS}
+    papers = [c for c in claims if not c.ours]
+    counted = [v for v in cl.VERDICTS]
+    counts = {v: sum(c.verdict == v for c in papers) for v in counted}
+    matched = {v: sum(c.verdict_matched == v for c in papers) for v in counted}
+
+    def listed(k: Dict[str, int]) -> str:
+        return ", ".join(f"{r.n(n, 'd')} {v}" for v, n in k.items() if n)
+
+    flips = [c.id for c in papers if c.holds_across_matched_family.startswith("no")]
+    road = [c.id for c in papers if "no (" in c.holds_on_second_road]
     r.paragraph(
-        f"{r.n(len(claims), 'd')} statements of the paper's text about its figures, tables and conclusions. In the",
-        "defaults column " + ", ".join(f"{r.n(k, 'd')} {v}" for v, k in counts.items()) + "; in the matched",
-        "column " + ", ".join(f"{r.n(k, 'd')} {v}" for v, k in matched.items()) + ".",
+        f"{r.n(len(papers), 'd')} statements of the paper's text about its figures, tables and conclusions, and",
+        f"{r.n(len(claims) - len(papers), 'd')} rows of ours (our GA optimum in the place of the paper's design,",
+        "ids O1, O2, ...; not counted). In the defaults column " + listed(counts) + "; in the matched column",
+        listed(matched) + ". The matched column's traditional row is the parameter fit's own target (fit target):",
+        "it is no evidence.",
         "Agree only with the matched parameters: " + (", ".join(
-            c.id for c in claims if c.verdict_matched == "agrees" != c.verdict) or "none") + "; only with the",
-        "defaults: " + (", ".join(c.id for c in claims if c.verdict == "agrees" != c.verdict_matched) or "none") + ".",
+            c.id for c in papers if c.verdict_matched == "agrees" != c.verdict) or "none") + "; only with the",
+        "defaults: " + (", ".join(c.id for c in papers if c.verdict == "agrees" != c.verdict_matched) or "none") + ".",
+        "Verdicts that change over the family of matched parameter sets: " + (", ".join(flips) or "none") + ";",
+        "on a second road realisation: " + (", ".join(road) or "none") + " (the columns",
+        "holds_across_matched_family and holds_on_second_road say to what).",
         "Every verdict is computed from the study data by these rules:")
     r.lines += [cl.RULES_TEXT.strip(), ""]
     r.paragraph(
-        f"Tolerances: harmonic {r.n(100 * cl.HARMONIC_TOLERANCE, 'g')} %, absolute values",
-        f"{r.n(100 * cl.ABSOLUTE_TOLERANCE, 'g')} %, averaging {r.n(100 * cl.AVERAGING_TOLERANCE, 'g')} %, PSD",
-        f"{r.n(100 * cl.PSD_TOLERANCE, 'g')} %, 'near' ± {r.n(cl.NEAR, 'g')} in μ, PSD bands",
+        "Tolerances, measured on this run: exact peaks", f"{r.n(100 * tolerances.exact_peak, '.2g')} % (the",
+        "refined peaks on our frequency grid against a grid four times as fine), averaging peaks",
+        f"{r.n(100 * tolerances.averaging_peak, '.3g')} % (the averaging solution against the FMU's first harmonic",
+        "at the sweep frequencies around each peak, default parameters; the matched column uses the same value),",
+        f"PSD band powers {r.n(100 * tolerances.psd_band, '.3g')} % (the Welch estimate against the exact band",
+        "power of the linear suspensions); random-road differences by their paired intervals; the averaging",
+        f"claim's criterion {r.n(100 * cl.AVERAGING_TOLERANCE, 'g')} %; 'near' ± {r.n(cl.NEAR, 'g')} in μ; PSD bands",
         f"{r.n(cl.LOW_BAND[0], 'g')}-{r.n(cl.LOW_BAND[1], 'g')} Hz and {r.n(cl.HIGH_BAND[0], 'g')}-"
-        f"{r.n(cl.HIGH_BAND[1], 'g')} Hz; FMU sweep evidence {r.n(100 * cl.FMU_TOLERANCE, 'g')} %.")
+        f"{r.n(cl.HIGH_BAND[1], 'g')} Hz.")
+    sa, pf = PAPER_TABLE_4["SA-FOIB"], PAPER_TABLE_4["P-FOIB"]
+    r.paragraph(
+        "**The paper contradicts itself** on the unoptimised SA-FOIB against the P-FOIB. Its Figures 14-15 text, its",
+        "Abstract and its Conclusion (2) say the SA-FOIB has the larger body acceleration and the smaller deflection",
+        "and wheel load; its Table 4 says the opposite in all three: body acceleration",
+        f"{r.n(_pct(sa.body_acceleration, pf.body_acceleration), '+.2f')} %, deflection",
+        f"{r.n(_pct(sa.suspension_deflection, pf.suspension_deflection), '+.2f')} %, wheel load",
+        f"{r.n(_pct(sa.wheel_dynamic_load, pf.wheel_dynamic_load), '+.2f')} %, and the percentages its text prints",
+        "follow from its own RMS values, so neither is a slip of arithmetic. The two are judged as separate rows",
+        "(the Figures 14-15 claim, the Table 4 changes, and the contradiction itself).")
     r.table("claims", "Claims table: the paper's statements, our result and the verdict.",
             [(c, "") for c in cl.COLUMNS], [c.row() for c in claims])
 

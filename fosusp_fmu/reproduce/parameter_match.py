@@ -9,6 +9,13 @@ three log-ratios to the paper's values, with a small pull towards our defaults (
 :data:`PULL` on the log-distance) so that, of the many sets that fit (six unknowns, three targets),
 the one closest to a typical car is returned.  The set with the smaller largest error is chosen,
 ties (both within :data:`MATCH_TOLERANCE`) going to the one closer to the defaults.
+
+The fit is not unique, so the study also returns the *family* of other sets that match within
+:data:`MATCH_TOLERANCE`: the best fit of the other noise convention and, for each convention, the
+matching set with the least tyre lift-off (the smallest ratio of the wheel load's RMS to the static
+wheel load, found under the match as a constraint).  A linear tyre holds only while the tyre stays on
+the road: for a Gaussian wheel load the lift-off probability is Phi(-static / RMS), so the ratio is
+reported for every set, and every verdict is judged over the whole family.
 """
 from __future__ import annotations
 
@@ -17,6 +24,9 @@ from typing import Dict, List, Tuple
 
 import numpy as np
 from scipy.optimize import least_squares
+
+from scipy.optimize import minimize
+from scipy.stats import norm
 
 from ..analytical import lyapunov_rms
 from ..indices import INDICES, IndexRMS
@@ -36,6 +46,10 @@ MATCH_TOLERANCE = 0.03
 """Largest relative error [-] on any of the three indices for a set to count as a match."""
 START = {"m1": 320.0, "m2": 45.0, "k1": 22000.0, "kt": 190000.0, "c": 1500.0, "speed": 20.0}
 """Start of the search: our defaults at 20 m/s."""
+GRAVITY = 9.81
+"""[m/s^2], for the static wheel load (m1 + m2) g."""
+CONTACT_RATIO = 1.0 / 3.0
+"""Wheel-load RMS over static load at which the tyre stays on the road for three standard deviations."""
 
 
 @dataclass(frozen=True)
@@ -47,16 +61,36 @@ class Candidate:
     rms: IndexRMS
     errors: Dict[str, float]
     distance: float
+    label: str = "best fit"
 
     @property
     def worst_error(self) -> float:
         return max(abs(e) for e in self.errors.values())
 
-    def column(self) -> ModelColumn:
+    @property
+    def lift_off_ratio(self) -> float:
+        """RMS of the wheel's dynamic load over the static wheel load (m1 + m2) g."""
+        return self.rms.wheel_dynamic_load / ((self.parameters["m1"] + self.parameters["m2"]) * GRAVITY)
+
+    @property
+    def lift_off_probability(self) -> float:
+        """Fraction of time the tyre would lift off, for a Gaussian wheel load: Phi(-1 / ratio)."""
+        return float(norm.cdf(-1.0 / self.lift_off_ratio))
+
+    @property
+    def on_bounds(self) -> List[str]:
+        """The parameters at (within 0.1 % of) a bound of their search range."""
+        return [n for n, v in self.parameters.items() if min(abs(v / b - 1.0) for b in BOUNDS[n]) < 1e-3]
+
+    @property
+    def name(self) -> str:
+        return f"{self.label}, {self.convention} noise"
+
+    def column(self, name: str = "matched") -> ModelColumn:
         p = self.parameters
         baseline = DEFAULTS.baseline.with_(m1=p["m1"], m2=p["m2"], k1=p["k1"], kt=p["kt"], c=p["c"])
-        return ModelColumn("matched", baseline, RandomRoad("C", speed=p["speed"], convention=self.convention,
-                                                           seed=DEFAULTS.road.seed))
+        return ModelColumn(name, baseline, RandomRoad("C", speed=p["speed"], convention=self.convention,
+                                                      seed=DEFAULTS.road.seed))
 
 
 @dataclass(frozen=True)
@@ -66,6 +100,8 @@ class ParameterMatch:
     defaults_rms: Dict[str, IndexRMS]
     candidates: List[Candidate]
     chosen: Candidate
+    family: List[Candidate]
+    """The other sets that match within :data:`MATCH_TOLERANCE` (the verdicts are judged over them too)."""
 
     @property
     def column(self) -> ModelColumn:
@@ -85,20 +121,43 @@ def _traditional_rms(parameters: Dict[str, float], convention: str) -> IndexRMS:
     return lyapunov_rms(s, RandomRoad("C", speed=p["speed"], convention=convention))
 
 
-def _fit(convention: str) -> Candidate:
-    target = np.log([getattr(PAPER_TABLE_4["traditional"], n) for n in INDICES])
-    start = np.log([START[n] for n in NAMES])
-    lower, upper = np.log([BOUNDS[n][0] for n in NAMES]), np.log([BOUNDS[n][1] for n in NAMES])
+TARGET = np.log([getattr(PAPER_TABLE_4["traditional"], n) for n in INDICES])
+LOG_START = np.log([START[n] for n in NAMES])
+LOG_BOUNDS = (np.log([BOUNDS[n][0] for n in NAMES]), np.log([BOUNDS[n][1] for n in NAMES]))
 
-    def residual(x: np.ndarray) -> np.ndarray:
-        rms = _traditional_rms(dict(zip(NAMES, np.exp(x))), convention)
-        return np.concatenate([np.log([getattr(rms, n) for n in INDICES]) - target, PULL * (x - start)])
 
-    x = least_squares(residual, start, bounds=(lower, upper)).x
+def _log_errors(x: np.ndarray, convention: str) -> np.ndarray:
+    rms = _traditional_rms(dict(zip(NAMES, np.exp(x))), convention)
+    return np.log([getattr(rms, n) for n in INDICES]) - TARGET
+
+
+def _candidate(x: np.ndarray, convention: str, label: str) -> Candidate:
     parameters = {n: float(v) for n, v in zip(NAMES, np.exp(x))}
     rms = _traditional_rms(parameters, convention)
     errors = {n: getattr(rms, n) / getattr(PAPER_TABLE_4["traditional"], n) - 1.0 for n in INDICES}
-    return Candidate(convention, parameters, rms, errors, float(np.linalg.norm(x - start)))
+    return Candidate(convention, parameters, rms, errors, float(np.linalg.norm(x - LOG_START)), label)
+
+
+def _fit(convention: str) -> Candidate:
+    x = least_squares(lambda x: np.concatenate([_log_errors(x, convention), PULL * (x - LOG_START)]), LOG_START,
+                      bounds=LOG_BOUNDS).x
+    return _candidate(x, convention, "best fit")
+
+
+def _least_lift_off(start: Candidate) -> Candidate:
+    """The matching set (every error within 0.99 x :data:`MATCH_TOLERANCE`) with the least lift-off ratio."""
+    limit = 0.99 * np.log1p(MATCH_TOLERANCE)
+    convention = start.convention
+
+    def log_ratio(x: np.ndarray) -> float:
+        p = dict(zip(NAMES, np.exp(x)))
+        return float(np.log(_traditional_rms(p, convention).wheel_dynamic_load / ((p["m1"] + p["m2"]) * GRAVITY)))
+
+    constraints = [{"type": "ineq", "fun": lambda x: limit - _log_errors(x, convention)},
+                   {"type": "ineq", "fun": lambda x: limit + _log_errors(x, convention)}]
+    x0 = np.log([start.parameters[n] for n in NAMES])
+    x = minimize(log_ratio, x0, bounds=list(zip(*LOG_BOUNDS)), constraints=constraints, method="SLSQP").x
+    return _candidate(x, convention, "least tyre lift-off")
 
 
 def match_parameters() -> ParameterMatch:
@@ -107,4 +166,6 @@ def match_parameters() -> ParameterMatch:
                 for c in CONVENTIONS}
     candidates = [_fit(c) for c in CONVENTIONS]
     chosen = min(candidates, key=lambda c: (max(c.worst_error, MATCH_TOLERANCE), c.distance))
-    return ParameterMatch(defaults, candidates, chosen)
+    others = [c for c in candidates if c is not chosen] + [_least_lift_off(c) for c in candidates]
+    family = [c for c in others if c.worst_error <= MATCH_TOLERANCE]
+    return ParameterMatch(defaults, candidates, chosen, family)

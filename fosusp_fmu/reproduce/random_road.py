@@ -1,9 +1,10 @@
 """Random-road studies (the paper's Figures 13-15 and Tables 2-3), returned as data, per model column.
 
 Every SA-FOIB of a sweep runs through the FMU on the column's common road realisation; the P-FOIB
-references are exact (:func:`fosusp_fmu.analytical.random_rms`), and the traditional suspension and
-the P-FOIB also run through the FMU, so that their batch-means intervals can be checked against the
-exact values.
+with the same b_max is known exactly (:func:`fosusp_fmu.analytical.random_rms`) and also runs through
+the FMU on that realisation, so that an SA-FOIB is compared with it by paired batches (common random
+numbers) and the intervals can be checked against the exact values; so do the traditional suspension
+and the paper's P-FOIB.
 """
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from .settings import CAPTIONS, Settings
 
 SWEEPS = (("Figure 13", "mu"), ("Figure 14", "lambda_max"), ("Figure 15", "lambda_min"))
 """The random-road figures and their swept parameters (Tables 2 and 3 are Figures 14 and 15 as tables)."""
+PAIRED = ("Figure 14", "Figure 15")
+"""The figures whose SA-FOIB the paper compares with the P-FOIB (their P-FOIB counterparts run too)."""
 
 
 @lru_cache(maxsize=None)
@@ -31,7 +34,8 @@ def exact_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
 
 @dataclass(frozen=True)
 class RoadSweep:
-    """One random-road figure in one model column: SA-FOIB runs over the values, exact P-FOIB references."""
+    """One random-road figure in one model column: SA-FOIB runs over the values, the P-FOIB with each one's
+    b_max exact and (figures in :data:`PAIRED`) through the FMU on the same road, for paired comparisons."""
 
     figure: str
     column: str
@@ -40,6 +44,7 @@ class RoadSweep:
     suspensions: List[Suspension]
     runs: List[RoadRun]
     passive_exact: List[IndexRMS]
+    passive_runs: List[RoadRun]
 
 
 @dataclass(frozen=True)
@@ -64,10 +69,12 @@ def random_road_study(column: ModelColumn, settings: Settings, runs: Runs) -> Ra
         values = settings.road_values[parameter]
         plan[figure] = (parameter, values, [base.with_(**{parameter: float(v)}) for v in values])
     references = {"traditional": column.traditional, "P-FOIB": column.p_foib}
-    everything = [s for *_, cases in plan.values() for s in cases] + list(references.values())
+    passive = [_passive_counterpart(s) for figure in PAIRED for s in plan[figure][2]]
+    everything = [s for *_, cases in plan.values() for s in cases] + list(references.values()) + passive
     done = dict(zip(everything, runs.road(everything, column.road, settings.batches, settings.batch_length)))
     sweeps = {figure: RoadSweep(figure, column.name, parameter, tuple(values), cases, [done[s] for s in cases],
-                                [exact_rms(_passive_counterpart(s), column.road) for s in cases])
+                                [exact_rms(_passive_counterpart(s), column.road) for s in cases],
+                                [done[_passive_counterpart(s)] for s in cases] if figure in PAIRED else [])
               for figure, (parameter, values, cases) in plan.items()}
     return RandomRoadStudy(column, sweeps, {name: (s, done[s], exact_rms(s, column.road))
                                             for name, s in references.items()})

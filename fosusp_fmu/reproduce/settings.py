@@ -85,6 +85,20 @@ TRANSIENT = 5.0
 """Start-up time [s] left out of every random-road RMS and PSD."""
 ROAD_SEED = 0
 """Seed of the road realisation every random-road run shares (common random numbers)."""
+SECOND_ROAD_SEED = 2
+"""Seed of the second realisation on which every random-road verdict is checked again (the design
+studies' independent records take the next seed of each: 1 and 3)."""
+LARGEST_PAPER_RATIO = 0.2
+"""The largest inertance-to-mass ratio any of the paper's captions names (Figure 8's λmax)."""
+
+
+def paper_uses(parameters: Mapping[str, float]) -> bool:
+    """Whether the paper's figures use a point like this one: no ratio beyond :data:`LARGEST_PAPER_RATIO`,
+    and a switching SA-FOIB never at λmin = λmax (where the valve no longer switches).  Points of our
+    sweeps beyond these are ours: they are marked, and no verdict rests on them."""
+    lam_max, lam_min = parameters.get("lambda_max", 0.0), parameters.get("lambda_min", 0.0)
+    switching = parameters.get("control", 0) == 1
+    return lam_max <= LARGEST_PAPER_RATIO + 1e-12 and not (switching and lam_min >= lam_max)
 EXCERPT = 3.0
 """Length [s] of the time-series excerpt of Figure 17."""
 PSD_MAX_FREQUENCY = 25.0

@@ -105,3 +105,9 @@ class BatchRecord:
     def above(self, other: "BatchRecord", index: str) -> Interval:
         """Paired interval of this run's mean square minus ``other``'s (same road realisation)."""
         return paired_difference(self.mean_squares[index], other.mean_squares[index])
+
+    def change(self, other: "BatchRecord", index: str) -> Interval:
+        """Relative change [-] of this run's RMS against ``other``'s, with the paired interval (same road):
+        sqrt(1 + d / ms_other) - 1 at the paired mean-square difference d and its ends."""
+        d, base = self.above(other, index), float(np.mean(other.mean_squares[index]))
+        return Interval(*(math.sqrt(max(1.0 + x / base, 0.0)) - 1.0 for x in (d.value, d.low, d.high)))
