@@ -17,9 +17,9 @@ from ..indices import INDICES
 from ..optimisation_report import PAPER_TABLE_4
 from ..plots import Curve, Row
 from . import claims as cl
-from .design import COMPARED, PAPERS_FOUR, RETUNED, DesignStudy
+from .design import COMPARED, PAPER_DESIGN, PAPERS_FOUR, RETUNED, DesignStudy
 from .harmonic import CurveSet, HarmonicFigure, HarmonicStudies, PeakFigure
-from .parameter_match import BOUNDS, MATCH_TOLERANCE, ParameterMatch
+from .parameter_match import BOUNDS, CONTACT_RATIO, GRAVITY, MATCH_TOLERANCE, ParameterMatch
 from .random_road import RandomRoadStudy, exact_rms
 from .report import Report
 from .tolerances import Tolerances
@@ -37,6 +37,8 @@ PAPER_ROW = {"traditional": "traditional", "P-FOIB": "P-FOIB", "SA-FOIB": "SA-FO
              "paper's GA design": "GA optimum"}
 """The paper's Table 4 row set beside each of our compared suspensions."""
 PAPER_J = paper_objective(PAPER_TABLE_4["GA optimum"], PAPER_TABLE_4["traditional"])
+FIGURE_FOUR = ("traditional", "P-FOIB", "SA-FOIB", PAPER_DESIGN)
+"""The four suspensions of Figures 17-18: the paper's design stands for its optimised SA-FOIB."""
 
 
 def _pct(a: float, b: float) -> float:
@@ -121,20 +123,29 @@ def ours_section(r: Report, match: ParameterMatch, h: HarmonicStudies) -> None:
 def parameter_match_section(r: Report, match: ParameterMatch) -> None:
     r.heading("A parameter set for the paper's traditional row", 3)
     rows = [(f"defaults, {conv} noise", *(getattr(rms, n) for n in INDICES),
-             *(_pct(getattr(rms, n), getattr(PAPER_TABLE_4["traditional"], n)) for n in INDICES))
+             *(_pct(getattr(rms, n), getattr(PAPER_TABLE_4["traditional"], n)) for n in INDICES), None, None)
             for conv, rms in match.defaults_rms.items()]
-    rows += [(f"best fit, {c.convention} noise: " + ", ".join(f"{k} {v:.4g}" for k, v in c.parameters.items()),
-              *(getattr(c.rms, n) for n in INDICES), *(100 * c.errors[n] for n in INDICES)) for c in match.candidates]
-    r.table("tab_ours_parameter_match", "Table P (ours): exact traditional RMS against the paper's row.",
+    chosen = [match.chosen] + [c for c in match.family]
+    rows += [(("chosen: " if c is match.chosen else "family: ") + f"{c.name}: "
+              + ", ".join(f"{k} {v:.4g}" for k, v in c.parameters.items()),
+              *(getattr(c.rms, n) for n in INDICES), *(100 * c.errors[n] for n in INDICES), c.lift_off_ratio,
+              100 * c.lift_off_probability) for c in chosen]
+    r.table("tab_ours_parameter_match", "Table P (ours): exact traditional RMS against the paper's row, and the "
+            "tyre lift-off of each matched set (wheel-load RMS over the static wheel load; the fraction of time a "
+            "Gaussian wheel load would lift the tyre).",
             (("parameters", ""), *((f"{SHORT[n]} [{UNITS[n]}]", ".5g") for n in INDICES),
-             *((f"{SHORT[n]} vs paper [%]", "+.2f") for n in INDICES)), rows)
+             *((f"{SHORT[n]} vs paper [%]", "+.2f") for n in INDICES), ("WDL RMS / static load", ".3f"),
+             ("lift-off [%]", ".2g")), rows)
     unit, iso = match.defaults_rms["unit"], match.defaults_rms["iso"]
+    least = min(chosen, key=lambda c: c.lift_off_ratio)
+    paper_wdl = PAPER_TABLE_4["traditional"].wheel_dynamic_load
+    heaviest = (BOUNDS["m1"][1] + BOUNDS["m2"][1]) * GRAVITY
     r.paragraph(
         "The search varies m1, m2, k1, kt, c and the speed within plausible bounds (",
         "; ".join(f"{k} {r.n(lo, 'g')}-{r.n(hi, 'g')}" for k, (lo, hi) in BOUNDS.items()),
         ") for each noise convention, fitting the exact RMS of the traditional suspension to the paper's three",
         "values with a small pull towards our defaults. With our defaults the wheel load is",
-        f"{r.n(_pct(unit.wheel_dynamic_load, PAPER_TABLE_4['traditional'].wheel_dynamic_load), '+.1f')} % from the",
+        f"{r.n(_pct(unit.wheel_dynamic_load, paper_wdl), '+.1f')} % from the",
         "paper; the noise convention alone scales every RMS by",
         f"{r.n(unit.body_acceleration / iso.body_acceleration, '.4f')} (the paper does not say which it used).",
         (f"The chosen set matches every index within {r.n(100 * MATCH_TOLERANCE, 'g')} % (largest error "
@@ -142,7 +153,21 @@ def parameter_match_section(r: Report, match: ParameterMatch) -> None:
          f"No set within the bounds matches all three within {r.n(100 * MATCH_TOLERANCE, 'g')} %; the closest "
          f"(largest error {r.n(100 * match.chosen.worst_error, '.1f')} %) is used."),
         "Three targets and six unknowns: other sets fit as well, so this is one plausible reading, not the",
-        "paper's table. Its tyre stiffness sits at the upper bound: the paper's wheel load needs a stiff tyre.")
+        f"paper's table. The family of {r.n(len(match.family), 'd')} other matching sets in the table is judged",
+        "too (every verdict's holds_across_matched_family).",
+        "Parameters at a bound of their range: " + "; ".join(
+            f"{c.name}: {', '.join(c.on_bounds) or 'none'}" for c in chosen) + ". The best fits press kt",
+        "against its upper bound, the stiffest passenger-car tyre: the paper's wheel load needs a stiff tyre.")
+    r.paragraph(
+        "**Tyre lift-off.** The paper's wheel-load RMS is large for any plausible corner: the chosen set's",
+        f"is {r.n(match.chosen.lift_off_ratio, '.2f')} of its static wheel load, so a Gaussian wheel load would lift",
+        f"the tyre {r.n(100 * match.chosen.lift_off_probability, '.2g')} % of the time, where a linear tyre (which",
+        "pulls the wheel down as readily as it pushes it up) is no longer a valid model. The matching set with",
+        f"the least lift-off ({least.name}) reaches {r.n(least.lift_off_ratio, '.2f')}",
+        f"({r.n(100 * least.lift_off_probability, '.2g')} %), with parameters on their bounds. No plausible set keeps",
+        f"the tyre on the road for three standard deviations (ratio {r.n(CONTACT_RATIO, '.3f')}): that needs a static",
+        f"wheel load of {r.n(paper_wdl / CONTACT_RATIO, '.0f')} N, and the heaviest corner in the bounds has",
+        f"{r.n(heaviest, '.0f')} N. The verdicts of the least-lift-off set are part of the family.")
 
 
 # --- claims ----------------------------------------------------------------------------------------------
@@ -389,10 +414,12 @@ def design_section(r: Report, studies: Dict[str, DesignStudy], settings: Setting
         "damper is the traditional suspension with the damping that minimises the exact J.")
     series = {f"{name} column": ([h.generation for h in s.ga.history], [h.best[0] for h in s.ga.history],
                                  [h.mean[0] for h in s.ga.history]) for name, s in studies.items()}
-    text = (f"Figure 16: GA convergence, best and mean J per generation; dash-dot: the paper's optimum J = "
-            f"{r.n(PAPER_J, '.4f')} from its Table 4.")
+    text = (f"Figure 16: GA convergence, best and mean J per generation; dash-dot: our objective applied to the "
+            f"paper's Table 4 RMS values, J = {r.n(PAPER_J, '.4f')} (not the paper's own fitness value, which it "
+            "does not print).")
     r.figure("fig16_ga_convergence", partial(plots.convergence_figure, series=series,
-                                             reference={"paper's optimum J": PAPER_J}, title=text), text,
+                                             reference={"our J of the paper's Table 4 values": PAPER_J},
+                                             title=text), text,
              ("column", "generation", "best_J", "mean_J", "seconds"),
              [(name, h.generation, h.best[0], h.mean[0], h.seconds) for name, s in studies.items() for h in s.ga.history])
     for name, s in studies.items():
@@ -404,6 +431,7 @@ def design_section(r: Report, studies: Dict[str, DesignStudy], settings: Setting
             f"objective's noise level: half-width of its {r.n(100 * CONFIDENCE, 'g')} % interval). Retuned damper:",
             f"c = {r.n(s.suspensions[RETUNED].c, '.1f')} N s/m.",
             _verdict_on_retuned(r, s))
+        r.paragraph(_damper_and_inerter(r, name, s))
     rows = []
     for name, s in studies.items():
         for row in COMPARED:
@@ -431,6 +459,29 @@ def design_section(r: Report, studies: Dict[str, DesignStudy], settings: Setting
     _time_and_psd(r, studies, settings)
 
 
+def _rms_change(s: DesignStudy, a: str, b: str, n: str) -> float:
+    """Change [%] of a's RMS against b's: exact for two linear suspensions, else on the paired record."""
+    sa, sb = s.suspensions[a], s.suspensions[b]
+    if sa.is_linear and sb.is_linear:
+        return _pct(getattr(exact_rms(sa, s.validation_road), n), getattr(exact_rms(sb, s.validation_road), n))
+    return 100.0 * s.runs[a].record.change(s.runs[b].record, n).value
+
+
+def _damper_and_inerter(r: Report, name: str, s: DesignStudy) -> str:
+    """How much of the paper's design's change against the traditional suspension the retuned damper makes
+    alone, and how much the switched fractional inerter adds on top of it."""
+    def changes(a: str, b: str) -> str:
+        return ", ".join(f"{SHORT[n]} {r.n(_rms_change(s, a, b, n), '+.1f')} %" for n in INDICES)
+
+    return (f"**What the design changes ({name} column).** Against the traditional suspension the retuned damper "
+            f"alone (c = {r.n(s.suspensions[RETUNED].c, '.0f')} N s/m, no inerter) gives {changes(RETUNED, 'traditional')} "
+            f"(exact); the paper's design gives {changes(PAPER_DESIGN, 'traditional')}, of which its switched inerter "
+            f"adds {changes(PAPER_DESIGN, RETUNED)} on top of the retuned damper (paired). Against the unoptimised "
+            f"SA-FOIB the paper's design gives {changes(PAPER_DESIGN, 'SA-FOIB')}; the paper prints "
+            + ", ".join(f"{SHORT[n]} {r.n(_pct(getattr(PAPER_TABLE_4['GA optimum'], n), getattr(PAPER_TABLE_4['SA-FOIB'], n)), '+.1f')} %"
+                        for n in INDICES) + ".")
+
+
 def _verdict_on_retuned(r: Report, s: DesignStudy) -> str:
     winners = s.beats_retuned
     best = min(("SA-FOIB", "GA optimum", "paper's GA design"), key=lambda k: s.versus_retuned[k].value)
@@ -445,7 +496,7 @@ def _time_and_psd(r: Report, studies: Dict[str, DesignStudy], settings: Settings
     curves, rows, psd_curves, psd_rows = [], [], [], []
     for i, (name, s) in enumerate(studies.items()):
         style = "line" if i == 0 else "dashed"
-        for k, row in enumerate(PAPERS_FOUR):
+        for k, row in enumerate(FIGURE_FOUR):
             run = s.runs[row]
             curves.append(Curve(f"{name}: {row}", run.excerpt_time, run.excerpt, style=style, color=f"C{k}", width=0.9))
             rows += [(name, row, t, *(run.excerpt[n][j] for n in INDICES)) for j, t in enumerate(run.excerpt_time)]
@@ -459,10 +510,12 @@ def _time_and_psd(r: Report, studies: Dict[str, DesignStudy], settings: Settings
                 exact = {n: np.abs(getattr(linear_gains(susp, f), n)) ** 2 * road_psd for n in INDICES}
                 psd_curves.append(Curve(None, f, exact, style="dotted", color=f"C{k}", width=1.0))
                 psd_rows += [(name, row, "exact", fk, *(exact[n][j] for n in INDICES)) for j, fk in enumerate(f)]
-    text = f"Figure 17: {r.n(EXCERPT, 'g')} s of the four suspensions' time series (solid: defaults, dashed: matched)."
+    text = (f"Figure 17: {r.n(EXCERPT, 'g')} s of the four suspensions' time series, the paper's design as the optimised "
+            "one (solid: defaults, dashed: matched).")
     r.figure("fig17_time_series", partial(plots.index_figure, rows=[Row(curves, "time [s]", RMS_LABELS)], title=text,
                                           vertical=True), text, ("column", "suspension", "time_s", *INDICES), rows)
-    text = (f"Figure 18: PSD of the four suspensions on logarithmic axes, Welch, {r.n(settings.psd_segment, 'g')} s "
+    text = (f"Figure 18: PSD of the four suspensions (the paper's design as the optimised one) on logarithmic axes, "
+            f"Welch, {r.n(settings.psd_segment, 'g')} s "
             "segments (solid: defaults, dashed: matched, dotted: exact for the linear ones, defaults).")
     r.figure("fig18_psd", partial(plots.index_figure, rows=[Row(psd_curves, "frequency [Hz]", PSD_LABELS, logx=True,
                                                                 logy=True)], title=text, vertical=True), text,

@@ -11,9 +11,9 @@ the one closest to a typical car is returned.  The set with the smaller largest 
 ties (both within :data:`MATCH_TOLERANCE`) going to the one closer to the defaults.
 
 The fit is not unique, so the study also returns the *family* of other sets that match within
-:data:`MATCH_TOLERANCE`: the best fit of the other noise convention and, for each convention, the
-matching set with the least tyre lift-off (the smallest ratio of the wheel load's RMS to the static
-wheel load, found under the match as a constraint).  A linear tyre holds only while the tyre stays on
+:data:`MATCH_TOLERANCE`: the best fit of the other noise convention and the matching set with the least
+tyre lift-off (the smallest ratio of the wheel load's RMS to the static wheel load, found for each
+convention with the match as a constraint; the smaller of the two).  A linear tyre holds only while the tyre stays on
 the road: for a Gaussian wheel load the lift-off probability is Phi(-static / RMS), so the ratio is
 reported for every set, and every verdict is judged over the whole family.
 """
@@ -166,6 +166,7 @@ def match_parameters() -> ParameterMatch:
                 for c in CONVENTIONS}
     candidates = [_fit(c) for c in CONVENTIONS]
     chosen = min(candidates, key=lambda c: (max(c.worst_error, MATCH_TOLERANCE), c.distance))
-    others = [c for c in candidates if c is not chosen] + [_least_lift_off(c) for c in candidates]
+    lift = [c for c in (_least_lift_off(c) for c in candidates) if c.worst_error <= MATCH_TOLERANCE]
+    others = [c for c in candidates if c is not chosen] + ([min(lift, key=lambda c: c.lift_off_ratio)] if lift else [])
     family = [c for c in others if c.worst_error <= MATCH_TOLERANCE]
     return ParameterMatch(defaults, candidates, chosen, family)
