@@ -720,7 +720,7 @@ def _r_rules() -> List[Tuple[str, str, str, Rule]]:
         ("Figure 17; Table 4", "for the unoptimized SA-FOIB suspension, the RMS values ... are 1.9517 m/s2, 0.0159 m "
          "and 2660.3 N", "absolute", _absolute("SA-FOIB", "SA-FOIB")),
         ("Figure 17; Table 4", "for the optimized SA-FOIB suspension, the RMS values ... are 2.1140 m/s2, 0.0126 m "
-         "and 2135.3 N", "absolute", _absolute(PAPER_DESIGN, "GA optimum")),
+         "and 2135.3 N", "absolute", _paper_design(_absolute(PAPER_DESIGN, "GA optimum"))),
         ("Table 4", "the P-FOIB improves the suspension dynamic deflection and wheel dynamic load by 2.53 % and "
          "3.66 %, while worsens the vehicle body acceleration by 3.09 % compared with the traditional", "road change",
          _changes("P-FOIB", "traditional", {n: (1 if x > 0 else -1) for n, x in TABLE4_P_VS_TRAD.items()},
@@ -734,20 +734,20 @@ def _r_rules() -> List[Tuple[str, str, str, Rule]]:
          "acceleration, smaller deflection and wheel load]", "paper consistency", _paper_consistency),
         ("Table 4", "the optimized SA-FOIB improves the suspension dynamic deflection and wheel dynamic load by "
          "20.75 % and 19.73 %, while worsens the vehicle body acceleration by 8.32 % compared with the unoptimized",
-         "road change", _changes(PAPER_DESIGN, "SA-FOIB", SIGNS, TABLE4_OPT_VS_SA)),
+         "road change", _paper_design(_changes(PAPER_DESIGN, "SA-FOIB", SIGNS, TABLE4_OPT_VS_SA))),
         ("Table 4; Conclusions (3)", "it obtains the smallest suspension dynamic deflection and wheel dynamic load "
-         "among the four suspensions", "road comparison", _extreme(PAPER_DESIGN, sdd_wdl, -1)),
+         "among the four suspensions", "road comparison", _paper_design(_extreme(PAPER_DESIGN, sdd_wdl, -1))),
         ("Conclusions (3)", "[the optimised SA-FOIB has smaller SDD and WDL] while the vehicle body acceleration is "
-         "larger", "road comparison", _extreme(PAPER_DESIGN, INDICES[:1], 1)),
+         "larger", "road comparison", _paper_design(_extreme(PAPER_DESIGN, INDICES[:1], 1))),
         ("Structural parameters optimization", "the goal of structural parameters optimization of the SA-FOIB "
-         "suspension is to reduce the vehicle body acceleration and wheel dynamic load", "road change", _goal),
+         "suspension is to reduce the vehicle body acceleration and wheel dynamic load", "road change", _paper_design(_goal)),
         ("Figure 16", "when the genetic algorithm iteration reaches at 18 iteration and the average change of fitness "
          "values is very small, the optimal structural parameters ... are obtained", "convergence", _convergence),
         ("Figure 16", "the optimal structural parameters ... c = 1408.8 Ns/m, λmax = 0.0407, λmin = 0.0123, μ = 1.79",
          "design", _papers_design),
         ("Figure 18", "compared with the other three suspensions, the optimized SA-FOIB suspension decreases [the "
          "three indices] in the high-frequency band, while increases them in the low-frequency band below 1 Hz",
-         "psd", _psd_bands(PAPER_DESIGN)),
+         "psd", _paper_design(_psd_bands(PAPER_DESIGN))),
     ]
 
 
@@ -755,23 +755,31 @@ def _our_rules() -> List[Tuple[str, str, str, Rule]]:
     """Our GA optimum in the place of the paper's design: not the paper's claims, labelled as ours."""
     return [
         ("Ours (Table 4)", "(ours) the Table 4 changes of the optimised against the unoptimised SA-FOIB, with our "
-         "GA optimum in the place of the paper's design", "road change", _changes(OUR_OPTIMUM, "SA-FOIB", SIGNS,
-                                                                                  TABLE4_OPT_VS_SA)),
+         "GA optimum in the place of the paper's design", "road change",
+         _our_optimum(_changes(OUR_OPTIMUM, "SA-FOIB", SIGNS, TABLE4_OPT_VS_SA))),
         ("Ours (Conclusions (3))", "(ours) smallest deflection and wheel load of the four, larger body acceleration, "
          "with our GA optimum", "road comparison",
-         _both(_extreme(OUR_OPTIMUM, INDICES[1:], -1), _extreme(OUR_OPTIMUM, INDICES[:1], 1))),
-        ("Ours (Figure 18)", "(ours) the Figure 18 band powers with our GA optimum", "psd", _psd_bands(OUR_OPTIMUM)),
+         _our_optimum(_both(_extreme(OUR_OPTIMUM, INDICES[1:], -1), _extreme(OUR_OPTIMUM, INDICES[:1], 1)))),
+        ("Ours (Figure 18)", "(ours) the Figure 18 band powers with our GA optimum", "psd",
+         _our_optimum(_psd_bands(OUR_OPTIMUM))),
     ]
 
 
-def _comparator(place: str, quote: str, kind: str) -> str:
-    if place.startswith("Ours"):
-        return OURS_TEXT
-    if kind == "design":
-        return f"{PAPERS_DESIGN_TEXT} against {OURS_TEXT}"
-    optimised = ("optimized SA-FOIB" in quote or "optimised SA-FOIB" in quote or "structural parameters" in quote
-                 or "it obtains the smallest" in quote)
-    return PAPERS_DESIGN_TEXT if optimised and kind != "convergence" else ""
+def _paper_design(rule: Rule) -> Rule:
+    """Mark a rule as one about the paper's optimised SA-FOIB, judged on the paper's design."""
+    rule.comparator = PAPERS_DESIGN_TEXT
+    return rule
+
+
+def _our_optimum(rule: Rule) -> Rule:
+    """Mark a rule as one of ours, judged on our GA optimum."""
+    rule.comparator = OURS_TEXT
+    return rule
+
+
+def comparator(rule: Rule) -> str:
+    """Which optimised design a rule reads ('' for a rule about none)."""
+    return getattr(rule, "comparator", "")
 
 
 # --- evidence and robustness -------------------------------------------------------------------------------
@@ -836,9 +844,11 @@ def build_claims(data: Data, columns: Dict[str, ModelColumn], family: Sequence[M
         claims.append(Claim(identifier, place, quote, ours.text if ours else "n/a", verdict,
                             _evidence(verdict, matched, fmu), matched.text if matched else "n/a",
                             matched.verdict if matched else v.NOT_REPRODUCIBLE, kind,
-                            (ours or matched).tolerance, _comparator(place, quote, kind), family_holds, road_holds))
+                            (ours or matched).tolerance, comparator(rule), family_holds, road_holds))
     return claims
 
+
+_papers_design.comparator = f"{PAPERS_DESIGN_TEXT} against {OURS_TEXT}"
 
 RULES_TEXT = __doc__.split("\n\n", 1)[1]
 """The verdict rules in words (this module's docstring after its first paragraph), for the report."""

@@ -1,0 +1,215 @@
+"""The claims' rules on constructed data: every rule on both sides of its tolerance (decided as claimed,
+decided against, not resolved), and every rule about the optimised SA-FOIB reading the paper's design.
+
+No FMU runs: the random-road records are synthetic batch mean squares with a shared road component, the
+harmonic peaks synthetic tables; exact values come from the analytical solution (milliseconds).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fosusp_fmu.design_problem import PAPER_OPTIMUM
+from fosusp_fmu.indices import INDICES, Peak, ResonancePeaks
+from fosusp_fmu.reproduce import claims as cl
+from fosusp_fmu.reproduce import verdicts as v
+from fosusp_fmu.reproduce.design import OTHER_THREE, OUR_OPTIMUM, PAPER_DESIGN, RETUNED, DesignStudy
+from fosusp_fmu.reproduce.models import DEFAULTS
+from fosusp_fmu.reproduce.runs import RoadRun
+from fosusp_fmu.reproduce.tolerances import PAPER_PERCENT, Tolerances
+from fosusp_fmu.reproduce.uncertainty import BatchRecord, Interval
+from fosusp_fmu.valve_duty import ValveDuty
+
+NO_VALVE = ValveDuty(events_per_second=0.0, fraction_at_b_max=1.0, fraction_at_b_min=0.0, fraction_sliding=0.0,
+                     travel=0.0, travel_per_second=0.0, duration=1.0)
+RNG = np.random.default_rng(7)
+COMMON = 1.0 + 0.3 * RNG.standard_normal(10)
+"""The road's batch-to-batch variation, shared by every synthetic run (common random numbers)."""
+FREQUENCY = np.linspace(0.0, 25.0, 251)
+
+
+def _run(levels, noise: float = 1e-4, psd_low: float = 1.0, psd_high: float = 1.0) -> RoadRun:
+    """A run whose batch mean squares are COMMON x level (per index) plus small independent noise, and whose
+    PSD is flat at psd_low below 1 Hz and psd_high above."""
+    levels = levels if isinstance(levels, dict) else {n: levels for n in INDICES}
+    ms = {n: COMMON * levels[n] + noise * RNG.standard_normal(COMMON.size) for n in INDICES}
+    psd = np.where(FREQUENCY < 1.0, psd_low, psd_high)
+    return RoadRun(BatchRecord(ms), FREQUENCY, {n: psd.copy() for n in INDICES}, np.zeros(1), {}, 0.0, NO_VALVE)
+
+
+# --- the verdict primitives --------------------------------------------------------------------------------
+@pytest.mark.parametrize("difference, expected", [(0.011, 1), (-0.011, -1), (0.009, 0), (-0.01, 0)])
+def test_decide_has_three_outcomes_at_the_tolerance(difference, expected):
+    assert v.decide(difference, 0.01) == expected
+
+
+def test_decide_refuses_a_negative_tolerance():
+    with pytest.raises(ValueError, match="tolerance = -0.1 is not allowed"):
+        v.decide(1.0, -0.1)
+
+
+@pytest.mark.parametrize("signs, expected", [
+    ([1, 1, 1], v.AGREES), ([1, 0, 1], v.UNRESOLVED), ([0, 0], v.UNRESOLVED), ([1, -1, 0], v.IN_PART),
+    ([-1, 0], v.DIFFERS), ([-1, -1], v.DIFFERS)])
+def test_of_signs(signs, expected):
+    assert v.of_signs(signs, [1] * len(signs)) == expected
+    assert v.of_signs([-s for s in signs], [-1] * len(signs)) == expected  # claimed decreases the same way
+
+
+@pytest.mark.parametrize("found, claimed, expected", [
+    ([v.DEC, v.DEC], v.DEC, v.AGREES), ([v.DEC, v.FLAT], v.DEC, v.UNRESOLVED), ([v.DEC, v.INC], v.DEC, v.IN_PART),
+    ([v.OTHER], v.DEC, v.DIFFERS), ([v.DEC], v.VALLEY, v.UNRESOLVED), ([v.HILL], v.VALLEY, v.DIFFERS),
+    ([v.UNDECIDED], v.INC, v.UNRESOLVED)])
+def test_of_shapes(found, claimed, expected):
+    assert v.of_shapes(found, claimed) == expected
+
+
+def test_sizes_and_parts_combine():
+    assert v.with_size(v.AGREES, [True, False]) == v.IN_DIRECTION
+    assert v.with_size(v.AGREES, [True, True]) == v.AGREES
+    assert v.with_size(v.IN_PART, [False]) == v.IN_PART
+    assert v.combine([v.AGREES, v.DIFFERS]) == v.IN_PART
+    assert v.combine([v.AGREES, v.UNRESOLVED]) == v.UNRESOLVED
+    assert v.combine([v.AGREES, v.IN_DIRECTION]) == v.IN_DIRECTION
+    assert v.combine([v.DIFFERS, v.UNRESOLVED]) == v.DIFFERS
+    assert v.robustness(v.AGREES, {"a": v.AGREES}) is None
+    assert v.robustness(v.AGREES, {"a": v.AGREES, "b": v.DIFFERS}) == "b: differs"
+
+
+# --- harmonic rules --------------------------------------------------------------------------------------
+def test_shape_counts_changes_within_the_tolerance_as_none():
+    assert cl.shape([1.0, 0.995, 0.99], 0.001) == cl.DEC
+    assert cl.shape([1.0, 0.995, 0.99], 0.02) == cl.FLAT  # the same data, below a larger tolerance
+    assert cl.shape([1.0, 0.9, 0.905], 0.001) == cl.VALLEY
+    assert cl.shape([1.0, 0.9, 0.905], 0.01) == cl.DEC  # its rise is not resolved: a valley not resolved
+    assert cl.shape(np.linspace(1.0, 0.99, 50), 0.001) == cl.DEC  # a fine grid: every step tiny, the fall not
+    assert cl.shape([3.0, 1.0, 2.0, 1.0], 0.001) == cl.OTHER
+
+
+def _table(value: float) -> dict:
+    peaks = ResonancePeaks(Peak(1.0, value), Peak(10.0, value), 3.0)
+    return {n: peaks for n in INDICES}
+
+
+@pytest.mark.parametrize("ratio, expected", [(0.99, v.AGREES), (1.01, v.DIFFERS), (0.999, v.UNRESOLVED),
+                                             (1.004, v.UNRESOLVED)])
+def test_peak_comparison_decides_beyond_the_tolerance(ratio, expected):
+    """Claimed smaller, tolerance 0.5 %: 1 % smaller agrees, 1 % larger differs, 0.1-0.4 % not resolved."""
+    judgement = cl._compare([("x", _table(ratio), _table(1.0))], [(INDICES[0], "low")], {(INDICES[0], "low"): -1},
+                            0.005, "test")
+    assert judgement.verdict == expected and judgement.tolerance.startswith("0.5 %")
+
+
+@pytest.mark.parametrize("values, expected", [((1.0, 0.97, 0.94), v.AGREES), ((1.0, 0.999, 0.998), v.UNRESOLVED),
+                                              ((1.0, 1.03, 1.06), v.DIFFERS)])
+def test_harmonic_trend_decides_beyond_the_tolerance(values, expected):
+    """Claimed decreasing with a 1 % tolerance: a 6 % fall agrees, a 0.2 % fall is not resolved, a rise differs."""
+    judgement = cl._trend([_table(x) for x in values], [(INDICES[0], "low")], cl.DEC, 0.01, "test")
+    assert judgement.verdict == expected
+
+
+# --- random-road rules ------------------------------------------------------------------------------------
+def test_road_shape_decides_by_paired_intervals():
+    runs = [_run(level, noise=1e-3) for level in (1.0, 1.02, 1.04, 1.06)]
+    assert cl.road_shape(runs, INDICES[0]) == cl.INC  # 2 % steps, decided although each interval is wide
+    noisy = [_run(1.0, noise=0.3) for _ in range(3)]
+    assert cl.road_shape(noisy, INDICES[0]) == cl.UNDECIDED
+    assert cl.road_shape([_run(x, noise=1e-3) for x in (1.1, 1.0, 1.1)], INDICES[0]) == cl.VALLEY
+
+
+def test_paired_change_interval_brackets_the_change_of_the_rms():
+    a, b = _run(1.21, noise=1e-3), _run(1.0, noise=1e-3)  # mean squares 21 % up: RMS 10 % up
+    change = a.record.change(b.record, INDICES[0])
+    assert change.low < 0.1 < change.high and change.value == pytest.approx(0.1, abs=2e-3)
+    alone = b.record.rms(INDICES[0])  # the interval of one run's RMS: the road's spread, not cancelled
+    assert change.half_width < 0.25 * alone.half_width / alone.value
+
+
+def _study(runs: dict) -> DesignStudy:
+    """A design study of the default column on synthetic runs (the real suspensions, for exact values)."""
+    c = DEFAULTS
+    suspensions = {"traditional": c.traditional, "P-FOIB": c.p_foib, "SA-FOIB": c.sa_foib,
+                   OUR_OPTIMUM: c.baseline.with_(lambda_max=0.3, lambda_min=0.05, control=1),
+                   PAPER_DESIGN: c.baseline.with_(**PAPER_OPTIMUM, control=1), RETUNED: c.traditional.with_(c=1400.0)}
+    none = {n: Interval(0.0, 0.0, 0.0) for n in runs}
+    return DesignStudy(c, None, {n: suspensions[n] for n in runs}, runs, none, none, None, c.road)
+
+
+def _data(study: DesignStudy, psd_tolerance: float = 0.1) -> cl.Data:
+    return cl.Data(None, None, {}, {"defaults": study}, Tolerances(1e-6, 0.003, psd_tolerance))
+
+
+PAPER_CHANGE = cl.TABLE4_OPT_VS_SA
+
+
+@pytest.mark.parametrize("levels, expected", [
+    # mean-square factors giving RMS changes at the paper's percentages: agrees
+    ({n: (1 + PAPER_CHANGE[n] / 100) ** 2 for n in INDICES}, v.AGREES),
+    # the right signs at a third of the size: in direction, not in size
+    ({n: (1 + PAPER_CHANGE[n] / 300) ** 2 for n in INDICES}, v.IN_DIRECTION),
+    # no change at all (within the paired noise): not resolved
+    ({n: 1.0 for n in INDICES}, v.UNRESOLVED),
+    # BA down instead of up: decided against in one part
+    ({**{n: (1 + PAPER_CHANGE[n] / 100) ** 2 for n in INDICES}, INDICES[0]: 0.9}, v.IN_PART)])
+def test_table4_changes_are_compared_as_numbers(levels, expected):
+    rule = cl._changes(PAPER_DESIGN, "SA-FOIB", cl.SIGNS, PAPER_CHANGE)
+    study = _study({"SA-FOIB": _run(1.0, noise=1e-6), PAPER_DESIGN: _run(levels, noise=1e-6)})
+    judgement = rule(_data(study), DEFAULTS)
+    assert judgement.verdict == expected, judgement.text
+
+
+def test_linear_pairs_are_compared_exactly():
+    """The P-FOIB against the traditional suspension: exact values, the tolerance the paper's rounding only."""
+    noisy = _study({"traditional": _run(1.0, noise=0.5), "P-FOIB": _run(1.0, noise=0.5)})
+    judgement = cl._changes("P-FOIB", "traditional", {n: 1 for n in INDICES}, {n: 0.0 for n in INDICES})(
+        _data(noisy), DEFAULTS)
+    assert "(exact)" in judgement.text and judgement.verdict != v.UNRESOLVED  # the noisy runs are not read
+    change, source = cl._change(noisy, "P-FOIB", "traditional", INDICES[0])
+    assert source == "exact" and change.half_width == 0.0 and PAPER_PERCENT == 0.005
+
+
+@pytest.mark.parametrize("factor, expected", [(0.9, v.AGREES), (1.1, v.DIFFERS), (1.0, v.UNRESOLVED)])
+def test_extreme_rule_is_paired(factor, expected):
+    """The design below each of the three others by 10 %: agrees; above: differs; equal: not resolved."""
+    runs = {o: _run(1.0, noise=1e-3) for o in OTHER_THREE}
+    runs[PAPER_DESIGN] = _run(factor, noise=1e-3)
+    judgement = cl._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS)
+    assert judgement.verdict == expected
+
+
+@pytest.mark.parametrize("low, high, expected", [(2.0, 0.5, v.AGREES), (0.5, 2.0, v.DIFFERS),
+                                                 (1.05, 0.95, v.UNRESOLVED), (2.0, 2.0, v.IN_PART)])
+def test_psd_bands_decide_beyond_the_tolerance(low, high, expected):
+    """Claimed higher below 1 Hz and lower above, tolerance 10 %: a 5 % difference is not resolved."""
+    runs = {o: _run(1.0) for o in OTHER_THREE}
+    runs[PAPER_DESIGN] = _run(1.0, psd_low=low, psd_high=high)
+    assert cl._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
+
+
+def test_the_papers_own_numbers_contradict_its_text():
+    judgement = cl._paper_consistency(None, DEFAULTS)
+    assert judgement.verdict == v.DIFFERS and "follow from its RMS values" in judgement.text
+
+
+# --- every optimised-design rule reads the paper's design -----------------------------------------------------
+OPTIMISED = [c for c in cl._r_rules() if cl.comparator(c[3]) == cl.PAPERS_DESIGN_TEXT]
+
+
+def test_the_optimised_design_claims_are_the_expected_ones():
+    quotes = [q for _, q, *_ in OPTIMISED]
+    assert len(OPTIMISED) == 6, quotes  # C36 absolute, C39 changes, C40-C41 extremes, the goal, C44 PSD
+
+
+@pytest.mark.parametrize("place, quote, kind, rule", OPTIMISED, ids=[q[:40] for _, q, *_ in OPTIMISED])
+def test_each_optimised_design_rule_reads_the_papers_design(place, quote, kind, rule):
+    """With our GA optimum's run made very different, the judgement is unchanged; with the paper's design's
+    run changed, it changes: the rule reads the paper's design, not ours."""
+    base = {o: _run(1.0, psd_low=1.0, psd_high=1.0) for o in OTHER_THREE}
+    paper = _run(0.8, psd_low=2.0, psd_high=0.5)
+    first = rule(_data(_study({**base, PAPER_DESIGN: paper, OUR_OPTIMUM: _run(1.0)})), DEFAULTS)
+    other_ours = rule(_data(_study({**base, PAPER_DESIGN: paper, OUR_OPTIMUM: _run(3.0, psd_low=9.0)})), DEFAULTS)
+    other_paper = rule(_data(_study({**base, PAPER_DESIGN: _run(1.3, psd_low=0.3, psd_high=3.0),
+                                     OUR_OPTIMUM: _run(1.0)})), DEFAULTS)
+    assert first == other_ours
+    assert other_paper.text != first.text
+    assert cl.PAPERS_DESIGN_TEXT.startswith("the paper's design (c 1408.8, lambda_max 0.0407")
