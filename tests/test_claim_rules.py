@@ -11,8 +11,10 @@ import pytest
 
 from fosusp_fmu.design_problem import PAPER_OPTIMUM
 from fosusp_fmu.indices import INDICES, Peak, ResonancePeaks
-from fosusp_fmu.reproduce import claims as cl
+from fosusp_fmu.reproduce import harmonic_claims as hc
+from fosusp_fmu.reproduce import road_claims as rc
 from fosusp_fmu.reproduce import verdicts as v
+from fosusp_fmu.reproduce.judgement import PAPERS_DESIGN_TEXT, Data, comparator
 from fosusp_fmu.reproduce.design import OTHER_THREE, OUR_OPTIMUM, PAPER_DESIGN, RETUNED, DesignStudy
 from fosusp_fmu.reproduce.models import DEFAULTS
 from fosusp_fmu.reproduce.runs import RoadRun
@@ -78,12 +80,12 @@ def test_sizes_and_parts_combine():
 
 # --- harmonic rules --------------------------------------------------------------------------------------
 def test_shape_counts_changes_within_the_tolerance_as_none():
-    assert cl.shape([1.0, 0.995, 0.99], 0.001) == cl.DEC
-    assert cl.shape([1.0, 0.995, 0.99], 0.02) == cl.FLAT  # the same data, below a larger tolerance
-    assert cl.shape([1.0, 0.9, 0.905], 0.001) == cl.VALLEY
-    assert cl.shape([1.0, 0.9, 0.905], 0.01) == cl.DEC  # its rise is not resolved: a valley not resolved
-    assert cl.shape(np.linspace(1.0, 0.99, 50), 0.001) == cl.DEC  # a fine grid: every step tiny, the fall not
-    assert cl.shape([3.0, 1.0, 2.0, 1.0], 0.001) == cl.OTHER
+    assert hc.shape([1.0, 0.995, 0.99], 0.001) == v.DEC
+    assert hc.shape([1.0, 0.995, 0.99], 0.02) == v.FLAT  # the same data, below a larger tolerance
+    assert hc.shape([1.0, 0.9, 0.905], 0.001) == v.VALLEY
+    assert hc.shape([1.0, 0.9, 0.905], 0.01) == v.DEC  # its rise is not resolved: a valley not resolved
+    assert hc.shape(np.linspace(1.0, 0.99, 50), 0.001) == v.DEC  # a fine grid: every step tiny, the fall not
+    assert hc.shape([3.0, 1.0, 2.0, 1.0], 0.001) == v.OTHER
 
 
 def _table(value: float) -> dict:
@@ -95,7 +97,7 @@ def _table(value: float) -> dict:
                                              (1.004, v.UNRESOLVED)])
 def test_peak_comparison_decides_beyond_the_tolerance(ratio, expected):
     """Claimed smaller, tolerance 0.5 %: 1 % smaller agrees, 1 % larger differs, 0.1-0.4 % not resolved."""
-    judgement = cl._compare([("x", _table(ratio), _table(1.0))], [(INDICES[0], "low")], {(INDICES[0], "low"): -1},
+    judgement = hc._compare([("x", _table(ratio), _table(1.0))], [(INDICES[0], "low")], {(INDICES[0], "low"): -1},
                             0.005, "test")
     assert judgement.verdict == expected and judgement.tolerance.startswith("0.5 %")
 
@@ -104,17 +106,17 @@ def test_peak_comparison_decides_beyond_the_tolerance(ratio, expected):
                                               ((1.0, 1.03, 1.06), v.DIFFERS)])
 def test_harmonic_trend_decides_beyond_the_tolerance(values, expected):
     """Claimed decreasing with a 1 % tolerance: a 6 % fall agrees, a 0.2 % fall is not resolved, a rise differs."""
-    judgement = cl._trend([_table(x) for x in values], [(INDICES[0], "low")], cl.DEC, 0.01, "test")
+    judgement = hc._trend([_table(x) for x in values], [(INDICES[0], "low")], v.DEC, 0.01, "test")
     assert judgement.verdict == expected
 
 
 # --- random-road rules ------------------------------------------------------------------------------------
 def test_road_shape_decides_by_paired_intervals():
     runs = [_run(level, noise=1e-3) for level in (1.0, 1.02, 1.04, 1.06)]
-    assert cl.road_shape(runs, INDICES[0]) == cl.INC  # 2 % steps, decided although each interval is wide
+    assert rc.road_shape(runs, INDICES[0]) == v.INC  # 2 % steps, decided although each interval is wide
     noisy = [_run(1.0, noise=0.3) for _ in range(3)]
-    assert cl.road_shape(noisy, INDICES[0]) == cl.UNDECIDED
-    assert cl.road_shape([_run(x, noise=1e-3) for x in (1.1, 1.0, 1.1)], INDICES[0]) == cl.VALLEY
+    assert rc.road_shape(noisy, INDICES[0]) == v.UNDECIDED
+    assert rc.road_shape([_run(x, noise=1e-3) for x in (1.1, 1.0, 1.1)], INDICES[0]) == v.VALLEY
 
 
 def test_paired_change_interval_brackets_the_change_of_the_rms():
@@ -135,11 +137,11 @@ def _study(runs: dict) -> DesignStudy:
     return DesignStudy(c, None, {n: suspensions[n] for n in runs}, runs, none, none, None, c.road)
 
 
-def _data(study: DesignStudy, psd_tolerance: float = 0.1) -> cl.Data:
-    return cl.Data(None, None, {}, {"defaults": study}, Tolerances(1e-6, 0.003, psd_tolerance))
+def _data(study: DesignStudy, psd_tolerance: float = 0.1) -> Data:
+    return Data(None, None, {}, {"defaults": study}, Tolerances(1e-6, 0.003, psd_tolerance))
 
 
-PAPER_CHANGE = cl.TABLE4_OPT_VS_SA
+PAPER_CHANGE = rc.TABLE4_OPT_VS_SA
 
 
 @pytest.mark.parametrize("levels, expected", [
@@ -152,7 +154,7 @@ PAPER_CHANGE = cl.TABLE4_OPT_VS_SA
     # BA down instead of up: decided against in one part
     ({**{n: (1 + PAPER_CHANGE[n] / 100) ** 2 for n in INDICES}, INDICES[0]: 0.9}, v.IN_PART)])
 def test_table4_changes_are_compared_as_numbers(levels, expected):
-    rule = cl._changes(PAPER_DESIGN, "SA-FOIB", cl.SIGNS, PAPER_CHANGE)
+    rule = rc._changes(PAPER_DESIGN, "SA-FOIB", rc.SIGNS, PAPER_CHANGE)
     study = _study({"SA-FOIB": _run(1.0, noise=1e-6), PAPER_DESIGN: _run(levels, noise=1e-6)})
     judgement = rule(_data(study), DEFAULTS)
     assert judgement.verdict == expected, judgement.text
@@ -161,10 +163,10 @@ def test_table4_changes_are_compared_as_numbers(levels, expected):
 def test_linear_pairs_are_compared_exactly():
     """The P-FOIB against the traditional suspension: exact values, the tolerance the paper's rounding only."""
     noisy = _study({"traditional": _run(1.0, noise=0.5), "P-FOIB": _run(1.0, noise=0.5)})
-    judgement = cl._changes("P-FOIB", "traditional", {n: 1 for n in INDICES}, {n: 0.0 for n in INDICES})(
+    judgement = rc._changes("P-FOIB", "traditional", {n: 1 for n in INDICES}, {n: 0.0 for n in INDICES})(
         _data(noisy), DEFAULTS)
     assert "(exact)" in judgement.text and judgement.verdict != v.UNRESOLVED  # the noisy runs are not read
-    change, source = cl._change(noisy, "P-FOIB", "traditional", INDICES[0])
+    change, source = rc._change(noisy, "P-FOIB", "traditional", INDICES[0])
     assert source == "exact" and change.half_width == 0.0 and PAPER_PERCENT == 0.005
 
 
@@ -173,7 +175,7 @@ def test_extreme_rule_is_paired(factor, expected):
     """The design below each of the three others by 10 %: agrees; above: differs; equal: not resolved."""
     runs = {o: _run(1.0, noise=1e-3) for o in OTHER_THREE}
     runs[PAPER_DESIGN] = _run(factor, noise=1e-3)
-    judgement = cl._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS)
+    judgement = rc._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS)
     assert judgement.verdict == expected
 
 
@@ -183,16 +185,16 @@ def test_psd_bands_decide_beyond_the_tolerance(low, high, expected):
     """Claimed higher below 1 Hz and lower above, tolerance 10 %: a 5 % difference is not resolved."""
     runs = {o: _run(1.0) for o in OTHER_THREE}
     runs[PAPER_DESIGN] = _run(1.0, psd_low=low, psd_high=high)
-    assert cl._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
+    assert rc._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
 
 
 def test_the_papers_own_numbers_contradict_its_text():
-    judgement = cl._paper_consistency(None, DEFAULTS)
+    judgement = rc._paper_consistency(None, DEFAULTS)
     assert judgement.verdict == v.DIFFERS and "follow from its RMS values" in judgement.text
 
 
 # --- every optimised-design rule reads the paper's design -----------------------------------------------------
-OPTIMISED = [c for c in cl._r_rules() if cl.comparator(c[3]) == cl.PAPERS_DESIGN_TEXT]
+OPTIMISED = [c for c in rc.rules() if comparator(c[3]) == PAPERS_DESIGN_TEXT]
 
 
 def test_the_optimised_design_claims_are_the_expected_ones():
@@ -212,4 +214,4 @@ def test_each_optimised_design_rule_reads_the_papers_design(place, quote, kind, 
                                      OUR_OPTIMUM: _run(1.0)})), DEFAULTS)
     assert first == other_ours
     assert other_paper.text != first.text
-    assert cl.PAPERS_DESIGN_TEXT.startswith("the paper's design (c 1408.8, lambda_max 0.0407")
+    assert PAPERS_DESIGN_TEXT.startswith("the paper's design (c 1408.8, lambda_max 0.0407")

@@ -25,7 +25,7 @@ from .report import Report
 from .tolerances import Tolerances
 from .settings import CAPTIONS, CONFIDENCE, EXCERPT, HARMONIC_FREQUENCIES, ROAD_STEP, TRANSIENT, Settings
 
-SHORT = cl.SHORT
+SHORT = plots.INDEX_SHORT
 UNITS = {"body_acceleration": "m/s^2", "suspension_deflection": "m", "wheel_dynamic_load": "N"}
 GAIN_LABELS = {"body_acceleration": "|J_BA| [1/s^2]", "suspension_deflection": "|J_SDD| [-]",
                "wheel_dynamic_load": "|J_WDL| [N/m]"}

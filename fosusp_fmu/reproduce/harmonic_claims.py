@@ -1,0 +1,330 @@
+"""The paper's claims about its harmonic figures (2-3, 7-12), judged on the exact and averaging peaks.
+
+See :mod:`.claims` for the rules in words; the tolerances are measured (:mod:`.tolerances`).
+"""
+from __future__ import annotations
+
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ..indices import INDICES
+from ..plots import INDEX_SHORT as SHORT
+from . import harmonic as hs
+from . import verdicts as v
+from .judgement import Data, Judgement, Rule, fmt, pct
+from .models import ModelColumn
+from .settings import CAPTIONS, paper_uses
+from .verdicts import DEC, FLAT, HILL, INC, OTHER, VALLEY
+
+AVERAGING_TOLERANCE = 0.05
+"""Largest relative difference of averaging from the FMU first harmonic for the averaging claim (5 %):
+the claim is about the method's use, so its criterion is a stated engineering one."""
+BANDS = ("low", "high")
+
+
+# --- classification ------------------------------------------------------------------------------------
+def _largest_rise(y: np.ndarray) -> float:
+    """The largest increase y[j] - y[i] over i < j (0 for a non-increasing sequence)."""
+    return float(np.max(y - np.minimum.accumulate(y))) if y.size else 0.0
+
+
+def shape(values: Sequence[float], tolerance: float) -> str:
+    """Shape of a deterministic sequence, changes of at most ``tolerance`` x max |value| counting as none.
+
+    Decreasing: no rise anywhere beyond the tolerance (and some fall); increasing likewise; falls then
+    rises: no rise before the minimum and no fall after it; rises then falls the mirror; flat: neither
+    rise nor fall; otherwise non-monotone.  Rises and falls are measured between any two points, so a
+    finely sampled trend is not mistaken for a flat one.
+    """
+    y = np.asarray(values, dtype=float) / np.max(np.abs(values))
+    rise, fall = _largest_rise(y), _largest_rise(-y)
+    if rise <= tolerance and fall <= tolerance:
+        return FLAT
+    if rise <= tolerance:
+        return DEC
+    if fall <= tolerance:
+        return INC
+    low, high = int(np.argmin(y)), int(np.argmax(y))
+    if _largest_rise(y[:low + 1]) <= tolerance and _largest_rise(-y[low:]) <= tolerance:
+        return VALLEY
+    if _largest_rise(-y[:high + 1]) <= tolerance and _largest_rise(y[high:]) <= tolerance:
+        return HILL
+    return OTHER
+
+
+# --- harmonic data access ---------------------------------------------------------------------------------
+def _peak(table: hs.PeakTable, index: str, band: str) -> float:
+    p = table[index]
+    return np.nan if p is None else (p.low.value if band == "low" else p.high.value)
+
+
+def _seq(tables: Sequence[hs.PeakTable], index: str, band: str) -> List[float]:
+    return [_peak(t, index, band) for t in tables]
+
+
+def _method(exact: bool) -> str:
+    return "exact peaks' grid error" if exact else "averaging against the FMU at the peaks"
+
+
+def _trend(tables: Sequence[hs.PeakTable], series: Sequence[Tuple[str, str]], claimed: str, tolerance: float,
+           method: str, extra: Optional[Tuple[Sequence[hs.PeakTable], str]] = None) -> Judgement:
+    """The shape of each (index, band) peak sequence against the claimed one; ``extra``: the sequences with
+    our own grid points too and their names, judged only to say whether they would change the verdict."""
+    found = {f"{SHORT[n]} {b}": shape(_seq(tables, n, b), tolerance) for n, b in series}
+    text = "; ".join(f"{k} peak {fmt(_seq(tables, n, b))} ({found[k]})" for k, (n, b) in zip(found, series))
+    verdict = v.of_shapes(found.values(), claimed)
+    if extra is not None:
+        with_ours = v.of_shapes([shape(_seq(extra[0], n, b), tolerance) for n, b in series], claimed)
+        text += f" (without our points {extra[1]}; with them: {with_ours})" if with_ours != verdict else \
+            f" (without our points {extra[1]}, which change nothing)"
+    return Judgement(f"{text} [paper: {claimed}]", verdict, f"{pct(tolerance)} ({method})")
+
+
+def _compare(pairs: Sequence[Tuple[str, hs.PeakTable, hs.PeakTable]], series: Sequence[Tuple[str, str]],
+             claimed: Dict[Tuple[str, str], int], tolerance: float, method: str) -> Judgement:
+    """Each pair (label, ours, reference): the ratio of each (index, band) peak against the claimed sign."""
+    parts, signs, wanted = [], [], []
+    for n, b in series:
+        ratios = [_peak(ours, n, b) / _peak(ref, n, b) for _, ours, ref in pairs]
+        signs += [v.decide(r - 1.0, tolerance) for r in ratios]
+        wanted += [claimed[(n, b)]] * len(ratios)
+        parts.append(f"{SHORT[n]} {b} peak ratio " + ", ".join(f"{r:.4f}" for r in ratios)
+                     + f" [paper: {'larger' if claimed[(n, b)] > 0 else 'smaller'}]")
+    held, against = sum(s == w for s, w in zip(signs, wanted)), sum(s == -w for s, w in zip(signs, wanted))
+    text = "; ".join(parts) + f" (against {', '.join(label for label, *_ in pairs)}; {held} of {len(signs)} " \
+                              f"decided as claimed, {against} against)"
+    return Judgement(text, v.of_signs(signs, wanted), f"{pct(tolerance)} ({method})")
+
+
+ALL_BANDS = [(n, b) for n in INDICES for b in BANDS]
+LOW3 = [(n, "low") for n in INDICES]
+HIGH3 = [(n, "high") for n in INDICES]
+SDD_WDL = [(n, b) for n in INDICES[1:] for b in BANDS]
+
+
+def _base(column: ModelColumn, figure: str):
+    return column.baseline.with_(**CAPTIONS[figure].fixed, control=1)
+
+
+def _grid(figure: str) -> np.ndarray:
+    values = CAPTIONS[figure].values
+    return np.linspace(min(values), max(values), 19)
+
+
+def _sa_over(column, figure: str, values) -> List[hs.PeakTable]:
+    return hs.switching_peaks(_base(column, figure), CAPTIONS[figure].swept, values)
+
+
+def _passive_at(column, figure: str, lam: float) -> hs.PeakTable:
+    return hs.passive_peaks(_base(column, figure).with_(lambda_max=lam), "lambda_min", [0.0])[0]
+
+
+def _fig2_values(d: Data, paper_only: bool) -> List[float]:
+    return [x for x in d.settings.lambda_values if not paper_only or paper_uses({"lambda_max": x})]
+
+
+def _fig2(d: Data, column: ModelColumn, paper_only: bool = True) -> List[hs.PeakTable]:
+    return hs.passive_peaks(_base(column, "Figure 2"), "lambda_max", _fig2_values(d, paper_only))
+
+
+def _ours_label(d: Data) -> str:
+    return "λ " + ", ".join(f"{x:g}" for x in d.settings.lambda_values if not paper_uses({"lambda_max": x}))
+
+
+def _fig2_trend(series, claimed) -> Rule:
+    def rule(d: Data, c: ModelColumn) -> Judgement:
+        tol = d.tolerances.exact_peak
+        extra = (_fig2(d, c, False), _ours_label(d)) if len(_fig2_values(d, False)) > len(_fig2_values(d, True)) \
+            else None
+        return _trend(_fig2(d, c), series, claimed, tol, _method(True), extra)
+    return rule
+
+
+def _fig3(d: Data, column: ModelColumn) -> List[hs.PeakTable]:
+    return hs.passive_peaks(_base(column, "Figure 3"), "mu", d.settings.mu_values)
+
+
+def _fig8(d: Data, column: ModelColumn) -> List[hs.PeakTable]:
+    return _sa_over(column, "Figure 8", d.settings.mu_values)
+
+
+def _fractional_vs_integer(tables: Sequence[hs.PeakTable], mus: Sequence[float], tolerance: float,
+                           method: str) -> Judgement:
+    """Each fractional order against the last (mu = 2): low peaks larger, high peaks smaller."""
+    pairs = [(f"μ {x:g}", t, tables[-1]) for x, t in zip(mus[:-1], tables[:-1])]
+    return _compare(pairs, ALL_BANDS, {(n, b): (1 if b == "low" else -1) for n, b in ALL_BANDS}, tolerance, method)
+
+
+def _sa_trend(figure: str, series, claimed) -> Rule:
+    def rule(d: Data, c: ModelColumn) -> Judgement:
+        values = _grid(figure) if figure != "Figure 8" else d.settings.mu_values
+        return _trend(_sa_over(c, figure, values), series, claimed, d.tolerances.averaging_peak, _method(False))
+    return rule
+
+
+def _sa_against(figure: str, reference: Callable[[ModelColumn, float], hs.PeakTable], series, claimed) -> Rule:
+    """The SA-FOIB of a figure's caption values against a reference peak table (exact) per value."""
+    def rule(d: Data, c: ModelColumn) -> Judgement:
+        values = CAPTIONS[figure].values
+        label = "λmax" if figure == "Figure 9" else "λmin"
+        pairs = [(f"{label} {x:g}", t, reference(c, x)) for x, t in zip(values, _sa_over(c, figure, values))]
+        return _compare(pairs, series, claimed, d.tolerances.peak(False, True), "averaging and exact peaks")
+    return rule
+
+
+def _fig8_like_passive(d: Data, c: ModelColumn) -> Judgement:
+    """Figure 8's shapes over μ against Figure 3's (the P-FOIB) for each index and band."""
+    sa, pf = _fig8(d, c), _fig3(d, c)
+    tol_sa, tol_p = d.tolerances.averaging_peak, d.tolerances.exact_peak
+    signs, parts = [], []
+    for n, b in ALL_BANDS:
+        a, p = shape(_seq(sa, n, b), tol_sa), shape(_seq(pf, n, b), tol_p)
+        signs.append(1 if a == p else (0 if FLAT in (a, p) else -1))
+        parts.append(f"{SHORT[n]} {b}: SA-FOIB {a}, P-FOIB {p}")
+    return Judgement("; ".join(parts) + " [paper: similar]", v.of_signs(signs, [1] * len(signs)),
+                     f"{pct(tol_sa)} SA-FOIB, {pct(tol_p)} P-FOIB (averaging, exact)")
+
+
+def _fig9_ba_high(d: Data, column: ModelColumn) -> Judgement:
+    grid = _grid("Figure 9")
+    tol = d.tolerances.peak(False, True)
+    ratios = [_peak(t, INDICES[0], "high") / _peak(_passive_at(column, "Figure 9", x), INDICES[0], "high")
+              for x, t in zip(grid, _sa_over(column, "Figure 9", grid))]
+    after_peak = np.array(ratios[int(np.argmax(ratios)):])
+    signs = [v.decide(ratios[0] - 1.0, tol), v.decide(1.0 - ratios[-1], tol),
+             -1 if _largest_rise(after_peak) > tol else (1 if after_peak.size > 1 else 0)]
+    return Judgement(f"SA-FOIB / P-FOIB BA high-peak ratio over λmax {grid[0]:g}-{grid[-1]:g}: {fmt(ratios)} "
+                     "(first larger, last smaller, no rise after the largest)", v.of_signs(signs, [1, 1, 1]),
+                     f"{pct(tol)} (averaging and exact peaks)")
+
+
+def _fig10_ba_high_vs_traditional(d: Data, column: ModelColumn) -> Judgement:
+    """BA high peak of the SA-FOIB over the traditional one as λmin grows: rising, and larger at the end."""
+    grid = _grid("Figure 10")
+    tol = d.tolerances.peak(False, True)
+    trad = _peak(_passive_at(column, "Figure 10", 0.0), INDICES[0], "high")
+    ratios = np.array([_peak(t, INDICES[0], "high") / trad for t in _sa_over(column, "Figure 10", grid)])
+    found = shape(ratios, tol)
+    above = np.nonzero(ratios > 1.0)[0]
+    cross = (f"; it exceeds 1 from λmin {np.interp(1.0, ratios, grid):.3g}" if above.size and above[0] > 0
+             and np.all(np.diff(ratios) > 0) else "")
+    verdict = v.combine([v.of_shapes([found], INC), v.of_signs([v.decide(ratios[-1] - 1.0, tol)], [1])])
+    return Judgement(f"SA-FOIB / traditional BA high-peak ratio over λmin {grid[0]:g}-{grid[-1]:g}: {fmt(ratios)} "
+                     f"({found}){cross} [paper: increasing, larger]", verdict, f"{pct(tol)} (averaging and exact peaks)")
+
+
+def _averaging(d: Data, column: ModelColumn) -> Optional[Judgement]:
+    if column.name not in ("defaults", "matched"):
+        return None
+    tolerance = f"{pct(AVERAGING_TOLERANCE)} (stated criterion)"
+    if column.name != "defaults":
+        return Judgement("not run (FMU sweeps in the defaults column only)", v.NOT_REPRODUCIBLE, tolerance)
+    worst = d.harmonic.averaging.max_difference
+    text = "largest |averaging / FMU - 1|: " + ", ".join(
+        f"{SHORT[n]} {100 * worst[n]:.2f} % at {d.harmonic.averaging.at_frequency[n]:.3g} Hz" for n in INDICES)
+    return Judgement(text, v.AGREES if max(worst.values()) <= AVERAGING_TOLERANCE else v.DIFFERS, tolerance)
+
+
+def rules() -> List[Tuple[str, str, str, Rule]]:
+    trad = lambda figure: (lambda c, x: _passive_at(c, figure, 0.0))  # noqa: E731
+    return [
+        ("Figure 2", "with the increase of the inertance-to-mass ratio, the low-frequency resonance peak of the "
+         "vehicle body acceleration ... gradually decrease", "trend", _fig2_trend([(INDICES[0], "low")], DEC)),
+        ("Figure 2", "the low-frequency and high-frequency resonance peaks of the suspension dynamic deflection and "
+         "wheel dynamic load gradually decrease", "trend", _fig2_trend(SDD_WDL, DEC)),
+        ("Figure 2", "the high-frequency resonance peak of the vehicle body acceleration shows a trend of first "
+         "decreasing and then increasing", "trend", _fig2_trend([(INDICES[0], "high")], VALLEY)),
+        ("Figure 2", "they are slightly lower than the traditional passive two-element suspension", "comparison",
+         lambda d, c: _compare([(f"λ {x:g}", t, _fig2(d, c)[0]) for x, t in zip(_fig2_values(d, True)[1:],
+                                                                                 _fig2(d, c)[1:])],
+                               ALL_BANDS, {k: -1 for k in ALL_BANDS}, 2 * d.tolerances.exact_peak, _method(True))),
+        ("Figure 3", "with the increase of the fractional order, the high-frequency resonance peaks of the dynamic "
+         "performance indices first decrease and then increase", "trend",
+         lambda d, c: _trend(_fig3(d, c), HIGH3, VALLEY, d.tolerances.exact_peak, _method(True))),
+        ("Figure 3", "the corresponding low-frequency resonance peaks gradually decrease", "trend",
+         lambda d, c: _trend(_fig3(d, c), LOW3, DEC, d.tolerances.exact_peak, _method(True))),
+        ("Figure 3; Conclusions (1)", "compared with the P-IOIB suspension, the P-FOIB suspension has smaller "
+         "high-frequency resonance peak and slightly larger low-frequency resonance peak", "comparison",
+         lambda d, c: _fractional_vs_integer(_fig3(d, c), d.settings.mu_values, 2 * d.tolerances.exact_peak,
+                                             _method(True))),
+        ("Figure 7; Conclusions (1)", "the analytical solution is consistent with the numerical solution, which "
+         "verifies the effectiveness of the averaging method", "averaging", _averaging),
+        ("Figure 8", "as the fractional order increases, the high-frequency resonance peaks of the dynamic "
+         "performance indices first decrease and then increase", "trend", _sa_trend("Figure 8", HIGH3, VALLEY)),
+        ("Figure 8", "while the low-frequency resonance peaks show a decreasing trend", "trend",
+         _sa_trend("Figure 8", LOW3, DEC)),
+        ("Figure 8", "compared with the SA-IOIB suspension, the SA-FOIB suspension obtains smaller high-frequency "
+         "resonance peaks and slightly larger low-frequency resonance peaks", "comparison",
+         lambda d, c: _fractional_vs_integer(_fig8(d, c), d.settings.mu_values, 2 * d.tolerances.averaging_peak,
+                                             _method(False))),
+        ("Figure 8", "the changing trend is similar to the passive one", "trend comparison", _fig8_like_passive),
+        ("Figures 9 and 11", "with the increase of λmax, the high-frequency resonance peak of the vehicle body "
+         "acceleration first decreases and then increases", "trend",
+         _sa_trend("Figure 9", [(INDICES[0], "high")], VALLEY)),
+        ("Figures 9 and 11", "while the corresponding low-frequency resonance peak decreases", "trend",
+         _sa_trend("Figure 9", [(INDICES[0], "low")], DEC)),
+        ("Figures 9 and 11", "the low-frequency and high-frequency resonance peaks of the suspension dynamic "
+         "deflection and wheel dynamic load shows a decreasing trend", "trend", _sa_trend("Figure 9", SDD_WDL, DEC)),
+        ("Figures 9 and 11", "compared with the P-FOIB suspension, the low-frequency resonance peaks of the three "
+         "dynamic performance indices are larger", "comparison",
+         _sa_against("Figure 9", lambda c, x: _passive_at(c, "Figure 9", x), LOW3, {k: 1 for k in LOW3})),
+        ("Figures 9 and 11", "while the high-frequency resonance peaks of the suspension dynamic deflection and "
+         "wheel dynamic load are smaller", "comparison",
+         _sa_against("Figure 9", lambda c, x: _passive_at(c, "Figure 9", x), HIGH3[1:], {k: -1 for k in HIGH3})),
+        ("Figures 9 and 11", "the high-frequency resonance peak of the vehicle body acceleration is first larger "
+         "and then gradually smaller", "comparison then", _fig9_ba_high),
+        ("Figure 9", "compared with the passive traditional two-element suspension (Curve 1), the low-frequency "
+         "and high-frequency resonance peaks of the three dynamic performance indices are smaller", "comparison",
+         _sa_against("Figure 9", trad("Figure 9"), ALL_BANDS, {k: -1 for k in ALL_BANDS})),
+        ("Figures 10 and 12", "with the increase of λmin, the low-frequency resonance peaks of the three dynamic "
+         "performance indices all show a decreasing trend", "trend", _sa_trend("Figure 10", LOW3, DEC)),
+        ("Figures 10 and 12", "while the corresponding high-frequency resonance peaks gradually increase", "trend",
+         _sa_trend("Figure 10", HIGH3, INC)),
+        ("Figures 10 and 12", "compared with the P-FOIB suspension, the low-frequency resonance peaks of the three "
+         "dynamic performance indices are larger, while the high-frequency resonance peaks are smaller",
+         "comparison", _sa_against("Figure 10", lambda c, x: _passive_at(c, "Figure 10", 0.1), ALL_BANDS,
+                                   {(n, b): (1 if b == "low" else -1) for n, b in ALL_BANDS})),
+        ("Figure 10", "compared with the passive traditional two-element suspension (Curve 1), the low-frequency "
+         "resonance peak of the vehicle body acceleration, the low-frequency and high-frequency resonance peaks "
+         "of the suspension dynamic deflection and wheel dynamic load are smaller", "comparison",
+         _sa_against("Figure 10", trad("Figure 10"), [(INDICES[0], "low")] + SDD_WDL, {k: -1 for k in ALL_BANDS})),
+        ("Figure 10", "while the high-frequency resonance peak of the vehicle body acceleration is gradually larger "
+         "with the increase of the minimum inertance-to-mass ratio", "comparison then",
+         _fig10_ba_high_vs_traditional),
+        ("Harmonic summary; Abstract; Conclusions (2)", "the SA-FOIB suspension can further improve the "
+         "high-frequency dynamic performance of the P-FOIB suspension, where the high-frequency resonance peaks "
+         "of the three dynamic performance indices are smaller", "comparison",
+         lambda d, c: _compare([("P-FOIB λ 0.1", hs.switching_peaks(c.sa_foib, "mu", [1.7])[0],
+                                 hs.passive_peaks(c.sa_foib, "mu", [1.7])[0])], HIGH3, {k: -1 for k in HIGH3},
+                               d.tolerances.peak(False, True), "averaging and exact peaks")),
+        ("Harmonic summary", "and can also obtain a better dynamic performance than the passive traditional "
+         "two-element suspension, where both the low-frequency and high-frequency resonance peaks of the three "
+         "dynamic performance indices are smaller", "comparison",
+         lambda d, c: _compare([("traditional", hs.switching_peaks(c.sa_foib, "mu", [1.7])[0],
+                                 hs.passive_peaks(c.traditional.with_(mu=1.7), "mu", [1.7])[0])], ALL_BANDS,
+                               {k: -1 for k in ALL_BANDS}, d.tolerances.peak(False, True),
+                               "averaging and exact peaks")),
+    ]
+
+
+def fmu_trend(d: Data, figure: str, series, claimed: str) -> Tuple[str, str]:
+    """The trend rule on the FMU sweep's peaks of a figure's caption values."""
+    fig = next(f for f in d.harmonic.switching if f.figure == figure)
+    tables = [c.fmu_peaks for c in fig.curves]
+    if any(t[n] is None for t in tables for n, _ in series):
+        return "FMU sweep too coarse for two peaks", v.NOT_REPRODUCIBLE
+    j = _trend(tables, series, claimed, d.tolerances.averaging_peak, _method(False))
+    return j.text, j.verdict
+
+
+FMU_EVIDENCE = {
+    "as the fractional order increases, the high": ("Figure 8", HIGH3, VALLEY),
+    "while the low-frequency resonance peaks show": ("Figure 8", LOW3, DEC),
+    "with the increase of λmax, the high-frequency": ("Figure 9", [(INDICES[0], "high")], VALLEY),
+    "while the corresponding low-frequency resonan": ("Figure 9", [(INDICES[0], "low")], DEC),
+    "the low-frequency and high-frequency resonance peaks of the suspension dynamic deflection and wheel dynamic "
+    "load shows": ("Figure 9", SDD_WDL, DEC),
+    "with the increase of λmin, the low-frequency": ("Figure 10", LOW3, DEC),
+    "while the corresponding high-frequency resona": ("Figure 10", HIGH3, INC)}
+"""Harmonic SA-FOIB trend claims (by the start of their quote) whose evidence also gives the FMU's verdict."""
