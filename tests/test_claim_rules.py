@@ -215,3 +215,38 @@ def test_each_optimised_design_rule_reads_the_papers_design(place, quote, kind, 
     assert first == other_ours
     assert other_paper.text != first.text
     assert PAPERS_DESIGN_TEXT.startswith("the paper's design (c 1408.8, lambda_max 0.0407")
+
+
+# --- measured tolerances and the paper's points -------------------------------------------------------------
+def test_exact_peak_tolerance_is_the_refinement_error_of_the_peaks():
+    """On the P-FOIB curves of Figures 2-3 the refined peaks move by less than 1e-4 relative when the grid is
+    made four times finer (resonance_peaks documents 5e-6 at 100 points per decade; ours has about 210)."""
+    from fosusp_fmu.reproduce.harmonic import passive_figures
+    from fosusp_fmu.reproduce.settings import QUICK
+    from fosusp_fmu.reproduce.tolerances import exact_peak_tolerance
+
+    assert 0.0 <= exact_peak_tolerance(passive_figures(QUICK)) < 1e-4
+
+
+def test_psd_tolerance_is_the_welch_error_against_the_exact_band_power():
+    """A run whose PSD is the exact one has no error; scaled by 1.2 in one band, the error is 20 %."""
+    from fosusp_fmu.analytical import linear_gains
+    from fosusp_fmu.reproduce.tolerances import psd_band_tolerance
+
+    s, road = DEFAULTS.traditional, DEFAULTS.road
+    f = np.linspace(0.0, 25.0, 501)
+    exact = {n: np.abs(getattr(linear_gains(s, f), n)) ** 2 * road.psd(f) for n in INDICES}
+    run = RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, exact, np.zeros(1), {}, 0.0, NO_VALVE)
+    assert psd_band_tolerance([(s, road, run)], rc.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
+    scaled = {n: np.where(f >= 1.0, 1.2, 1.0) * exact[n] for n in INDICES}
+    run = RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, scaled, np.zeros(1), {}, 0.0, NO_VALVE)
+    assert psd_band_tolerance([(s, road, run)], rc.PSD_BANDS) == pytest.approx(0.2, rel=1e-9)
+
+
+def test_points_the_paper_does_not_use_are_ours():
+    from fosusp_fmu.reproduce.settings import LARGEST_PAPER_RATIO, paper_uses
+
+    assert paper_uses({"lambda_max": LARGEST_PAPER_RATIO}) and not paper_uses({"lambda_max": 0.3})
+    assert paper_uses({"lambda_max": 0.1, "lambda_min": 0.08, "control": 1})
+    assert not paper_uses({"lambda_max": 0.1, "lambda_min": 0.1, "control": 1})  # the valve no longer switches
+    assert paper_uses({"lambda_max": 0.1, "lambda_min": 0.1, "control": 0})  # a P-FOIB is a P-FOIB

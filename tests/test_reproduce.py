@@ -18,12 +18,11 @@ import numpy as np
 import pytest
 
 from fosusp_fmu.cli import main
-from fosusp_fmu.indices import INDICES
 from fosusp_fmu.reproduce import claims as cl
-from fosusp_fmu.reproduce.runs import RoadRun
+from fosusp_fmu.reproduce import verdicts as v
+from fosusp_fmu.reproduce.judgement import OURS_TEXT, PAPERS_DESIGN_TEXT
 from fosusp_fmu.reproduce.settings import CAPTIONS, QUICK
-from fosusp_fmu.reproduce.uncertainty import BatchRecord, batch_mean_squares, rms_interval
-from fosusp_fmu.valve_duty import ValveDuty
+from fosusp_fmu.reproduce.uncertainty import batch_mean_squares, rms_interval
 
 FIGURES = ("fig02_pfoib_lambda", "fig03_pfoib_mu", "fig07_averaging_vs_fmu", "fig07b_ours_slow_flow",
            "fig08_safoib_mu", "fig09_safoib_lambda_max", "fig10_safoib_lambda_min", "fig11_peaks_lambda_max",
@@ -107,75 +106,119 @@ def _shapes(text: str):
                       text)
 
 
+def _tolerance(text: str) -> float:
+    """The leading percentage of a tolerance cell, as a fraction."""
+    return float(re.match(r"([\d.e+-]+) %", text).group(1)) / 100.0
+
+
+def _expected(row, result):
+    """The verdict re-derived from what the row shows, or None where the printed rounding leaves it open."""
+    rule = row["rule"]
+    if rule in ("trend", "road trend"):
+        claimed = re.search(r"\[paper: ([a-z -]+)\]", result).group(1)
+        shapes = _shapes(result.split(" (without our points")[0])
+        assert shapes, result
+        return v.of_shapes(shapes, claimed)
+    if rule == "comparison":
+        tolerance = _tolerance(row["tolerance"])
+        segments = re.findall(r"peak ratio ([\d., ]+) \[paper: (larger|smaller)\]", result)
+        assert segments, result
+        ratios = [(float(x), 1 if claim == "larger" else -1) for values, claim in segments for x in values.split(", ")]
+        if any(abs(abs(x - 1) - tolerance) <= 5e-5 for x, _ in ratios):  # printed to 4 decimals
+            return None
+        return v.of_signs([v.decide(x - 1.0, tolerance) for x, _ in ratios], [c for _, c in ratios])
+    if rule == "road comparison" and "SA-FOIB decidedly" in result:
+        counts = re.findall(r"(\d+) of (\d+) SA-FOIB decidedly \w+ the P-FOIB with their b_max, (\d+) decidedly",
+                            result)
+        assert len(counts) == 3, result
+        return v.combine([v.of_signs([1] * int(a) + [-1] * int(o) + [0] * (int(n) - int(a) - int(o)), [1] * int(n))
+                          for a, n, o in counts])
+    if rule == "road change" and "(paper" in result:
+        parts = re.findall(r"([+-]\d+\.\d+) %(?: \[([+-]\d+\.\d+), ([+-]\d+\.\d+)\])? \(paper ([+-]\d+\.\d+) %\)",
+                           result)
+        assert parts, result
+        if "against traditional" in result and "against SA-FOIB" in result:  # the goal: two references
+            return v.of_signs([int(np.sign(float(x))) if not lo else (1 if float(lo) > 0 else -1 if float(hi) < 0
+                                                                        else 0) for x, lo, hi, _ in parts],
+                              [-1] * len(parts))
+        signs, within = [], []
+        for x, lo, hi, paper in parts:
+            low, high = (float(lo), float(hi)) if lo else (float(x), float(x))
+            signs.append(1 if low > 0 else -1 if high < 0 else 0)
+            distance, half = abs(float(x) - float(paper)), (high - low) / 2 + 0.005
+            if abs(distance - half) <= 0.011:  # printed to 0.01 %
+                return None
+            within.append(distance <= half)
+        return v.with_size(v.of_signs(signs, [1 if float(p) > 0 else -1 for *_, p in parts]), within)
+    if rule == "averaging" and "largest" in result:
+        worst = [float(x) for x in re.findall(r"(\d+\.\d+) % at", result)]
+        return v.AGREES if max(worst) <= 100 * cl.AVERAGING_TOLERANCE else v.DIFFERS
+    if rule == "psd":
+        tolerance = _tolerance(row["tolerance"])
+        bands = re.findall(r"below 1 Hz ([\d.e+ →-]+), above ([\d.e+ →-]+?);?(?= [A-Z]|\s\()", result)
+        assert len(bands) == 3, result
+        low = [float(x) for b, _ in bands for x in b.split(" → ")]
+        high = [float(x) for _, b in bands for x in b.split(" → ")]
+        if any(abs(abs(x - 1) - tolerance) <= 5e-4 for x in low + high):
+            return None
+        return v.of_signs([v.decide(x - 1, tolerance) for x in low + high], [1] * len(low) + [-1] * len(high))
+    if rule == "design":
+        low, high = (float(x) for x in re.search(r"= [+-]\d+\.\d+ \[([+-]\d+\.\d+), ([+-]\d+\.\d+)\]",
+                                                  result).groups())
+        return v.of_signs([1 if low > 0 else -1 if high < 0 else 0], [1])
+    return None
+
+
 def test_every_verdict_follows_from_the_data_by_the_stated_rule(report):
-    """Re-derive each verdict from what the table shows: shapes for trends, percentages for absolute values,
-    decided/undecided for paired changes; evidence exactly where we do not agree."""
+    """Re-derive each verdict from what the table shows (shapes for trends, ratios and the tolerance for
+    comparisons, paired counts, percentages against the paper's); evidence exactly where we do not agree."""
     out, _ = report
     for r in _dicts(out / "claims.csv"):
         for result, verdict in ((r["our_result"], r["verdict"]), (r["our_result_matched"], r["verdict_matched"])):
             assert verdict in cl.VERDICTS
-            if r["rule"] in ("trend", "road trend"):
-                shapes = _shapes(result)
-                claimed = re.search(r"\[paper: ([a-z -]+)\]$", result).group(1)
-                assert shapes, result
-                expected = ("agrees" if all(s == claimed for s in shapes) else
-                            "differs" if any(s not in (claimed, "undecided") for s in shapes) else "not reproducible")
-                assert verdict == expected, (r["id"], result, verdict)
-            if r["rule"] == "comparison":
-                segments = re.findall(r"peak ratio ([\d., ]+) \[paper: (larger|smaller)\]", result)
-                assert segments, result
-                ratios = [(float(x), 1 if claim == "larger" else -1) for values, claim in segments
-                          for x in values.split(", ")]
-                tolerance = cl.HARMONIC_TOLERANCE
-                if all(abs(abs(x - 1) - tolerance) > 5e-5 for x, _ in ratios):  # printed to 4 decimals
-                    holds = all((x - 1) * sign > tolerance for x, sign in ratios)
-                    assert verdict == ("agrees" if holds else "differs"), (r["id"], result)
-            if r["rule"] == "road comparison" and "SA-FOIB decidedly" in result:
-                counts = re.findall(r"(\d+) of (\d+) SA-FOIB decidedly \w+ the exact P-FOIB, (\d+) decidedly the other",
-                                    result)
-                assert len(counts) == 3, result
-                expected = ("agrees" if all(a == n for a, n, _ in counts) else
-                            "differs" if any(o != "0" for *_, o in counts) else "not reproducible")
-                assert verdict == expected, (r["id"], result)
-            if r["rule"] == "averaging" and verdict != "not reproducible":
-                worst = [float(x) for x in re.findall(r"(\d+\.\d+) % at", result)]
-                assert len(worst) == 3
-                assert verdict == ("agrees" if max(worst) <= 100 * cl.AVERAGING_TOLERANCE else "differs")
-            if r["rule"] == "psd":
-                bands = re.findall(r"below 1 Hz ([\d.e+ →-]+), above ([\d.e+ →-]+?);?(?= [A-Z]|\s\()", result)
-                assert len(bands) == 3, result
-                low = [float(x) for b, _ in bands for x in b.split(" → ")]
-                high = [float(x) for _, b in bands for x in b.split(" → ")]
-                holds = all(x > 1 + cl.PSD_TOLERANCE for x in low) and all(x < 1 - cl.PSD_TOLERANCE for x in high)
-                assert verdict == ("agrees" if holds else "differs")
-            if r["rule"] == "design":
-                low = float(re.search(r"= [+-]\d+\.\d+ \[([+-]\d+\.\d+), ", result).group(1))
-                assert verdict == ("agrees" if low <= 0.0 else "differs")
+            expected = _expected(r, result)
+            assert expected is None or verdict == expected, (r["id"], result, verdict, expected)
             if r["rule"] == "convergence" and "fewer generations" in result:
-                assert verdict == "not reproducible"
+                assert verdict == v.NOT_REPRODUCIBLE
             if r["rule"] == "absolute":
-                errors = [float(x) for x in re.findall(r"\(([+-]\d+\.\d) %\)", result)]
-                assert len(errors) == 3, result
-                # the table rounds to 0.1 %: a boundary case within rounding is not judged here
-                if all(abs(abs(e) - 100 * cl.ABSOLUTE_TOLERANCE) > 0.05 for e in errors):
-                    assert (verdict == "agrees") == all(abs(e) <= 100 * cl.ABSOLUTE_TOLERANCE for e in errors)
-            if r["rule"] == "road change":
-                assert (verdict == "not reproducible") <= ("undecided" in result)
-                if "undecided" not in result:
-                    assert verdict in ("agrees", "differs")
+                assert (verdict == v.FIT_TARGET) == (r["paper_claim"].startswith("for the traditional")
+                                                     and result is r["our_result_matched"])
         # evidence wherever we do not agree (and where the FMU sweep disagrees with the averaging solution)
-        assert r["evidence"] or r["verdict"] == "agrees", r["id"]
+        assert r["evidence"] or r["verdict"] == "agrees" or r["id"].startswith("O"), r["id"]
         if r["evidence"] and r["verdict"] == "agrees":
             assert "FMU sweep peaks" in r["evidence"], r["id"]
 
 
-def test_verdict_counts_in_the_report_are_those_of_the_table(report):
+def test_claims_csv_carries_what_a_reader_needs_to_audit_a_verdict(report):
+    """The rule, the tolerance, the comparator and whether the verdict holds over the matched family and on
+    the second road; the optimised-design claims name the paper's design, our rows our optimum."""
     out, summary = report
     rows = _dicts(out / "claims.csv")
+    for r in rows:
+        assert r["rule"] and r["tolerance"]
+        assert re.fullmatch(r"yes|n/a|no \(.+\)", r["holds_across_matched_family"]), r["holds_across_matched_family"]
+        assert re.fullmatch(r"defaults: (yes|n/a|no \(.+\)); matched: (yes|n/a|no \(.+\))",
+                            r["holds_on_second_road"]), r["holds_on_second_road"]
+    optimised = [r for r in rows if "optimized SA-FOIB" in r["paper_claim"].replace("unoptimized", "")]
+    assert optimised and all(r["comparator"] == PAPERS_DESIGN_TEXT for r in optimised)
+    ours = [r for r in rows if r["id"].startswith("O")]
+    assert ours and all(r["comparator"] == OURS_TEXT for r in ours)
+    assert all(r["verdict"] == v.DIFFERS for r in rows if r["rule"] == "paper consistency")
+    assert set(summary["tolerances"]) == {"exact_peak", "averaging_peak", "psd_band"}
+    assert all(x >= 0.0 for x in summary["tolerances"].values())
+
+
+def test_verdict_counts_in_the_report_are_those_of_the_table(report):
+    out, summary = report
+    rows = [r for r in _dicts(out / "claims.csv") if not r["id"].startswith("O")]
     text = (out / "report.md").read_text()
-    for verdict in cl.VERDICTS:
-        assert f"{sum(r['verdict'] == verdict for r in rows)} {verdict}" in text
-    assert summary["key_numbers"]["verdicts"] == {r["id"]: [r["verdict"], r["verdict_matched"]] for r in rows}
+    for key, column in (("verdict", "defaults"), ("verdict_matched", "matched")):
+        counts = {x: sum(r[key] == x for r in rows) for x in cl.VERDICTS}
+        listed = ", ".join(f"{n} {x}" for x, n in counts.items() if n)
+        assert f"In the {column} column {listed}" in text or f"in the {column} column\n{listed}" in text \
+            or f"in the {column} column {listed}" in text, (column, listed)
+    every = {r["id"]: [r["verdict"], r["verdict_matched"]] for r in _dicts(out / "claims.csv")}
+    assert summary["key_numbers"]["verdicts"] == every
 
 
 # --- caption parameters ------------------------------------------------------------------------------------
@@ -229,40 +272,7 @@ def test_no_sentence_carries_a_number_that_was_not_computed(report):
             assert token.lstrip("+") in computed, f"uncomputed number {token!r} in: {line[:200]}"
 
 
-# --- the rules on synthetic data ------------------------------------------------------------------------------
-def test_shape_classifies_with_the_stated_tolerance():
-    assert cl.shape([3.0, 2.0, 1.0]) == cl.DEC
-    assert cl.shape([1.0, 2.0, 3.0]) == cl.INC
-    assert cl.shape([3.0, 1.0, 2.0]) == cl.VALLEY
-    assert cl.shape([1.0, 3.0, 2.0]) == cl.HILL
-    assert cl.shape([1.0, 1.0005, 0.9996]) == cl.FLAT  # changes below 0.1 % of the largest value
-    assert cl.shape(np.linspace(1.0, 0.99, 50)) == cl.DEC  # a fine grid: every step is tiny, the fall is not
-    assert cl.shape([3.0, 1.0, 2.0, 1.0]) == cl.OTHER
-
-
-def _run(mean_squares):
-    no_valve = ValveDuty(events_per_second=0.0, fraction_at_b_max=1.0, fraction_at_b_min=0.0, fraction_sliding=0.0,
-                         travel=0.0, travel_per_second=0.0, duration=1.0)
-    return RoadRun(BatchRecord({n: np.asarray(mean_squares, dtype=float) for n in INDICES}), np.zeros(1), {},
-                   np.zeros(1), {}, a_w=0.0, duty=no_valve)
-
-
-def test_road_shape_decides_by_paired_intervals():
-    rng = np.random.default_rng(1)
-    common = 1.0 + 0.3 * rng.standard_normal(10)  # the road's batch-to-batch variation, shared by all runs
-    small = 0.001 * rng.standard_normal((4, 10))
-    runs = [_run(common * level + small[k]) for k, level in enumerate((1.0, 1.02, 1.04, 1.06))]
-    assert cl.road_shape(runs, INDICES[0]) == cl.INC  # 2 % steps, decided although each value's interval is wide
-    assert not (rms_interval(runs[0].record.mean_squares[INDICES[0]]).high <
-                rms_interval(runs[-1].record.mean_squares[INDICES[0]]).low)
-    noisy = [_run(common + 0.3 * rng.standard_normal(10)) for _ in range(3)]
-    assert cl.road_shape(noisy, INDICES[0]) == cl.UNDECIDED
-    valley = [_run(common * level + small[k]) for k, level in enumerate((1.1, 1.0, 1.1))]
-    assert cl.road_shape(valley, INDICES[0]) == cl.VALLEY
-    assert cl._verdict_of_shapes({"a": cl.INC, "b": cl.UNDECIDED}, cl.INC) == "not reproducible"
-    assert cl._verdict_of_shapes({"a": cl.INC, "b": cl.DEC}, cl.INC) == "differs"
-
-
+# --- the method and the matched set ----------------------------------------------------------------------
 def test_batch_means_interval_covers_a_known_mean_square():
     """White noise of variance 4: the 95 % interval of the RMS covers 2 in about 95 % of 400 records
     (tolerance: 90-99 %, the binomial spread of 400 trials is 1.1 %)."""
@@ -283,14 +293,24 @@ def test_matched_parameters_reproduce_the_papers_traditional_row_within_bounds()
     """The search is exact (no simulation): the chosen set hits the paper's three values within the stated
     3 % and stays inside the plausible bounds; our defaults miss the wheel load by more than half."""
     from fosusp_fmu.optimisation_report import PAPER_TABLE_4
-    from fosusp_fmu.reproduce.parameter_match import BOUNDS, MATCH_TOLERANCE, match_parameters
+    from fosusp_fmu.reproduce.parameter_match import BOUNDS, CONTACT_RATIO, GRAVITY, MATCH_TOLERANCE, match_parameters
 
     match = match_parameters()
     assert match.matched and match.chosen.worst_error <= MATCH_TOLERANCE
-    for name, (lo, hi) in BOUNDS.items():
-        assert lo * (1 - 1e-9) <= match.chosen.parameters[name] <= hi * (1 + 1e-9)
+    for member in [match.chosen] + match.family:
+        assert member.worst_error <= MATCH_TOLERANCE
+        for name, (lo, hi) in BOUNDS.items():
+            assert lo * (1 - 1e-9) <= member.parameters[name] <= hi * (1 + 1e-9)
+        static = (member.parameters["m1"] + member.parameters["m2"]) * GRAVITY
+        assert member.lift_off_ratio == pytest.approx(member.rms.wheel_dynamic_load / static, rel=1e-12)
     paper = PAPER_TABLE_4["traditional"].wheel_dynamic_load
     assert match.defaults_rms["unit"].wheel_dynamic_load < 0.5 * paper
+    # the family holds the other convention's best fit and a set with less tyre lift-off than the chosen one
+    assert {m.convention for m in match.family} | {match.chosen.convention} == {"unit", "iso"}
+    assert min(m.lift_off_ratio for m in match.family) < match.chosen.lift_off_ratio
+    # no plausible set keeps the tyre on the road for three standard deviations: the heaviest corner's
+    # static load is below the paper's wheel-load RMS over that ratio
+    assert (BOUNDS["m1"][1] + BOUNDS["m2"][1]) * GRAVITY < paper / CONTACT_RATIO
 
 
 def test_retuned_damper_minimises_the_exact_objective():
