@@ -250,3 +250,185 @@ def test_points_the_paper_does_not_use_are_ours():
     assert paper_uses({"lambda_max": 0.1, "lambda_min": 0.08, "control": 1})
     assert not paper_uses({"lambda_max": 0.1, "lambda_min": 0.1, "control": 1})  # the valve no longer switches
     assert paper_uses({"lambda_max": 0.1, "lambda_min": 0.1, "control": 0})  # a P-FOIB is a P-FOIB
+
+
+# --- the random-road sweep rules (Figures 13-15) ------------------------------------------------------------
+def _sweep(figure: str, parameter: str, values, levels, passive_levels=None, noise: float = 1e-3):
+    """A synthetic sweep of the default SA-FOIB: one run per value at the given mean-square levels (per
+    index or one for all), and its P-FOIB counterparts' runs on the same road."""
+    from fosusp_fmu.reproduce.random_road import RoadSweep
+
+    base = DEFAULTS.sa_foib
+    cases = [base.with_(**{parameter: float(x)}) for x in values]
+    passive = [_run(p, noise=noise) for p in passive_levels] if passive_levels else []
+    return RoadSweep(figure, "defaults", parameter, tuple(values), cases, [_run(x, noise=noise) for x in levels],
+                     [], passive)
+
+
+def _road_data(*sweeps) -> Data:
+    from fosusp_fmu.reproduce.random_road import RandomRoadStudy
+
+    return Data(None, None, {"defaults": RandomRoadStudy(DEFAULTS, {s.figure: s for s in sweeps}, {})}, {},
+                Tolerances(1e-6, 0.003, 0.1))
+
+
+SA_VS_P = {"body_acceleration": 1.02 ** 2, "suspension_deflection": 0.98 ** 2, "wheel_dynamic_load": 0.98 ** 2}
+"""Mean-square levels of an SA-FOIB 2 % above its P-FOIB in BA and 2 % below in SDD and WDL (as claimed)."""
+
+
+@pytest.mark.parametrize("levels, expected", [
+    (SA_VS_P, v.AGREES), ({n: 1.0 for n in INDICES}, v.UNRESOLVED),
+    ({**SA_VS_P, INDICES[0]: 0.98 ** 2}, v.IN_PART), ({n: 1.0 / x for n, x in SA_VS_P.items()}, v.DIFFERS)])
+def test_sa_foib_against_p_foib_is_paired(levels, expected):
+    """2 % apart on a road whose batch-to-batch spread is 30 %: no single run's interval separates them,
+    the paired one does.  λmax = 0.3 is ours (beyond the paper's captions) and is left out even when it
+    points the other way; λmin = λmax (Figure 15's last point) is the P-FOIB itself and is skipped."""
+    fig14 = _sweep("Figure 14", "lambda_max", (0.05, 0.1, 0.2, 0.3), [levels] * 3 + [{n: 1.0 / x for n, x in
+                                                                                      SA_VS_P.items()}],
+                   passive_levels=[1.0] * 4)
+    fig15 = _sweep("Figure 15", "lambda_min", (0.0, 0.05, 0.1), [levels] * 3, passive_levels=[1.0] * 3)
+    judgement = rc._versus_passive(_road_data(fig14, fig15), DEFAULTS)
+    assert judgement.verdict == expected, judgement.text
+    assert "without our points λmax 0.3" in judgement.text
+    assert "of 4 SA-FOIB" in judgement.text  # 3 of Figure 14 + 2 switching of Figure 15, one shared (λmax 0.1, λmin 0)
+    single, passive = fig14.runs[0].record.rms(INDICES[0]), fig14.passive_runs[0].record.rms(INDICES[0])
+    assert single.low < passive.value < single.high  # unpaired, nothing would be decided
+
+
+def test_road_trend_rests_on_the_papers_points_only():
+    """BA rising over the paper's λmax and falling at our 0.3: the verdict is the paper's points' (increasing),
+    and the text says what our point would make of it."""
+    sweep = _sweep("Figure 14", "lambda_max", (0.05, 0.1, 0.2, 0.3), [1.0, 1.05, 1.1, 0.9])
+    judgement = rc._road_trend("Figure 14", INDICES[:1], v.INC)(_road_data(sweep), DEFAULTS)
+    assert judgement.verdict == v.AGREES, judgement.text
+    assert "without our points lambda_max 0.3; with them: differs" in judgement.text
+    flat = _sweep("Figure 14", "lambda_max", (0.05, 0.1, 0.2), [1.0, 1.0, 1.0], noise=0.05)
+    assert rc._road_trend("Figure 14", INDICES[:1], v.INC)(_road_data(flat), DEFAULTS).verdict == v.UNRESOLVED
+    falling = _sweep("Figure 14", "lambda_max", (0.05, 0.1, 0.2), [1.1, 1.05, 1.0])
+    assert rc._road_trend("Figure 14", INDICES[:1], v.INC)(_road_data(falling), DEFAULTS).verdict == v.DIFFERS
+
+
+@pytest.mark.parametrize("levels, expected", [
+    ([1.2, 1.0, 1.1, 1.2], v.AGREES),  # minimum at μ 1.2, interior
+    ([1.0, 1.1, 1.2, 1.3], v.DIFFERS),  # minimum at the sweep's end
+    ([1.2, 1.1, 1.0, 1.2], v.DIFFERS)])  # interior, but at μ 1.3 and 1.2 decidedly above it
+def test_road_minimum_is_near_the_papers_order(levels, expected):
+    """The BA minimum claimed near μ = 1.2 (± 0.1): decided by the paired intervals."""
+    sweep = _sweep("Figure 13", "mu", (1.1, 1.2, 1.4, 1.5), levels)
+    judgement = rc._road_minimum(INDICES[:1])(_road_data(sweep), DEFAULTS)
+    assert judgement.verdict == expected, judgement.text
+
+
+# --- absolute values, the GA's goal, convergence ----------------------------------------------------------
+def test_absolute_values_within_the_papers_rounding_and_the_fit_target():
+    from fosusp_fmu.optimisation_report import PAPER_TABLE_4
+
+    def steady(factor: float, spread: float) -> RoadRun:
+        """A run at factor x the paper's RMS whose batches differ by ``spread`` (relative, alternating)."""
+        wobble = 1.0 + spread * np.resize([1.0, -1.0], 10)
+        ms = {n: (factor * getattr(PAPER_TABLE_4["SA-FOIB"], n)) ** 2 * wobble for n in INDICES}
+        return RoadRun(BatchRecord(ms), FREQUENCY, {}, np.zeros(1), {}, 0.0, NO_VALVE)
+
+    rule = rc._absolute("SA-FOIB", "SA-FOIB")
+    assert rule(_data(_study({"SA-FOIB": steady(1.0, 1e-6)})), DEFAULTS).verdict == v.AGREES
+    # 1 % above: beyond a narrow interval and the paper's rounding, within a wide one (batches 10 % apart)
+    assert rule(_data(_study({"SA-FOIB": steady(1.01, 1e-6)})), DEFAULTS).verdict == v.DIFFERS
+    assert rule(_data(_study({"SA-FOIB": steady(1.01, 0.1)})), DEFAULTS).verdict == v.AGREES
+    # the traditional suspension is linear: its exact RMS is read, and in a matched column it is the fit target
+    trad = rc._absolute("traditional", "traditional")
+    study = _study({"traditional": _run(1.0)})
+    assert "(exact)" in trad(_data(study), DEFAULTS).text
+    matched = DEFAULTS.__class__("matched", DEFAULTS.baseline, DEFAULTS.road)
+    assert trad(Data(None, None, {}, {"matched": study}, Tolerances(1e-6, 0.003, 0.1)), matched).verdict \
+        == v.FIT_TARGET
+
+
+@pytest.mark.parametrize("factor, expected", [(0.95, v.AGREES), (1.05, v.DIFFERS), (1.0, v.UNRESOLVED)])
+def test_the_gas_goal_is_judged_on_the_papers_design(factor, expected):
+    """BA and WDL of the paper's design against the unoptimised SA-FOIB and the traditional, paired."""
+    runs = {o: _run(1.0) for o in ("traditional", "SA-FOIB")}
+    runs[PAPER_DESIGN] = _run(factor ** 2, noise=1e-4 if factor != 1.0 else 1e-2)
+    runs[OUR_OPTIMUM] = _run(0.5)  # very different, never read
+    assert rc._goal(_data(_study(runs)), DEFAULTS).verdict == expected
+
+
+def _ga_study(bests, noise: float):
+    from types import SimpleNamespace
+
+    history = [SimpleNamespace(best=(b,)) for b in bests]
+    c = DEFAULTS
+    return DesignStudy(c, SimpleNamespace(history=history), {}, {}, {}, {}, Interval(0.0, -noise, noise), c.road)
+
+
+def test_convergence_at_the_papers_generation_within_the_noise():
+    """Converged at the paper's 18th generation: what the GA still gains after it is within J's noise."""
+    gen = rc.PAPER_GA_GENERATIONS
+    settles = [2.0 - 0.01 * min(k, gen - 1) for k in range(gen + 5)]  # best from the 18th (index 17) on
+    assert rc._convergence(_data(_ga_study(settles, 1e-3)), DEFAULTS).verdict == v.AGREES
+    keeps_going = [2.0 - 0.01 * k for k in range(gen + 5)]  # 0.04 gained after it, noise 0.001
+    assert rc._convergence(_data(_ga_study(keeps_going, 1e-3)), DEFAULTS).verdict == v.DIFFERS
+    short = rc._convergence(_data(_ga_study(settles[:8], 1e-3)), DEFAULTS)
+    assert short.verdict == v.NOT_REPRODUCIBLE and "fewer generations" in short.text
+
+
+# --- harmonic rules built from several sequences -------------------------------------------------------------
+def _tables(values):
+    return [_table(x) for x in values]
+
+
+@pytest.mark.parametrize("sa, expected", [
+    ((1.05, 1.02, 0.97, 0.95), v.AGREES),  # first larger, last smaller, no rise after the largest
+    ((1.05, 1.02, 1.0, 0.999), v.UNRESOLVED),  # the last not decidedly smaller (tolerance 0.3 %)
+    ((0.95, 1.02, 0.97, 0.99), v.IN_PART),  # first smaller and a rise after the largest; the last smaller
+    ((0.95, 0.97, 1.02, 1.05), v.DIFFERS)])  # first smaller, last larger
+def test_fig9_ba_high_peak_first_larger_then_smaller(monkeypatch, sa, expected):
+    """SA-FOIB over the P-FOIB of the same λmax (here all 1): ratios against the claimed larger-then-smaller."""
+    monkeypatch.setattr(hc, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
+    monkeypatch.setattr(hc, "_sa_over", lambda column, figure, values: _tables(sa))
+    monkeypatch.setattr(hc, "_passive_at", lambda column, figure, lam: _table(1.0))
+    judgement = hc._fig9_ba_high(_data(_study({}), 0.1), DEFAULTS)
+    assert judgement.verdict == expected, judgement.text
+
+
+@pytest.mark.parametrize("sa, expected, crossing", [
+    ((0.95, 0.99, 1.03, 1.06), v.AGREES, "it exceeds 1 from λmin 0.0333"),  # rising, larger at the end
+    ((0.95, 0.97, 0.98, 0.99), v.IN_PART, ""),  # rising, but smaller than the traditional at the end
+    ((1.06, 1.03, 0.99, 0.95), v.DIFFERS, "")])
+def test_fig10_ba_high_peak_against_the_traditional(monkeypatch, sa, expected, crossing):
+    grid = np.linspace(0.0, 0.08, len(sa))
+    monkeypatch.setattr(hc, "_grid", lambda figure: grid)
+    monkeypatch.setattr(hc, "_sa_over", lambda column, figure, values: _tables(sa))
+    monkeypatch.setattr(hc, "_passive_at", lambda column, figure, lam: _table(1.0))
+    judgement = hc._fig10_ba_high_vs_traditional(_data(_study({})), DEFAULTS)
+    assert judgement.verdict == expected, judgement.text
+    assert crossing in judgement.text
+
+
+def test_fig8_like_the_passive_compares_shapes(monkeypatch):
+    """The same shapes agree; one flat within its tolerance is not resolved; opposite shapes differ."""
+    tol = Tolerances(1e-4, 0.003, 0.1)
+    data = Data(None, None, {}, {}, tol)
+
+    def judged(sa, pf):
+        monkeypatch.setattr(hc, "_fig8", lambda d, c: _tables(sa))
+        monkeypatch.setattr(hc, "_fig3", lambda d, c: _tables(pf))
+        return hc._fig8_like_passive(data, DEFAULTS).verdict
+
+    assert judged((1.0, 0.9, 0.8), (1.0, 0.95, 0.9)) == v.AGREES
+    assert judged((1.0, 0.999, 0.998), (1.0, 0.95, 0.9)) == v.UNRESOLVED  # 0.2 % within the 0.3 % tolerance
+    assert judged((0.8, 0.9, 1.0), (1.0, 0.95, 0.9)) == v.DIFFERS
+
+
+def test_averaging_tolerance_is_the_largest_error_at_the_peaks():
+    """An FMU sweep 1 % above the averaging solution everywhere: |averaging / FMU - 1| = 1 - 1/1.01."""
+    from fosusp_fmu.reproduce.harmonic import CurveSet, gains, peaks_of
+    from fosusp_fmu.reproduce.settings import HARMONIC_FREQUENCIES
+    from fosusp_fmu.reproduce.tolerances import averaging_peak_tolerance
+    from fosusp_fmu.sweeps import FrequencyResponse
+
+    s = DEFAULTS.sa_foib
+    f = np.geomspace(0.5, 20.0, 36)
+    fmu = FrequencyResponse(s, f, {n: 1.01 * g for n, g in gains(s, f).items()}, {})
+    analytical = gains(s)
+    curve = CurveSet("x", s, analytical, peaks_of(HARMONIC_FREQUENCIES, analytical), fmu)
+    assert averaging_peak_tolerance([curve]) == pytest.approx(1.0 - 1.0 / 1.01, rel=1e-9)

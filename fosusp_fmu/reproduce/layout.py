@@ -22,14 +22,16 @@ from .harmonic import CurveSet, HarmonicFigure, HarmonicStudies, PeakFigure
 from .parameter_match import BOUNDS, CONTACT_RATIO, GRAVITY, MATCH_TOLERANCE, ParameterMatch
 from .random_road import RandomRoadStudy, exact_rms
 from .report import Report
-from .tolerances import Tolerances
 from .settings import CAPTIONS, CONFIDENCE, EXCERPT, HARMONIC_FREQUENCIES, ROAD_STEP, TRANSIENT, Settings
+from .tolerances import Tolerances
 
 SHORT = plots.INDEX_SHORT
 UNITS = {"body_acceleration": "m/s^2", "suspension_deflection": "m", "wheel_dynamic_load": "N"}
 GAIN_LABELS = {"body_acceleration": "|J_BA| [1/s^2]", "suspension_deflection": "|J_SDD| [-]",
                "wheel_dynamic_load": "|J_WDL| [N/m]"}
 RMS_LABELS = {n: f"RMS {SHORT[n]} [{UNITS[n]}]" for n in INDICES}
+TIME_LABELS = {n: f"{SHORT[n]} [{UNITS[n]}]" for n in INDICES}
+"""Axis labels of time series (the signals themselves, not their RMS)."""
 PSD_LABELS = {n: f"PSD {SHORT[n]} [({UNITS[n]})^2/Hz]" for n in INDICES}
 SYMBOL = {"mu": "μ", "lambda_max": "λmax", "lambda_min": "λmin", "frequency": "f"}
 SWEEP_HEADER = ("curve", "source", "frequency_hz", *(f"{n}_gain" for n in INDICES))
@@ -112,7 +114,7 @@ def ours_section(r: Report, match: ParameterMatch, h: HarmonicStudies) -> None:
            Curve("slow-flow amplitude", a.slow_flow_time, a.slow_flow_envelope, style="dashed", color="C3")]
     text = (f"Figure 7b (ours): start-up from rest at {r.n(a.slow_flow_frequency, 'g')} Hz, FMU time series and the "
             "slow-flow amplitude of the averaged equations.")
-    r.figure("fig07b_ours_slow_flow", partial(plots.index_figure, rows=[Row(env, "time [s]", RMS_LABELS)],
+    r.figure("fig07b_ours_slow_flow", partial(plots.index_figure, rows=[Row(env, "time [s]", TIME_LABELS)],
                                                title=text, vertical=True), text,
              ("time_s", *(f"fmu_{n}" for n in INDICES), *(f"slow_flow_amplitude_{n}" for n in INDICES)),
              [(t, *(a.fmu_time_series[n][k] for n in INDICES), *(a.slow_flow_envelope[n][k] for n in INDICES))
@@ -174,9 +176,8 @@ def parameter_match_section(r: Report, match: ParameterMatch) -> None:
 def claims_section(r: Report, claims: Sequence[cl.Claim], tolerances: Tolerances) -> None:
     r.heading("The paper's claims against our data")
     papers = [c for c in claims if not c.ours]
-    counted = [v for v in cl.VERDICTS]
-    counts = {v: sum(c.verdict == v for c in papers) for v in counted}
-    matched = {v: sum(c.verdict_matched == v for c in papers) for v in counted}
+    counts = {v: sum(c.verdict == v for c in papers) for v in cl.VERDICTS}
+    matched = {v: sum(c.verdict_matched == v for c in papers) for v in cl.VERDICTS}
 
     def listed(k: Dict[str, int]) -> str:
         return ", ".join(f"{r.n(n, 'd')} {v}" for v, n in k.items() if n)
@@ -512,7 +513,7 @@ def _time_and_psd(r: Report, studies: Dict[str, DesignStudy], settings: Settings
                 psd_rows += [(name, row, "exact", fk, *(exact[n][j] for n in INDICES)) for j, fk in enumerate(f)]
     text = (f"Figure 17: {r.n(EXCERPT, 'g')} s of the four suspensions' time series, the paper's design as the optimised "
             "one (solid: defaults, dashed: matched).")
-    r.figure("fig17_time_series", partial(plots.index_figure, rows=[Row(curves, "time [s]", RMS_LABELS)], title=text,
+    r.figure("fig17_time_series", partial(plots.index_figure, rows=[Row(curves, "time [s]", TIME_LABELS)], title=text,
                                           vertical=True), text, ("column", "suspension", "time_s", *INDICES), rows)
     text = (f"Figure 18: PSD of the four suspensions (the paper's design as the optimised one) on logarithmic axes, "
             f"Welch, {r.n(settings.psd_segment, 'g')} s "

@@ -23,9 +23,7 @@ from dataclasses import dataclass
 from typing import Dict, List, Tuple
 
 import numpy as np
-from scipy.optimize import least_squares
-
-from scipy.optimize import minimize
+from scipy.optimize import least_squares, minimize
 from scipy.stats import norm
 
 from ..analytical import lyapunov_rms
