@@ -228,19 +228,39 @@ def test_exact_peak_tolerance_is_the_refinement_error_of_the_peaks():
     assert 0.0 <= exact_peak_tolerance(passive_figures(QUICK)) < 1e-4
 
 
-def test_psd_tolerance_is_the_welch_error_against_the_exact_band_power():
-    """A run whose PSD is the exact one has no error; scaled by 1.2 in one band, the error is 20 %."""
+def test_psd_tolerance_is_the_welch_error_of_a_band_power_ratio():
+    """Two linear suspensions on one record whose PSDs are the exact ones: no error.  One scaled by 1.2 in one
+    band: the ratio is 20 % off.  Both scaled alike (the realisation's own departure from the road's spectrum,
+    which a ratio on one record cancels): no error again."""
     from fosusp_fmu.analytical import linear_gains
     from fosusp_fmu.reproduce.tolerances import psd_band_tolerance
 
-    s, road = DEFAULTS.traditional, DEFAULTS.road
+    road = DEFAULTS.road
     f = np.linspace(0.0, 25.0, 501)
-    exact = {n: np.abs(getattr(linear_gains(s, f), n)) ** 2 * road.psd(f) for n in INDICES}
-    run = RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, exact, np.zeros(1), {}, 0.0, NO_VALVE)
-    assert psd_band_tolerance([(s, road, run)], rc.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
-    scaled = {n: np.where(f >= 1.0, 1.2, 1.0) * exact[n] for n in INDICES}
-    run = RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, scaled, np.zeros(1), {}, 0.0, NO_VALVE)
-    assert psd_band_tolerance([(s, road, run)], rc.PSD_BANDS) == pytest.approx(0.2, rel=1e-9)
+
+    def triple(s, scale):
+        exact = {n: scale * np.abs(getattr(linear_gains(s, f), n)) ** 2 * road.psd(f) for n in INDICES}
+        return s, road, RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, exact, np.zeros(1), {}, 0.0, NO_VALVE)
+
+    a, b, high = DEFAULTS.traditional, DEFAULTS.p_foib, np.where(f >= 1.0, 1.2, 1.0)
+    assert psd_band_tolerance([[triple(a, 1.0), triple(b, 1.0)]], rc.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
+    assert psd_band_tolerance([[triple(a, high), triple(b, 1.0)]], rc.PSD_BANDS) == pytest.approx(0.2, rel=1e-9)
+    assert psd_band_tolerance([[triple(a, high), triple(b, high)]], rc.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
+    assert psd_band_tolerance([[triple(a, high)], [triple(b, 1.0)]], rc.PSD_BANDS) == 0.0  # two records: no pair
+
+
+def test_each_figure_uses_its_own_averaging_tolerance(monkeypatch):
+    """Figure 9's measured 0.01 % decides the 0.1 % fall that the largest tolerance (0.3 %) leaves open."""
+    tol = Tolerances(1e-6, 0.003, 0.1, {"Figure 9": 1e-4})
+    assert tol.averaging("Figure 9") == 1e-4 and tol.averaging("Figure 8") == 0.003 and tol.averaging() == 0.003
+    assert tol.peak(False, True, figure="Figure 9") == pytest.approx(1e-4 + 1e-6, rel=1e-12)
+    sa = (1.05, 1.02, 1.0, 0.999)
+    monkeypatch.setattr(hc, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
+    monkeypatch.setattr(hc, "_sa_over", lambda column, figure, values: _tables(sa))
+    monkeypatch.setattr(hc, "_passive_at", lambda column, figure, lam: _table(1.0))
+    judged = hc._fig9_ba_high(Data(None, None, {}, {}, tol), DEFAULTS)
+    assert judged.verdict == v.AGREES and judged.tolerance.startswith("0.0101 %"), judged
+    assert hc._fig9_ba_high(_data(_study({})), DEFAULTS).verdict == v.UNRESOLVED
 
 
 def test_points_the_paper_does_not_use_are_ours():

@@ -204,8 +204,11 @@ def test_claims_csv_carries_what_a_reader_needs_to_audit_a_verdict(report):
     ours = [r for r in rows if r["id"].startswith("O")]
     assert ours and all(r["comparator"] == OURS_TEXT for r in ours)
     assert all(r["verdict"] == v.DIFFERS for r in rows if r["rule"] == "paper consistency")
-    assert set(summary["tolerances"]) == {"exact_peak", "averaging_peak", "psd_band"}
-    assert all(x >= 0.0 for x in summary["tolerances"].values())
+    tolerances = summary["tolerances"]
+    assert set(tolerances) == {"exact_peak", "averaging_peak", "averaging_peak_by_figure", "psd_band"}
+    assert set(tolerances["averaging_peak_by_figure"]) == {"Figure 7", "Figure 8", "Figure 9", "Figure 10"}
+    assert tolerances["averaging_peak"] == max(tolerances["averaging_peak_by_figure"].values())
+    assert all(tolerances[k] >= 0.0 for k in ("exact_peak", "averaging_peak", "psd_band"))
 
 
 def test_verdict_counts_in_the_report_are_those_of_the_table(report):

@@ -84,8 +84,8 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
         design[c.name] = clock.run(f"robustness: {c.name}, Table 4",
                                    lambda c=c: design_study(c, settings, runs, workers, progress, with_ga=False),
                                    progress)
-    linear = [(s.suspensions[n], s.validation_road, s.runs[n]) for s in design.values() for n in s.runs
-              if s.suspensions[n].is_linear]
+    linear = [[(s.suspensions[n], s.validation_road, s.runs[n]) for n in s.runs if s.suspensions[n].is_linear]
+              for s in design.values()]
     tolerances = measure(harmonic, linear, cl.PSD_BANDS)
     claims = clock.run("claims", lambda: cl.build_claims(cl.Data(settings, harmonic, road, design, tolerances),
                                                          columns, family, second_road), progress)

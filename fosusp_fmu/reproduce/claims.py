@@ -9,7 +9,8 @@ rules:
 * Trends of harmonic resonance peaks (exact P-FOIB response, averaging SA-FOIB) are classified as
   decreasing, increasing, falls then rises, rises then falls, flat or non-monotone, rises and falls
   (between any two points) within the tolerance of the method counting as none: the exact peaks' grid
-  error for a P-FOIB, the averaging method's error against the FMU at the peaks for an SA-FOIB.  A
+  error for a P-FOIB, the averaging method's error against the FMU at the peaks of the claim's figure
+  for an SA-FOIB.  A
   claimed trend agrees when the shape is the claimed one; it is not resolved when the shape is the
   claimed one with some changes within the tolerance (flat, or a valley whose rise is not resolved), and
   differs otherwise.  A comparison between suspensions decides each peak ratio beyond 1 plus or minus the
@@ -28,8 +29,8 @@ rules:
 * Claims about the paper's optimised SA-FOIB are judged on the paper's design (c = 1408.8 N s/m,
   λmax = 0.0407, λmin = 0.0123, μ = 1.79) run in our model; our GA optimum, found under our reading of the
   objective, has its own rows, labelled as ours.
-* The PSD claim compares band powers beyond 1 plus or minus the PSD tolerance (the Welch estimate's error
-  against the exact band power of the linear suspensions).
+* The PSD claim compares band-power ratios of two suspensions on one record beyond 1 plus or minus the
+  PSD tolerance (the error of that ratio for the linear suspensions, Welch against exact).
 * The averaging claim agrees when the averaging first harmonic is within the averaging tolerance of the
   FMU's at every sweep frequency.
 * Grid points the paper does not use (a ratio beyond the largest of its captions, a valve that no longer

@@ -63,8 +63,8 @@ def _seq(tables: Sequence[hs.PeakTable], index: str, band: str) -> List[float]:
     return [_peak(t, index, band) for t in tables]
 
 
-def _method(exact: bool) -> str:
-    return "exact peaks' grid error" if exact else "averaging against the FMU at the peaks"
+def _method(exact: bool, figure: str = "") -> str:
+    return "exact peaks' grid error" if exact else f"averaging against the FMU at the peaks of {figure}"
 
 
 def _trend(tables: Sequence[hs.PeakTable], series: Sequence[Tuple[str, str]], claimed: str, tolerance: float,
@@ -97,6 +97,10 @@ def _compare(pairs: Sequence[Tuple[str, hs.PeakTable, hs.PeakTable]], series: Se
     return Judgement(text, v.of_signs(signs, wanted), f"{pct(tolerance)} ({method})")
 
 
+SUMMARY_FIGURE = "Figure 9"
+"""The harmonic summary's unoptimised SA-FOIB (λmax 0.1, λmin 0, μ 1.7) is Figure 9's λmax = 0.1 curve: its
+averaging tolerance is that figure's."""
+SUMMARY_METHOD = f"averaging ({SUMMARY_FIGURE}) and exact peaks"
 ALL_BANDS = [(n, b) for n in INDICES for b in BANDS]
 LOW3 = [(n, "low") for n in INDICES]
 HIGH3 = [(n, "high") for n in INDICES]
@@ -159,7 +163,8 @@ def _fractional_vs_integer(tables: Sequence[hs.PeakTable], mus: Sequence[float],
 def _sa_trend(figure: str, series, claimed) -> Rule:
     def rule(d: Data, c: ModelColumn) -> Judgement:
         values = _grid(figure) if figure != "Figure 8" else d.settings.mu_values
-        return _trend(_sa_over(c, figure, values), series, claimed, d.tolerances.averaging_peak, _method(False))
+        return _trend(_sa_over(c, figure, values), series, claimed, d.tolerances.averaging(figure),
+                      _method(False, figure))
     return rule
 
 
@@ -169,14 +174,15 @@ def _sa_against(figure: str, reference: Callable[[ModelColumn, float], hs.PeakTa
         values = CAPTIONS[figure].values
         label = "λmax" if figure == "Figure 9" else "λmin"
         pairs = [(f"{label} {x:g}", t, reference(c, x)) for x, t in zip(values, _sa_over(c, figure, values))]
-        return _compare(pairs, series, claimed, d.tolerances.peak(False, True), "averaging and exact peaks")
+        return _compare(pairs, series, claimed, d.tolerances.peak(False, True, figure=figure),
+                        f"averaging ({figure}) and exact peaks")
     return rule
 
 
 def _fig8_like_passive(d: Data, c: ModelColumn) -> Judgement:
     """Figure 8's shapes over μ against Figure 3's (the P-FOIB) for each index and band."""
     sa, pf = _fig8(d, c), _fig3(d, c)
-    tol_sa, tol_p = d.tolerances.averaging_peak, d.tolerances.exact_peak
+    tol_sa, tol_p = d.tolerances.averaging("Figure 8"), d.tolerances.exact_peak
     signs, parts = [], []
     for n, b in ALL_BANDS:
         a, p = shape(_seq(sa, n, b), tol_sa), shape(_seq(pf, n, b), tol_p)
@@ -188,7 +194,7 @@ def _fig8_like_passive(d: Data, c: ModelColumn) -> Judgement:
 
 def _fig9_ba_high(d: Data, column: ModelColumn) -> Judgement:
     grid = _grid("Figure 9")
-    tol = d.tolerances.peak(False, True)
+    tol = d.tolerances.peak(False, True, figure="Figure 9")
     ratios = [_peak(t, INDICES[0], "high") / _peak(_passive_at(column, "Figure 9", x), INDICES[0], "high")
               for x, t in zip(grid, _sa_over(column, "Figure 9", grid))]
     after_peak = np.array(ratios[int(np.argmax(ratios)):])
@@ -196,13 +202,13 @@ def _fig9_ba_high(d: Data, column: ModelColumn) -> Judgement:
              -1 if _largest_rise(after_peak) > tol else (1 if after_peak.size > 1 else 0)]
     return Judgement(f"SA-FOIB / P-FOIB BA high-peak ratio over λmax {grid[0]:g}-{grid[-1]:g}: {fmt(ratios)} "
                      "(first larger, last smaller, no rise after the largest)", v.of_signs(signs, [1, 1, 1]),
-                     f"{pct(tol)} (averaging and exact peaks)")
+                     f"{pct(tol)} (averaging (Figure 9) and exact peaks)")
 
 
 def _fig10_ba_high_vs_traditional(d: Data, column: ModelColumn) -> Judgement:
     """BA high peak of the SA-FOIB over the traditional one as λmin grows: rising, and larger at the end."""
     grid = _grid("Figure 10")
-    tol = d.tolerances.peak(False, True)
+    tol = d.tolerances.peak(False, True, figure="Figure 10")
     trad = _peak(_passive_at(column, "Figure 10", 0.0), INDICES[0], "high")
     ratios = np.array([_peak(t, INDICES[0], "high") / trad for t in _sa_over(column, "Figure 10", grid)])
     found = shape(ratios, tol)
@@ -211,7 +217,8 @@ def _fig10_ba_high_vs_traditional(d: Data, column: ModelColumn) -> Judgement:
              and np.all(np.diff(ratios) > 0) else "")
     verdict = v.combine([v.of_shapes([found], INC), v.of_signs([v.decide(ratios[-1] - 1.0, tol)], [1])])
     return Judgement(f"SA-FOIB / traditional BA high-peak ratio over λmin {grid[0]:g}-{grid[-1]:g}: {fmt(ratios)} "
-                     f"({found}){cross} [paper: increasing, larger]", verdict, f"{pct(tol)} (averaging and exact peaks)")
+                     f"({found}){cross} [paper: increasing, larger]", verdict,
+                     f"{pct(tol)} (averaging (Figure 10) and exact peaks)")
 
 
 def _averaging(d: Data, column: ModelColumn) -> Optional[Judgement]:
@@ -256,8 +263,8 @@ def rules() -> List[Tuple[str, str, str, Rule]]:
          _sa_trend("Figure 8", LOW3, DEC)),
         ("Figure 8", "compared with the SA-IOIB suspension, the SA-FOIB suspension obtains smaller high-frequency "
          "resonance peaks and slightly larger low-frequency resonance peaks", "comparison",
-         lambda d, c: _fractional_vs_integer(_fig8(d, c), d.settings.mu_values, 2 * d.tolerances.averaging_peak,
-                                             _method(False))),
+         lambda d, c: _fractional_vs_integer(_fig8(d, c), d.settings.mu_values, 2 * d.tolerances.averaging("Figure 8"),
+                                             _method(False, "Figure 8"))),
         ("Figure 8", "the changing trend is similar to the passive one", "trend comparison", _fig8_like_passive),
         ("Figures 9 and 11", "with the increase of λmax, the high-frequency resonance peak of the vehicle body "
          "acceleration first decreases and then increases", "trend",
@@ -297,14 +304,14 @@ def rules() -> List[Tuple[str, str, str, Rule]]:
          "of the three dynamic performance indices are smaller", "comparison",
          lambda d, c: _compare([("P-FOIB λ 0.1", hs.switching_peaks(c.sa_foib, "mu", [1.7])[0],
                                  hs.passive_peaks(c.sa_foib, "mu", [1.7])[0])], HIGH3, {k: -1 for k in HIGH3},
-                               d.tolerances.peak(False, True), "averaging and exact peaks")),
+                               d.tolerances.peak(False, True, figure=SUMMARY_FIGURE), SUMMARY_METHOD)),
         ("Harmonic summary", "and can also obtain a better dynamic performance than the passive traditional "
          "two-element suspension, where both the low-frequency and high-frequency resonance peaks of the three "
          "dynamic performance indices are smaller", "comparison",
          lambda d, c: _compare([("traditional", hs.switching_peaks(c.sa_foib, "mu", [1.7])[0],
                                  hs.passive_peaks(c.traditional.with_(mu=1.7), "mu", [1.7])[0])], ALL_BANDS,
-                               {k: -1 for k in ALL_BANDS}, d.tolerances.peak(False, True),
-                               "averaging and exact peaks")),
+                               {k: -1 for k in ALL_BANDS}, d.tolerances.peak(False, True, figure=SUMMARY_FIGURE),
+                               SUMMARY_METHOD)),
     ]
 
 
@@ -314,7 +321,7 @@ def fmu_trend(d: Data, figure: str, series, claimed: str) -> Tuple[str, str]:
     tables = [c.fmu_peaks for c in fig.curves]
     if any(t[n] is None for t in tables for n, _ in series):
         return "FMU sweep too coarse for two peaks", v.NOT_REPRODUCIBLE
-    j = _trend(tables, series, claimed, d.tolerances.averaging_peak, _method(False))
+    j = _trend(tables, series, claimed, d.tolerances.averaging(figure), _method(False, figure))
     return j.text, j.verdict
 
 

@@ -201,10 +201,11 @@ def claims_section(r: Report, claims: Sequence[cl.Claim], tolerances: Tolerances
     r.paragraph(
         "Tolerances, measured on this run: exact peaks", f"{r.n(100 * tolerances.exact_peak, '.2g')} % (the",
         "refined peaks on our frequency grid against a grid four times as fine), averaging peaks",
-        f"{r.n(100 * tolerances.averaging_peak, '.3g')} % (the averaging solution against the FMU's first harmonic",
-        "at the sweep frequencies around each peak, default parameters; the matched column uses the same value),",
-        f"PSD band powers {r.n(100 * tolerances.psd_band, '.3g')} % (the Welch estimate against the exact band",
-        "power of the linear suspensions); random-road differences by their paired intervals; the averaging",
+        ", ".join(f"{figure} {r.n(100 * x, '.3g')} %" for figure, x in tolerances.averaging_by_figure.items()),
+        "(the averaging solution against the FMU's first harmonic at the sweep frequencies around each peak, over",
+        "the figure's curves, default parameters; the matched column uses the same values), PSD band-power ratios",
+        f"{r.n(100 * tolerances.psd_band, '.3g')} % (two linear suspensions' Welch band powers on one record, their",
+        "ratio against the exact ratio); random-road differences by their paired intervals; the averaging",
         f"claim's criterion {r.n(100 * cl.AVERAGING_TOLERANCE, 'g')} %; 'near' ± {r.n(cl.NEAR, 'g')} in μ; PSD bands",
         f"{r.n(cl.LOW_BAND[0], 'g')}-{r.n(cl.LOW_BAND[1], 'g')} Hz and {r.n(cl.HIGH_BAND[0], 'g')}-"
         f"{r.n(cl.HIGH_BAND[1], 'g')} Hz.")

@@ -260,7 +260,8 @@ def _psd_bands(design: str) -> Rule:
                 wanted += [sign] * len(ratios[band])
             parts.append(f"{SHORT[n]} power ratio below 1 Hz {fmt(ratios[LOW_BAND])}, above {fmt(ratios[HIGH_BAND])}")
         return Judgement("; ".join(parts) + f" ({design} against " + ", ".join(OTHER_THREE) + ")",
-                         v.of_signs(signs, wanted), f"{pct(tol)} (Welch against the exact band power)")
+                         v.of_signs(signs, wanted),
+                         f"{pct(tol)} (Welch band-power ratio of two linear suspensions on one record against the exact)")
     return rule
 
 

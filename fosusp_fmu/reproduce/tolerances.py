@@ -4,13 +4,17 @@
   report's frequency grid against those on a grid :data:`REFINE` times as fine, largest relative
   difference over the P-FOIB curves of Figures 2-3.
 * **Averaging peaks** (switching suspensions): the averaging solution against the FMU's first harmonic
-  at the sweep frequencies bracketing each averaging peak, largest relative difference over every
-  SA-FOIB curve the FMU swept (Figures 7-10, default parameters).  Between two averaging peaks, or an
-  averaging and an exact peak, a relative difference within this is not resolved.  The same tolerance
+  at the sweep frequencies bracketing each averaging peak, largest relative difference over the
+  SA-FOIB curves the FMU swept in each figure (Figures 7-10, default parameters).  A claim about a
+  figure uses that figure's value (the method's error grows with the fractional order and the
+  inertance, so one figure's worst curve does not set another's); between two averaging peaks, or an
+  averaging and an exact peak, a relative difference within it is not resolved.  The same tolerance
   serves the FMU's own peaks in the evidence: it is the level at which the two methods agree.
-* **PSD band power**: the Welch estimate of a linear suspension's band power against its exact band
-  power (the exact PSD integrated over the same bins), largest relative difference over the linear
-  suspensions of the design studies and both bands.
+* **PSD band power ratio**: the claim compares two suspensions' band powers on one record, so the
+  error that matters is that of their ratio, in which the realisation's own departure from the road's
+  spectrum cancels.  It is measured on the pairs of linear suspensions run on one record: their Welch
+  band-power ratio against the exact one (the exact PSDs integrated over the same bins), largest
+  relative difference over the design studies' records, the pairs and both bands.
 * **Random-road values** carry their batch-means intervals, and differences their paired intervals
   (:mod:`.uncertainty`); a linear pair is compared by its exact values.  The paper prints its
   percentages to 0.01 and its RMS values to the decimals of :data:`PRINTED_DECIMALS`:
@@ -18,8 +22,9 @@
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Dict, Iterable, Sequence, Tuple
+from dataclasses import dataclass, field
+from itertools import combinations
+from typing import Dict, Iterable, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -44,18 +49,26 @@ def paper_rounding(index: str, value: float) -> float:
 
 @dataclass(frozen=True)
 class Tolerances:
-    """The measured tolerances (relative, [-]) of one report."""
+    """The measured tolerances (relative, [-]) of one report: ``averaging_peak`` is the largest over the
+    figures, ``averaging_by_figure`` each figure's (a figure not in it takes the largest)."""
 
     exact_peak: float
     averaging_peak: float
     psd_band: float
+    averaging_by_figure: Mapping[str, float] = field(default_factory=dict)
 
-    def peak(self, *linear: bool) -> float:
-        """Tolerance of a difference between peaks from these methods (True: exact, False: averaging)."""
-        return sum(self.exact_peak if e else self.averaging_peak for e in linear)
+    def averaging(self, figure: Optional[str] = None) -> float:
+        """The averaging tolerance of one figure's curves (the largest when ``figure`` is None or unmeasured)."""
+        return self.averaging_by_figure.get(figure, self.averaging_peak)
 
-    def describe(self) -> Dict[str, float]:
-        return {"exact_peak": self.exact_peak, "averaging_peak": self.averaging_peak, "psd_band": self.psd_band}
+    def peak(self, *linear: bool, figure: Optional[str] = None) -> float:
+        """Tolerance of a difference between peaks from these methods (True: exact, False: averaging, the
+        averaging term that of ``figure``)."""
+        return sum(self.exact_peak if e else self.averaging(figure) for e in linear)
+
+    def describe(self) -> Dict[str, object]:
+        return {"exact_peak": self.exact_peak, "averaging_peak": self.averaging_peak,
+                "averaging_peak_by_figure": dict(self.averaging_by_figure), "psd_band": self.psd_band}
 
 
 def _peak_values(table: hs.PeakTable) -> np.ndarray:
@@ -96,24 +109,36 @@ def band_power(run: RoadRun, index: str, band: Tuple[float, float]) -> float:
     return float(np.trapezoid(run.psd[index][inside], f[inside]))
 
 
-def psd_band_tolerance(linear_runs: Iterable[Tuple[object, object, RoadRun]],
+def _band_powers(s, road, run: RoadRun, bands) -> Dict[Tuple[str, Tuple[float, float]], Tuple[float, float]]:
+    """(index, band) -> (Welch band power, exact band power) of one linear suspension's run."""
+    f = run.psd_frequency
+    gains = linear_gains(s, f)
+    out = {}
+    for n in INDICES:
+        exact = np.abs(getattr(gains, n)) ** 2 * road.psd(f)
+        for lo, hi in bands:
+            inside = (f >= lo) & (f < hi)
+            out[(n, (lo, hi))] = band_power(run, n, (lo, hi)), float(np.trapezoid(exact[inside], f[inside]))
+    return out
+
+
+def psd_band_tolerance(records: Iterable[Sequence[Tuple[object, object, RoadRun]]],
                        bands: Sequence[Tuple[float, float]]) -> float:
-    """Largest |Welch / exact - 1| of the band powers of (suspension, road, run) triples of linear suspensions."""
+    """Largest |(Welch_a / Welch_b) / (exact_a / exact_b) - 1| over the pairs (a, b) of linear suspensions
+    of each record (a sequence of (suspension, road, run) triples run on one road realisation)."""
     worst = 0.0
-    for s, road, run in linear_runs:
-        f = run.psd_frequency
-        gains = linear_gains(s, f)
-        for n in INDICES:
-            exact = np.abs(getattr(gains, n)) ** 2 * road.psd(f)
-            for lo, hi in bands:
-                inside = (f >= lo) & (f < hi)
-                worst = max(worst, abs(band_power(run, n, (lo, hi)) / float(np.trapezoid(exact[inside], f[inside]))
-                                       - 1.0))
+    for triples in records:
+        powers = [_band_powers(*t, bands) for t in triples]
+        for a, b in combinations(powers, 2):
+            for key in a:
+                welch, exact = a[key][0] / b[key][0], a[key][1] / b[key][1]
+                worst = max(worst, abs(welch / exact - 1.0))
     return worst
 
 
-def measure(harmonic: hs.HarmonicStudies, linear_runs, bands) -> Tolerances:
-    """Every tolerance of the report from its studies."""
-    swept = [harmonic.averaging.curve] + [cs for fig in harmonic.switching for cs in fig.curves]
-    return Tolerances(exact_peak_tolerance(harmonic.passive), averaging_peak_tolerance(swept),
-                      psd_band_tolerance(linear_runs, bands))
+def measure(harmonic: hs.HarmonicStudies, linear_records, bands) -> Tolerances:
+    """Every tolerance of the report from its studies (``linear_records``: see :func:`psd_band_tolerance`)."""
+    swept = {"Figure 7": [harmonic.averaging.curve], **{fig.figure: fig.curves for fig in harmonic.switching}}
+    by_figure = {figure: averaging_peak_tolerance(curves) for figure, curves in swept.items()}
+    return Tolerances(exact_peak_tolerance(harmonic.passive), max(by_figure.values()),
+                      psd_band_tolerance(linear_records, bands), by_figure)
