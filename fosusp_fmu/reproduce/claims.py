@@ -10,10 +10,9 @@ rules:
   decreasing, increasing, falls then rises, rises then falls, flat or non-monotone, rises and falls
   (between any two points) within the tolerance of the method counting as none: the exact peaks' grid
   error for a P-FOIB, the averaging method's error against the FMU at the peaks of the claim's figure
-  for an SA-FOIB.  A
-  claimed trend agrees when the shape is the claimed one; it is not resolved when the shape is the
-  claimed one with some changes within the tolerance (flat, or a valley whose rise is not resolved), and
-  differs otherwise.  A comparison between suspensions decides each peak ratio beyond 1 plus or minus the
+  for an SA-FOIB.  A claimed trend agrees when the shape is the claimed one; it is not resolved when the
+  shape is the claimed one with some changes within the tolerance (flat, or a valley whose rise is not
+  resolved), and differs otherwise.  A comparison between suspensions decides each peak ratio beyond 1 plus or minus the
   sum of the two methods' tolerances.
 * Random-road comparisons are paired (common random numbers): two runs on the same road realisation
   differ when the paired interval of their batch mean squares excludes zero; two linear suspensions are
@@ -31,7 +30,7 @@ rules:
   objective, has its own rows, labelled as ours.
 * The PSD claim compares band-power ratios of two suspensions on one record beyond 1 plus or minus the
   PSD tolerance (the error of that ratio for the linear suspensions, Welch against exact).
-* The averaging claim agrees when the averaging first harmonic is within the averaging tolerance of the
+* The averaging claim agrees when the averaging first harmonic is within its stated criterion of the
   FMU's at every sweep frequency.
 * Grid points the paper does not use (a ratio beyond the largest of its captions, a valve that no longer
   switches) are ours: a verdict is judged without them, and the text says when they would change it.

@@ -274,7 +274,8 @@ def _goal(d: Data, column: ModelColumn) -> Judgement:
         for n in goal:
             ci, _ = _change(study, PAPER_DESIGN, ref, n)
             signs.append(ci.sign())
-            parts.append(f"{SHORT[n]} {100 * ci.value:+.2f} % against {ref} (paper {_paper_change('GA optimum', ref, n):+.2f} %)")
+            parts.append(f"{SHORT[n]} against {ref} {100 * ci.value:+.2f} % [{100 * ci.low:+.2f}, {100 * ci.high:+.2f}] "
+                         f"(paper {_paper_change('GA optimum', ref, n):+.2f} %)")
     return Judgement("paper's design: " + ", ".join(parts), v.of_signs(signs, [-1] * len(signs)), PAIRED_TEXT)
 
 
