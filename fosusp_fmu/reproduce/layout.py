@@ -31,7 +31,7 @@ GAIN_LABELS = {"body_acceleration": "|J_BA| [1/s^2]", "suspension_deflection": "
                "wheel_dynamic_load": "|J_WDL| [N/m]"}
 RMS_LABELS = {n: f"RMS {SHORT[n]} [{UNITS[n]}]" for n in INDICES}
 TIME_LABELS = {n: f"{SHORT[n]} [{UNITS[n]}]" for n in INDICES}
-"""Axis labels of time series (the signals themselves, not their RMS)."""
+"""Y labels of time series (instantaneous values, not RMS)."""
 PSD_LABELS = {n: f"PSD {SHORT[n]} [({UNITS[n]})^2/Hz]" for n in INDICES}
 SYMBOL = {"mu": "μ", "lambda_max": "λmax", "lambda_min": "λmin", "frequency": "f"}
 SWEEP_HEADER = ("curve", "source", "frequency_hz", *(f"{n}_gain" for n in INDICES))
