@@ -538,13 +538,20 @@ N_PROPERTY_STEPS = 50
 @example(values={**Suspension().as_dict(), "valve_time_constant": 0.0, "internal_step": 0.01, "fractional_memory": 0, "control": 0,
                  "memory_tolerance": 1e-3, "memory_horizon": 1.0, "mu": 1.0 + 1e-6, "m1": 1e6, "m2": 1e-3,
                  "k1": 1e9, "kt": 1e9, "c": 1e7, "lambda_max": 10.0, "lambda_min": 10.0})
+@example(values={**Suspension().as_dict(), "valve_time_constant": 0.0, "internal_step": 0.01, "fractional_memory": 0,
+                 "control": 0, "memory_tolerance": 1e-14, "memory_horizon": 1.0, "mu": 1.0 + 1e-6, "m1": 1e-3,
+                 "m2": 1e-3, "k1": 0.0, "kt": 1e9, "c": 0.0, "lambda_max": 1.0, "lambda_min": 1.0})
 def test_every_parameter_set_is_refused_with_a_message_or_runs_finite(session, values):
     """Refused sets name a refused parameter with its value and what is allowed; accepted sets run.
 
     Accepted sets run 50 communication steps of min(1 ms, 20 internal steps), the road a 1 cm, 5 Hz
     sine held at the step midpoints: no step may be refused, every output must be finite and the
-    displacements under 1 m (a passive car moved 50 ms by a 1 cm road cannot go further; the unstable
-    cases this test found, before the table had its present bounds, reached 1e26 m).
+    displacements under 1000 m.  The unstable cases this test found, before the table had its present
+    bounds, grew exponentially to 1e26 m.  A held (staircase) road does put real energy into extreme sets:
+    each jump delta of the input stretches the tyre at once, changing its energy by kt delta (delta/2 - (x2 -
+    x0)), up to about 50 J per step for kt = 1e9 N/m and delta = 0.3 mm; with a 1 g body and wheel, no spring and
+    no damper (the last example) the body takes that up and moves 77 m in 50 ms (the fast and the exact memory
+    agree to 1e-11).  So the bound separates exponential growth from energy input, not large motion from small.
     """
     bad = refused_parameters(values)
     event("refused" if bad else "accepted")
@@ -571,7 +578,7 @@ def test_every_parameter_set_is_refused_with_a_message_or_runs_finite(session, v
                                      f"{session.log}") from None
             row = fmu.getReal(outs)
             assert all(math.isfinite(v) for v in row), (values, k, dict(zip(REAL_OUTPUTS, row)))
-            assert abs(row[3]) < 1.0 and abs(row[4]) < 1.0, (values, k, dict(zip(REAL_OUTPUTS, row)))
+            assert abs(row[3]) < 1e3 and abs(row[4]) < 1e3, (values, k, dict(zip(REAL_OUTPUTS, row)))
     finally:
         fmu.terminate()
         session.free(fmu)
