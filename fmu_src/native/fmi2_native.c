@@ -1,0 +1,876 @@
+/* FMI 2.0 co-simulation glue of the native FMU: the state machine, the argument checks, logging, value
+   references and the FMU state, around the model core (model.h).  No physics here.
+
+   Value references follow the core's tables, as the pythonfmu FMU registers its variables: the
+   parameters 0..P-1 in table order, the input x0 at P, the outputs P+1.. in table order (the Real ones
+   first).  The build passes the model's GUID as FOSUSP_NATIVE_GUID; it is the one in the
+   modelDescription.xml it writes.
+
+   The FMI 2.0 co-simulation state machine, as kept here:
+     instantiated --fmi2EnterInitializationMode--> initialisation --fmi2ExitInitializationMode--> stepping
+     stepping --fmi2Terminate--> terminated;  any fmi2Error --> error;  fmi2Reset --> instantiated.
+   A step the model refuses (fmi2Discard: the input, the step size, the current time, a divergence) leaves
+   the state as it was, so the instance stays in stepping and the step may be retried.  In the error state
+   only the getters, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance are accepted.
+
+   Every refusal is logged, whatever loggingOn says, with the category of its status (logStatusDiscard,
+   logStatusError); messages are escaped for printf-style loggers (% as %%, # as ##). */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "model.h"
+
+#ifndef FOSUSP_NATIVE_GUID
+#error "the build defines FOSUSP_NATIVE_GUID, the GUID of the modelDescription.xml it writes"
+#endif
+
+typedef enum { INSTANTIATED, INITIALISATION, STEPPING, TERMINATED, ERROR } Mode;
+
+static const char *const MODE_NAMES[] = {"instantiated", "initialisation mode", "stepping (initialised)",
+                                         "terminated", "error"};
+
+/* the modes in which a function is accepted (a bit per Mode) */
+#define IN(mode) (1u << (mode))
+#define ANY_BUT_ERROR (IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED))
+#define ANY (ANY_BUT_ERROR | IN(ERROR))
+#define GETTERS (IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED) | IN(ERROR))
+
+/* The phase a serialised state records (shared with the pythonfmu FMU): not initialised yet,
+   initialised (stepping), terminated. */
+enum { PHASE_NOT_INITIALISED = 0, PHASE_INITIALISED = 1, PHASE_TERMINATED = 2 };
+
+/* log categories, as modelDescription.xml declares them */
+static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError",
+                                         "logStatusFatal", "logAll"};
+#define N_CATEGORIES (sizeof CATEGORIES / sizeof CATEGORIES[0])
+
+typedef struct {
+    char *name;
+    char *resources;                  /* the decoded resource folder (unused by the model), or NULL */
+    fmi2CallbackFunctions callbacks;
+    int logging;
+    Mode mode;
+    int n_parameters, n_outputs, n_real_outputs;
+    double *parameters;               /* as set, table order (Integer ones as whole doubles) */
+    double x0;
+    double start_time;
+    FosuspModel *model;               /* NULL until fmi2ExitInitializationMode */
+    int outputs_current;              /* reals/integers hold the outputs of the present state and input */
+    double *reals;
+    int *integers;
+    char message[FOSUSP_MESSAGE_SIZE];
+} Instance;
+
+/* a saved FMU state: the core's serialised bytes (one format for memory and for disk) */
+typedef struct {
+    size_t size;
+    unsigned char *bytes;
+} SavedState;
+
+/* --- logging ------------------------------------------------------------------------------------ */
+
+static void log_message(const Instance *inst, fmi2Status status, const char *format, ...)
+{
+    char text[2 * FOSUSP_MESSAGE_SIZE], escaped[4 * FOSUSP_MESSAGE_SIZE + 1];
+    const char *category = status == fmi2OK ? "logAll" : status == fmi2Warning ? "logStatusWarning"
+                         : status == fmi2Discard ? "logStatusDiscard" : status == fmi2Error ? "logStatusError"
+                         : "logStatusFatal";
+    size_t i, j = 0;
+    va_list args;
+    if (inst->callbacks.logger == NULL || (status == fmi2OK && !inst->logging))
+        return;
+    va_start(args, format);
+    vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    for (i = 0; text[i] != '\0' && j + 2 < sizeof escaped; i++) {
+        if (text[i] == '%' || text[i] == '#')
+            escaped[j++] = text[i];
+        escaped[j++] = text[i];
+    }
+    escaped[j] = '\0';
+    inst->callbacks.logger(inst->callbacks.componentEnvironment, inst->name, status, category, escaped);
+}
+
+/* fmi2Error: logged, and the instance enters the error state */
+static fmi2Status fail(Instance *inst, const char *format, const char *text)
+{
+    log_message(inst, fmi2Error, format, text);
+    inst->mode = ERROR;
+    return fmi2Error;
+}
+
+static int allowed(Instance *inst, unsigned modes, const char *function)
+{
+    if (modes & IN(inst->mode))
+        return 1;
+    log_message(inst, fmi2Error, "%s is not allowed in the state %s (FMI 2.0 co-simulation state machine)",
+                function, MODE_NAMES[inst->mode]);
+    if (inst->mode != ERROR)
+        inst->mode = ERROR;
+    return 0;
+}
+
+/* --- variables ---------------------------------------------------------------------------------- */
+
+enum { KIND_PARAMETER, KIND_INPUT, KIND_OUTPUT, KIND_UNKNOWN };
+
+static int kind_of(const Instance *inst, fmi2ValueReference vr, int *index)
+{
+    if (vr < (fmi2ValueReference)inst->n_parameters) {
+        *index = (int)vr;
+        return KIND_PARAMETER;
+    }
+    if (vr == (fmi2ValueReference)inst->n_parameters) {
+        *index = 0;
+        return KIND_INPUT;
+    }
+    if (vr <= (fmi2ValueReference)(inst->n_parameters + inst->n_outputs)) {
+        *index = (int)vr - inst->n_parameters - 1;
+        return KIND_OUTPUT;
+    }
+    return KIND_UNKNOWN;
+}
+
+static const char *name_of(const Instance *inst, fmi2ValueReference vr)
+{
+    int i;
+    switch (kind_of(inst, vr, &i)) {
+    case KIND_PARAMETER: return fosusp_parameter(i)->name;
+    case KIND_INPUT: return "x0";
+    case KIND_OUTPUT: return fosusp_output(i)->name;
+    default: return "?";
+    }
+}
+
+static int type_of(const Instance *inst, fmi2ValueReference vr)
+{
+    int i;
+    switch (kind_of(inst, vr, &i)) {
+    case KIND_PARAMETER: return fosusp_parameter(i)->type;
+    case KIND_INPUT: return FOSUSP_REAL;
+    case KIND_OUTPUT: return fosusp_output(i)->type;
+    default: return -1;
+    }
+}
+
+/* Checks the references of a get or set of the given type (FOSUSP_REAL, FOSUSP_INTEGER, or -1 for the
+   Boolean and String functions, which no variable has); logs and returns 0 on the first bad one. */
+static int check_references(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr,
+                            const void *values, int type, const char *type_name)
+{
+    size_t k;
+    int last = inst->n_parameters + inst->n_outputs;
+    if (nvr > 0 && (vr == NULL || values == NULL)) {
+        log_message(inst, fmi2Error, "%s called with %s for %lu value reference(s)", function,
+                    vr == NULL ? "vr = NULL" : "value = NULL", (unsigned long)nvr);
+        inst->mode = ERROR;
+        return 0;
+    }
+    for (k = 0; k < nvr; k++) {
+        int t = type_of(inst, vr[k]);
+        if (t < 0) {
+            log_message(inst, fmi2Error, "%s: value reference %u is not a variable of this FMU (valid: 0..%d, "
+                        "see modelDescription.xml)", function, vr[k], last);
+            inst->mode = ERROR;
+            return 0;
+        }
+        if (t != type) {
+            log_message(inst, fmi2Error, "%s: value reference %u (%s) is %s, not %s", function, vr[k],
+                        name_of(inst, vr[k]), t == FOSUSP_REAL ? "a Real" : "an Integer", type_name);
+            inst->mode = ERROR;
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* The outputs of the present state and input; before initialisation those of the model at rest with the
+   parameters as set so far (the defaults while those are not a valid set), as the pythonfmu FMU gives. */
+static int update_outputs(Instance *inst)
+{
+    FosuspModel *model = inst->model;
+    if (inst->outputs_current)
+        return 1;
+    if (model == NULL) {
+        double *defaults = malloc((size_t)inst->n_parameters * sizeof *defaults);
+        int i;
+        model = fosusp_model_new(inst->parameters, inst->start_time, inst->message, sizeof inst->message);
+        if (model == NULL && defaults != NULL) {
+            for (i = 0; i < inst->n_parameters; i++)
+                defaults[i] = fosusp_parameter(i)->start;
+            model = fosusp_model_new(defaults, inst->start_time, inst->message, sizeof inst->message);
+        }
+        free(defaults);
+        if (model == NULL)
+            return 0;
+    }
+    fosusp_model_outputs(model, inst->x0, inst->reals, inst->integers);
+    if (model != inst->model)
+        fosusp_model_free(model);
+    inst->outputs_current = 1;
+    return 1;
+}
+
+static double value_of(const Instance *inst, fmi2ValueReference vr)
+{
+    int i;
+    switch (kind_of(inst, vr, &i)) {
+    case KIND_PARAMETER: return inst->parameters[i];
+    case KIND_INPUT: return inst->x0;
+    default:
+        return i < inst->n_real_outputs ? inst->reals[i] : (double)inst->integers[i - inst->n_real_outputs];
+    }
+}
+
+static int needs_outputs(const Instance *inst, const fmi2ValueReference vr[], size_t nvr)
+{
+    size_t k;
+    for (k = 0; k < nvr; k++)
+        if (vr[k] > (fmi2ValueReference)inst->n_parameters)
+            return 1;
+    return 0;
+}
+
+static fmi2Status get_values(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr,
+                             double *reals, int *integers)
+{
+    size_t k;
+    if (!allowed(inst, GETTERS, function))
+        return fmi2Error;
+    if (!check_references(inst, function, vr, nvr, reals != NULL ? (void *)reals : (void *)integers,
+                          reals != NULL ? FOSUSP_REAL : FOSUSP_INTEGER, reals != NULL ? "a Real" : "an Integer"))
+        return fmi2Error;
+    if (needs_outputs(inst, vr, nvr) && !update_outputs(inst))
+        return fail(inst, "the outputs cannot be computed: %s", inst->message);
+    for (k = 0; k < nvr; k++) {
+        if (reals != NULL)
+            reals[k] = value_of(inst, vr[k]);
+        else
+            integers[k] = (int)value_of(inst, vr[k]);
+    }
+    return fmi2OK;
+}
+
+/* Sets parameters and the input: all references are checked before any value is stored. */
+static fmi2Status set_values(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr,
+                             const double *reals, const int *integers)
+{
+    size_t k;
+    int i;
+    if (!allowed(inst, IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), function))
+        return fmi2Error;
+    if (!check_references(inst, function, vr, nvr, reals != NULL ? (const void *)reals : (const void *)integers,
+                          reals != NULL ? FOSUSP_REAL : FOSUSP_INTEGER, reals != NULL ? "a Real" : "an Integer"))
+        return fmi2Error;
+    for (k = 0; k < nvr; k++) {
+        double value = reals != NULL ? reals[k] : (double)integers[k];
+        switch (kind_of(inst, vr[k], &i)) {
+        case KIND_PARAMETER:
+            if (inst->mode == STEPPING) {
+                log_message(inst, fmi2Error, "%s: parameter %s is fixed; it cannot be set after initialisation "
+                            "(attempted value %.17g)", function, fosusp_parameter(i)->name, value);
+                inst->mode = ERROR;
+                return fmi2Error;
+            }
+            if (fosusp_check_parameter(i, value, inst->message, sizeof inst->message) != FOSUSP_OK)
+                return fail(inst, "parameter refused: %s", inst->message);
+            break;
+        case KIND_INPUT:
+            if (!isfinite(value)) {
+                log_message(inst, fmi2Discard, "%s: x0 = %g is not a finite number; the input stays %.17g",
+                            function, value, inst->x0);
+                return fmi2Discard;
+            }
+            break;
+        default:
+            log_message(inst, fmi2Error, "%s: %s is an output; only parameters and the input x0 can be set",
+                        function, fosusp_output(i)->name);
+            inst->mode = ERROR;
+            return fmi2Error;
+        }
+    }
+    for (k = 0; k < nvr; k++) {
+        double value = reals != NULL ? reals[k] : (double)integers[k];
+        if (kind_of(inst, vr[k], &i) == KIND_PARAMETER)
+            inst->parameters[i] = value;
+        else
+            inst->x0 = value;
+    }
+    if (nvr > 0)
+        inst->outputs_current = 0;
+    return fmi2OK;
+}
+
+/* --- resource URI ------------------------------------------------------------------------------- */
+
+static int hex_digit(char c)
+{
+    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+}
+
+/* The local path of a file URI (file:///p, file:/p, file://localhost/p; on Windows file:///C:/p gives
+   C:/p), every %XX escape decoded.  NULL for another scheme or host or a malformed escape. */
+static char *decode_file_uri(const char *uri)
+{
+    const char *path;
+    char *out;
+    size_t j = 0;
+    if (strncmp(uri, "file://localhost/", 17) == 0)
+        path = uri + 16;
+    else if (strncmp(uri, "file:///", 8) == 0)
+        path = uri + 7;
+    else if (strncmp(uri, "file:/", 6) == 0 && uri[6] != '/')
+        path = uri + 5;
+    else
+        return NULL;
+#ifdef _WIN32
+    if (path[0] == '/' && path[1] != '\0' && path[2] == ':')
+        path++;
+#endif
+    out = malloc(strlen(path) + 1);
+    if (out == NULL)
+        return NULL;
+    for (; *path != '\0'; path++) {
+        if (*path == '%') {
+            int high = hex_digit(path[1]), low = high < 0 ? -1 : hex_digit(path[2]);
+            if (high < 0 || low < 0 || (high == 0 && low == 0)) {
+                free(out);
+                return NULL;
+            }
+            out[j++] = (char)(high * 16 + low);
+            path += 2;
+        } else {
+            out[j++] = *path;
+        }
+    }
+    out[j] = '\0';
+    return out;
+}
+
+/* --- life cycle --------------------------------------------------------------------------------- */
+
+static void set_defaults(Instance *inst)
+{
+    int i;
+    for (i = 0; i < inst->n_parameters; i++)
+        inst->parameters[i] = fosusp_parameter(i)->start;
+    inst->x0 = 0.0;
+    inst->start_time = 0.0;
+    inst->outputs_current = 0;
+}
+
+static void free_instance(Instance *inst)
+{
+    if (inst == NULL)
+        return;
+    fosusp_model_free(inst->model);
+    free(inst->parameters);
+    free(inst->reals);
+    free(inst->integers);
+    free(inst->resources);
+    free(inst->name);
+    free(inst);
+}
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn)
+{
+    Instance probe, *inst;
+    const char *name = instanceName != NULL ? instanceName : "";
+    (void)visible;
+    if (functions == NULL || functions->logger == NULL)
+        return NULL; /* nowhere to say why */
+    memset(&probe, 0, sizeof probe);
+    probe.callbacks = *functions;
+    probe.name = (char *)name;
+    if (instanceName == NULL || instanceName[0] == '\0') {
+        log_message(&probe, fmi2Error, "fmi2Instantiate: the instance name is %s; give a non-empty name",
+                    instanceName == NULL ? "NULL" : "empty");
+        return NULL;
+    }
+    if (fmuType != fmi2CoSimulation) {
+        log_message(&probe, fmi2Error, "fmi2Instantiate: fmuType %d is not supported; this FMU is for "
+                    "co-simulation only (fmi2CoSimulation = %d)", (int)fmuType, (int)fmi2CoSimulation);
+        return NULL;
+    }
+    if (fmuGUID == NULL || strcmp(fmuGUID, FOSUSP_NATIVE_GUID) != 0) {
+        log_message(&probe, fmi2Error, "fmi2Instantiate: GUID %s is not this FMU's (%s): the modelDescription.xml "
+                    "read is not the one of this binary", fmuGUID == NULL ? "NULL" : fmuGUID, FOSUSP_NATIVE_GUID);
+        return NULL;
+    }
+    inst = calloc(1, sizeof *inst);
+    if (inst == NULL) {
+        log_message(&probe, fmi2Error, "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    inst->callbacks = *functions;
+    inst->logging = loggingOn != fmi2False;
+    inst->mode = INSTANTIATED;
+    inst->n_parameters = fosusp_parameter_count();
+    inst->n_outputs = fosusp_output_count();
+    inst->n_real_outputs = fosusp_real_output_count();
+    inst->name = malloc(strlen(name) + 1);
+    inst->parameters = malloc((size_t)inst->n_parameters * sizeof *inst->parameters);
+    inst->reals = malloc((size_t)(inst->n_real_outputs + 1) * sizeof *inst->reals);
+    inst->integers = malloc((size_t)(inst->n_outputs - inst->n_real_outputs + 1) * sizeof *inst->integers);
+    if (inst->name == NULL || inst->parameters == NULL || inst->reals == NULL || inst->integers == NULL) {
+        log_message(&probe, fmi2Error, "fmi2Instantiate: out of memory");
+        free_instance(inst);
+        return NULL;
+    }
+    strcpy(inst->name, name);
+    if (fmuResourceLocation != NULL) {
+        inst->resources = decode_file_uri(fmuResourceLocation);
+        if (inst->resources == NULL) /* the model reads no resources: carry on */
+            log_message(inst, fmi2Warning, "fmi2Instantiate: the resource location %s is not a local file URI "
+                        "(file:///path, with %%XX escapes); the model needs no resources", fmuResourceLocation);
+    }
+    set_defaults(inst);
+    log_message(inst, fmi2OK, "instantiated (model version %s, resources %s)", fosusp_version(),
+                inst->resources != NULL ? inst->resources : "none");
+    return inst;
+}
+
+void fmi2FreeInstance(fmi2Component c)
+{
+    free_instance((Instance *)c);
+}
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+#define INSTANCE(c, function)                                                                              \
+    Instance *inst = (Instance *)(c);                                                                      \
+    if (inst == NULL)                                                                                      \
+        return fmi2Error; /* no instance: no logger to say it with */
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
+                               const fmi2String categories[])
+{
+    size_t k, m;
+    INSTANCE(c, "fmi2SetDebugLogging")
+    if (nCategories > 0 && categories == NULL)
+        return fail(inst, "%s called with categories = NULL", "fmi2SetDebugLogging");
+    for (k = 0; k < nCategories; k++) {
+        for (m = 0; m < N_CATEGORIES; m++)
+            if (categories[k] != NULL && strcmp(categories[k], CATEGORIES[m]) == 0)
+                break;
+        if (m == N_CATEGORIES)
+            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU has logStatusWarning, "
+                        "logStatusDiscard, logStatusError, logStatusFatal, logAll)",
+                        categories[k] != NULL ? categories[k] : "NULL");
+    }
+    inst->logging = loggingOn != fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+{
+    INSTANCE(c, "fmi2SetupExperiment")
+    (void)toleranceDefined;
+    (void)tolerance;
+    if (!allowed(inst, IN(INSTANTIATED), "fmi2SetupExperiment"))
+        return fmi2Error;
+    if (!isfinite(startTime)) {
+        log_message(inst, fmi2Error, "fmi2SetupExperiment: startTime = %g is not a finite number", startTime);
+        inst->mode = ERROR;
+        return fmi2Error;
+    }
+    if (stopTimeDefined && !(stopTime >= startTime)) {
+        log_message(inst, fmi2Error, "fmi2SetupExperiment: stopTime = %.17g is before startTime = %.17g",
+                    stopTime, startTime);
+        inst->mode = ERROR;
+        return fmi2Error;
+    }
+    inst->start_time = startTime;
+    inst->outputs_current = 0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c)
+{
+    INSTANCE(c, "fmi2EnterInitializationMode")
+    if (!allowed(inst, IN(INSTANTIATED), "fmi2EnterInitializationMode"))
+        return fmi2Error;
+    inst->mode = INITIALISATION;
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
+    INSTANCE(c, "fmi2ExitInitializationMode")
+    if (!allowed(inst, IN(INITIALISATION), "fmi2ExitInitializationMode"))
+        return fmi2Error;
+    inst->model = fosusp_model_new(inst->parameters, inst->start_time, inst->message, sizeof inst->message);
+    if (inst->model == NULL)
+        return fail(inst, "parameter refused: %s", inst->message);
+    inst->mode = STEPPING;
+    inst->outputs_current = 0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Terminate(fmi2Component c)
+{
+    INSTANCE(c, "fmi2Terminate")
+    if (!allowed(inst, IN(STEPPING), "fmi2Terminate"))
+        return fmi2Error;
+    inst->mode = TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component c)
+{
+    INSTANCE(c, "fmi2Reset")
+    fosusp_model_free(inst->model);
+    inst->model = NULL;
+    set_defaults(inst);
+    inst->mode = INSTANTIATED;
+    return fmi2OK;
+}
+
+/* --- get and set -------------------------------------------------------------------------------- */
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+{
+    INSTANCE(c, "fmi2GetReal")
+    return get_values(inst, "fmi2GetReal", vr, nvr, value, NULL);
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
+{
+    INSTANCE(c, "fmi2GetInteger")
+    return get_values(inst, "fmi2GetInteger", vr, nvr, NULL, value);
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
+{
+    INSTANCE(c, "fmi2SetReal")
+    return set_values(inst, "fmi2SetReal", vr, nvr, value, NULL);
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[])
+{
+    INSTANCE(c, "fmi2SetInteger")
+    return set_values(inst, "fmi2SetInteger", vr, nvr, NULL, value);
+}
+
+/* the model has no Boolean and no String variables: only calls with no references are accepted */
+static fmi2Status no_variables(Instance *inst, const char *function, unsigned modes, const fmi2ValueReference vr[],
+                               size_t nvr, const void *value, const char *type_name)
+{
+    if (!allowed(inst, modes, function))
+        return fmi2Error;
+    if (!check_references(inst, function, vr, nvr, value, -1, type_name))
+        return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
+{
+    INSTANCE(c, "fmi2GetBoolean")
+    return no_variables(inst, "fmi2GetBoolean", GETTERS, vr, nvr, value, "a Boolean");
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
+{
+    INSTANCE(c, "fmi2GetString")
+    return no_variables(inst, "fmi2GetString", GETTERS, vr, nvr, value, "a String");
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
+{
+    INSTANCE(c, "fmi2SetBoolean")
+    return no_variables(inst, "fmi2SetBoolean", IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), vr, nvr,
+                        value, "a Boolean");
+}
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
+{
+    INSTANCE(c, "fmi2SetString")
+    return no_variables(inst, "fmi2SetString", IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), vr, nvr,
+                        value, "a String");
+}
+
+/* --- stepping ----------------------------------------------------------------------------------- */
+
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean noSetFMUStatePriorToCurrentPoint)
+{
+    double now;
+    int status;
+    INSTANCE(c, "fmi2DoStep")
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!allowed(inst, IN(STEPPING), "fmi2DoStep"))
+        return fmi2Error;
+    now = fosusp_model_time(inst->model);
+    if (!(fabs(currentCommunicationPoint - now) <= 1e-9 * (fabs(now) > 1.0 ? fabs(now) : 1.0))) {
+        log_message(inst, fmi2Discard, "fmi2DoStep at current time %.17g s, but the FMU is at %.17g s",
+                    currentCommunicationPoint, now);
+        return fmi2Discard;
+    }
+    status = fosusp_model_step(inst->model, inst->x0, communicationStepSize, inst->message, sizeof inst->message);
+    if (status == FOSUSP_REFUSED || status == FOSUSP_DIVERGED) {
+        log_message(inst, fmi2Discard, "fmi2DoStep refused (the state is kept): %s", inst->message);
+        return fmi2Discard;
+    }
+    if (status != FOSUSP_OK)
+        return fail(inst, "fmi2DoStep failed: %s", inst->message);
+    inst->outputs_current = 0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c)
+{
+    INSTANCE(c, "fmi2CancelStep")
+    return fail(inst, "%s: the FMU steps synchronously; there is no step to cancel", "fmi2CancelStep");
+}
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[])
+{
+    INSTANCE(c, "fmi2SetRealInputDerivatives")
+    (void)vr, (void)nvr, (void)order, (void)value;
+    return fail(inst, "%s: the FMU does not interpolate inputs (canInterpolateInputs = false)",
+                "fmi2SetRealInputDerivatives");
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[])
+{
+    INSTANCE(c, "fmi2GetRealOutputDerivatives")
+    (void)vr, (void)nvr, (void)order, (void)value;
+    return fail(inst, "%s: the FMU gives no output derivatives (maxOutputDerivativeOrder = 0)",
+                "fmi2GetRealOutputDerivatives");
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[])
+{
+    INSTANCE(c, "fmi2GetDirectionalDerivative")
+    (void)vUnknown_ref, (void)nUnknown, (void)vKnown_ref, (void)nKnown, (void)dvKnown, (void)dvUnknown;
+    return fail(inst, "%s: the FMU gives no directional derivatives (providesDirectionalDerivative = false)",
+                "fmi2GetDirectionalDerivative");
+}
+
+static fmi2Status no_status(Instance *inst, const char *function, const void *value)
+{
+    if (!allowed(inst, IN(STEPPING) | IN(TERMINATED) | IN(ERROR), function))
+        return fmi2Error;
+    if (value == NULL)
+        return fail(inst, "%s called with value = NULL", function);
+    log_message(inst, fmi2Discard, "%s: this status is not provided (the FMU steps synchronously)", function);
+    return fmi2Discard;
+}
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
+{
+    INSTANCE(c, "fmi2GetStatus")
+    (void)s;
+    return no_status(inst, "fmi2GetStatus", value);
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
+{
+    INSTANCE(c, "fmi2GetIntegerStatus")
+    (void)s;
+    return no_status(inst, "fmi2GetIntegerStatus", value);
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
+{
+    INSTANCE(c, "fmi2GetStringStatus")
+    (void)s;
+    return no_status(inst, "fmi2GetStringStatus", value);
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
+{
+    INSTANCE(c, "fmi2GetRealStatus")
+    if (s == fmi2LastSuccessfulTime && value != NULL && (inst->mode == STEPPING || inst->mode == TERMINATED)) {
+        *value = fosusp_model_time(inst->model);
+        return fmi2OK;
+    }
+    return no_status(inst, "fmi2GetRealStatus", value);
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
+{
+    INSTANCE(c, "fmi2GetBooleanStatus")
+    if (s == fmi2Terminated && value != NULL && (inst->mode == STEPPING || inst->mode == TERMINATED)) {
+        *value = fmi2False; /* the model never asks to end the simulation */
+        return fmi2OK;
+    }
+    return no_status(inst, "fmi2GetBooleanStatus", value);
+}
+
+/* --- FMU state ---------------------------------------------------------------------------------- */
+
+static int phase_of(const Instance *inst)
+{
+    return inst->model == NULL ? PHASE_NOT_INITIALISED
+         : inst->mode == TERMINATED ? PHASE_TERMINATED : PHASE_INITIALISED;
+}
+
+/* the present state into saved (its bytes replaced); 0 when memory runs out */
+static int save_state(Instance *inst, SavedState *saved)
+{
+    size_t size = fosusp_state_size(inst->model);
+    unsigned char *bytes = malloc(size);
+    if (bytes == NULL)
+        return 0;
+    if (fosusp_state_save(inst->parameters, inst->model, inst->x0, phase_of(inst), bytes, size) != FOSUSP_OK) {
+        free(bytes);
+        return 0;
+    }
+    free(saved->bytes);
+    saved->bytes = bytes;
+    saved->size = size;
+    return 1;
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+{
+    SavedState *saved;
+    INSTANCE(c, "fmi2GetFMUstate")
+    if (!allowed(inst, ANY_BUT_ERROR, "fmi2GetFMUstate"))
+        return fmi2Error;
+    if (FMUstate == NULL)
+        return fail(inst, "%s called with FMUstate = NULL", "fmi2GetFMUstate");
+    saved = *FMUstate != NULL ? (SavedState *)*FMUstate : calloc(1, sizeof *saved);
+    if (saved == NULL || !save_state(inst, saved)) {
+        if (saved != *FMUstate)
+            free(saved);
+        return fail(inst, "%s: out of memory", "fmi2GetFMUstate");
+    }
+    *FMUstate = saved;
+    return fmi2OK;
+}
+
+/* Restores a serialised state into inst (apply = 1) or only checks it (apply = 0). */
+static fmi2Status restore(Instance *inst, const char *function, const unsigned char *bytes, size_t size, int apply)
+{
+    double *parameters = malloc((size_t)inst->n_parameters * sizeof *parameters), x0;
+    FosuspModel *model = NULL;
+    int phase;
+    if (parameters == NULL)
+        return fail(inst, "%s: out of memory", function);
+    if (fosusp_state_restore(bytes, size, parameters, &model, &x0, &phase, inst->message, sizeof inst->message)
+        != FOSUSP_OK) {
+        free(parameters);
+        return fail(inst, "FMU state refused: %s", inst->message);
+    }
+    if ((phase == PHASE_NOT_INITIALISED) != (model == NULL) || phase < 0 || phase > PHASE_TERMINATED) {
+        free(parameters);
+        fosusp_model_free(model);
+        snprintf(inst->message, sizeof inst->message, "its phase %d does not fit its content", phase);
+        return fail(inst, "FMU state refused: %s", inst->message);
+    }
+    if (!apply) {
+        free(parameters);
+        fosusp_model_free(model);
+        return fmi2OK;
+    }
+    memcpy(inst->parameters, parameters, (size_t)inst->n_parameters * sizeof *parameters);
+    free(parameters);
+    fosusp_model_free(inst->model);
+    inst->model = model;
+    inst->x0 = x0;
+    inst->outputs_current = 0;
+    if (phase == PHASE_INITIALISED)
+        inst->mode = STEPPING;
+    else if (phase == PHASE_TERMINATED)
+        inst->mode = TERMINATED;
+    else if (inst->mode != INITIALISATION)
+        inst->mode = INSTANTIATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
+{
+    const SavedState *saved = (const SavedState *)FMUstate;
+    INSTANCE(c, "fmi2SetFMUstate")
+    if (!allowed(inst, ANY, "fmi2SetFMUstate"))
+        return fmi2Error;
+    if (saved == NULL)
+        return fail(inst, "%s called with FMUstate = NULL", "fmi2SetFMUstate");
+    return restore(inst, "fmi2SetFMUstate", saved->bytes, saved->size, 1);
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+{
+    INSTANCE(c, "fmi2FreeFMUstate")
+    if (!allowed(inst, ANY, "fmi2FreeFMUstate"))
+        return fmi2Error;
+    if (FMUstate == NULL)
+        return fail(inst, "%s called with FMUstate = NULL", "fmi2FreeFMUstate");
+    if (*FMUstate != NULL) {
+        free(((SavedState *)*FMUstate)->bytes);
+        free(*FMUstate);
+        *FMUstate = NULL;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
+{
+    INSTANCE(c, "fmi2SerializedFMUstateSize")
+    if (!allowed(inst, ANY, "fmi2SerializedFMUstateSize"))
+        return fmi2Error;
+    if (FMUstate == NULL || size == NULL)
+        return fail(inst, "%s called with a NULL argument", "fmi2SerializedFMUstateSize");
+    *size = ((const SavedState *)FMUstate)->size;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size)
+{
+    const SavedState *saved = (const SavedState *)FMUstate;
+    INSTANCE(c, "fmi2SerializeFMUstate")
+    if (!allowed(inst, ANY, "fmi2SerializeFMUstate"))
+        return fmi2Error;
+    if (saved == NULL || serializedState == NULL)
+        return fail(inst, "%s called with a NULL argument", "fmi2SerializeFMUstate");
+    if (size < saved->size) {
+        log_message(inst, fmi2Error, "fmi2SerializeFMUstate: the buffer holds %lu bytes, the state needs %lu "
+                    "(fmi2SerializedFMUstateSize)", (unsigned long)size, (unsigned long)saved->size);
+        inst->mode = ERROR;
+        return fmi2Error;
+    }
+    memcpy(serializedState, saved->bytes, saved->size);
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *FMUstate)
+{
+    SavedState *saved;
+    fmi2Status status;
+    INSTANCE(c, "fmi2DeSerializeFMUstate")
+    if (!allowed(inst, ANY, "fmi2DeSerializeFMUstate"))
+        return fmi2Error;
+    if (serializedState == NULL || FMUstate == NULL)
+        return fail(inst, "%s called with a NULL argument", "fmi2DeSerializeFMUstate");
+    status = restore(inst, "fmi2DeSerializeFMUstate", (const unsigned char *)serializedState, size, 0);
+    if (status != fmi2OK)
+        return status;
+    saved = calloc(1, sizeof *saved);
+    if (saved != NULL)
+        saved->bytes = malloc(size > 0 ? size : 1);
+    if (saved == NULL || saved->bytes == NULL) {
+        free(saved);
+        return fail(inst, "%s: out of memory", "fmi2DeSerializeFMUstate");
+    }
+    memcpy(saved->bytes, serializedState, size);
+    saved->size = size;
+    if (*FMUstate != NULL)
+        fmi2FreeFMUstate(c, FMUstate);
+    *FMUstate = saved;
+    return fmi2OK;
+}
