@@ -1,7 +1,8 @@
-"""Build dist/SAFOIBSuspension.fmu and dist/ISO8608Road.fmu, validate both with fmpy, write the system files.
+"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu and dist/ISO8608Road.fmu, validated with fmpy.
 
 Usage (in the installed environment):  python build_scripts/build_fmu.py [--dest DIR]
-After the two FMUs, the system of the road driving the suspension is written beside them:
+SAFOIBSuspension.fmu is the pythonfmu FMU, SAFOIBSuspensionNative.fmu the same model core in C with no
+Python inside (binaries for Linux, Windows and macOS built by zig cc).  After the FMUs, the system of the road driving the suspension is written beside them:
 OspSystemStructure.xml (Open Simulation Platform) and SuspensionOnISO8608Road.ssp (SSP 1.0).
 Exit status 1 when a build fails or fmpy's validator reports any problem.
 """
@@ -12,6 +13,7 @@ import sys
 from pathlib import Path
 
 from fosusp_fmu.fmu_build import DIST, build_fmu
+from fosusp_fmu.native_build import build_native_fmu
 
 from build_road_fmu import build_road_and_system
 
@@ -21,11 +23,12 @@ def main(argv=None) -> int:
     parser.add_argument("--dest", type=Path, default=DIST, help="output folder (default: dist/)")
     args = parser.parse_args(argv)
     try:
-        path = build_fmu(args.dest)
+        paths = [build_fmu(args.dest), build_native_fmu(args.dest)]
     except RuntimeError as exc:
         print(exc, file=sys.stderr)
         return 1
-    print(f"built and validated {path} (fmpy validator: no problems)")
+    for path in paths:
+        print(f"built and validated {path} (fmpy validator: no problems)")
     return build_road_and_system(args.dest)
 
 

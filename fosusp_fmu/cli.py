@@ -1,6 +1,6 @@
 """The ``fosusp`` command line: one entry point, one subcommand per study (see :data:`COMMANDS`).
 
-``build``     build dist/SAFOIBSuspension.fmu and validate it with fmpy
+``build``     build dist/SAFOIBSuspension.fmu (pythonfmu) and dist/SAFOIBSuspensionNative.fmu (C), validated with fmpy
 ``params``    the FMU's parameters with unit, default, allowed range and meaning (``--toml`` template)
 ``demo``      a short class-C run of the default SA-FOIB, printing the three RMS indices
 ``simulate``  one run on a harmonic, random (ISO 8608) or measured-profile road: CSV, plots, summary
@@ -279,16 +279,19 @@ def _rms_change(rms: Dict[str, Dict[str, float]], main: str, base: str) -> Dict[
 # --- subcommands ---------------------------------------------------------------------------------
 def _build(args) -> int:
     from .fmu_system import build_system
+    from .native_build import build_native_fmu
     from .road_fmu_build import build_road_fmu
 
     if not args.json:
         print(f"building the FMUs from fmu_src/ into {args.dest} ...", file=sys.stderr)
     path = build_fmu(args.dest)
+    native = build_native_fmu(args.dest)
     road = build_road_fmu(args.dest)
     osp, ssp = build_system(args.dest)
-    return _finish(args, {"command": "build", "fmu": str(path), "road_fmu": str(road), "osp_system": str(osp),
-                          "ssp": str(ssp), "validation_problems": 0},
-                   f"built and validated {path} and {road} (fmpy validator: no problems); wrote {osp} and {ssp}")
+    return _finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "road_fmu": str(road),
+                          "osp_system": str(osp), "ssp": str(ssp), "validation_problems": 0},
+                   f"built and validated {path}, {native} and {road} (fmpy validator: no problems); "
+                   f"wrote {osp} and {ssp}")
 
 
 def _params(args) -> int:
@@ -843,7 +846,8 @@ class Command:
 
 
 COMMANDS: List[Command] = [
-    Command("build", "build the suspension and road FMUs and their OSP/SSP system into dist/, validated with fmpy",
+    Command("build", "build the suspension FMUs (pythonfmu and native C), the road FMU and their OSP/SSP system "
+                     "into dist/, validated with fmpy",
             _build_arguments, _build),
     Command("params", "list the FMU's parameters (unit, default, allowed range, meaning) and outputs", _params_arguments,
             _params),

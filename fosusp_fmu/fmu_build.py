@@ -2,8 +2,9 @@
 
 The FMU is built from ``fmu_src/`` of this checkout (the package is installed in editable mode) into
 ``dist/SAFOIBSuspension.fmu``.  The model's time-stepping kernel (``fmu_src/safoib_core/kernel.c``) is
-compiled first, with the C compiler ``cc`` (or ``$CC``), into ``_kernel.so`` beside its source; the FMU
-carries both.  A digest of the sources is written beside it, so :func:`ensure_fmu`
+compiled first, with ``zig cc`` from the ``ziglang`` package, into ``_kernel.so`` (linux64) and
+``_kernel.dll`` (win64) beside its source; the FMU carries them.  The native FMU of the same core
+(:mod:`fosusp_fmu.native_build`) is built beside it.  A digest of the sources is written beside it, so :func:`ensure_fmu`
 rebuilds exactly when the FMU is missing or the sources changed.
 """
 from __future__ import annotations
@@ -49,7 +50,7 @@ def digest_files(files: Iterable[Path], root: Path) -> str:
     the folders among them (``__pycache__`` and compiled libraries, which derive from sources, left out)."""
     digest = hashlib.sha256()
     found = [p for f in files for p in ([f] if f.is_file() else f.rglob("*"))]
-    for path in sorted(p for p in found if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".so"):
+    for path in sorted(p for p in found if p.is_file() and "__pycache__" not in p.parts and p.suffix not in (".so", ".dll", ".dylib")):
         digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()
 
@@ -111,32 +112,24 @@ def is_current(target: Path, digest: str) -> bool:
 
 
 def compile_kernel() -> Path:
-    """Compile the model core into ``_kernel.so`` unless it was compiled from the current sources.
+    """Compile the model core for every platform the pythonfmu FMU declares unless it was compiled from the
+    current sources; returns the library of the platform this process runs on.
 
-    The library embeds the SHA-256 of the sources it was compiled from (the loader refuses any other);
-    a stamp beside it records the same digest for this check.  IEEE arithmetic: no fast-math, no
-    contraction into fused multiply-adds, so results do not depend on the compiler's choices.
-    Raises RuntimeError with the compiler's message when compiling fails.
+    Compiled with ``zig cc`` (:mod:`fosusp_fmu.zig_cc`: no system compiler needed; glibc 2.17 on Linux) into
+    the libraries ``sources.LIBRARIES`` names, beside the sources.  Each library embeds the SHA-256 of the
+    sources it was compiled from (the loader refuses any other); a stamp beside it records the same digest
+    for this check.  Only the core's API is exported (``-fvisibility=hidden``).  Raises RuntimeError with
+    the compiler's message when compiling fails.
     """
+    from .zig_cc import compile_library
+
     digest = CORE.source_digest()
-    stamp = KERNEL_LIBRARY.with_name(KERNEL_LIBRARY.name + ".sha256")
-    if KERNEL_LIBRARY.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
-        return KERNEL_LIBRARY
-    compiler = os.environ.get("CC", "cc")
-    scratch = KERNEL_LIBRARY.with_name(f".{KERNEL_LIBRARY.name}.{os.getpid()}")
-    command = [compiler, "-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
-               "-fvisibility=hidden", f'-DFOSUSP_SOURCE_DIGEST="{digest}"', "-o", str(scratch),
-               *(str(path) for path in CORE.SOURCES), "-lm"]
-    try:
-        proc = subprocess.run(command, capture_output=True, text=True)
-    except FileNotFoundError:
-        raise RuntimeError(f"no C compiler {compiler!r} found: building the FMU compiles its kernel "
-                           f"{CORE.SOURCES[0].parent}; install one (e.g. apt-get install gcc) or name it in $CC") from None
-    if proc.returncode != 0:
-        scratch.unlink(missing_ok=True)
-        raise RuntimeError(f"compiling the model core failed ({' '.join(command)}):\n{proc.stderr.strip()}")
-    os.replace(scratch, KERNEL_LIBRARY)   # atomic: a process that loaded the old library keeps its copy
-    stamp.write_text(digest + "\n")
+    for platform, library in CORE.LIBRARIES.items():
+        stamp = library.with_name(library.name + ".sha256")
+        if library.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
+            continue
+        compile_library(CORE.SOURCES, library, platform, defines={"FOSUSP_SOURCE_DIGEST": f'"{digest}"'})
+        stamp.write_text(digest + "\n")
     return KERNEL_LIBRARY
 
 

@@ -279,12 +279,7 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
             if (fosusp_check_parameter(i, value, inst->message, sizeof inst->message) != FOSUSP_OK)
                 return fail(inst, "parameter refused: %s", inst->message);
             break;
-        case KIND_INPUT:
-            if (!isfinite(value)) {
-                log_message(inst, fmi2Discard, "%s: x0 = %g is not a finite number; the input stays %.17g",
-                            function, value, inst->x0);
-                return fmi2Discard;
-            }
+        case KIND_INPUT: /* any value is held; fmi2DoStep refuses a non-finite or out-of-range one */
             break;
         default:
             log_message(inst, fmi2Error, "%s: %s is an output; only parameters and the input x0 can be set",
@@ -725,7 +720,8 @@ static int save_state(Instance *inst, SavedState *saved)
     unsigned char *bytes = malloc(size);
     if (bytes == NULL)
         return 0;
-    if (fosusp_state_save(inst->parameters, inst->model, inst->x0, phase_of(inst), bytes, size) != FOSUSP_OK) {
+    if (fosusp_state_save(inst->parameters, inst->model, inst->x0, inst->start_time, phase_of(inst),
+                          bytes, size) != FOSUSP_OK) {
         free(bytes);
         return 0;
     }
@@ -756,12 +752,13 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 /* Restores a serialised state into inst (apply = 1) or only checks it (apply = 0). */
 static fmi2Status restore(Instance *inst, const char *function, const unsigned char *bytes, size_t size, int apply)
 {
-    double *parameters = malloc((size_t)inst->n_parameters * sizeof *parameters), x0;
+    double *parameters = malloc((size_t)inst->n_parameters * sizeof *parameters), x0, start_time;
     FosuspModel *model = NULL;
     int phase;
     if (parameters == NULL)
         return fail(inst, "%s: out of memory", function);
-    if (fosusp_state_restore(bytes, size, parameters, &model, &x0, &phase, inst->message, sizeof inst->message)
+    if (fosusp_state_restore(bytes, size, parameters, &model, &x0, &start_time, &phase, inst->message,
+                             sizeof inst->message)
         != FOSUSP_OK) {
         free(parameters);
         return fail(inst, "FMU state refused: %s", inst->message);
@@ -782,6 +779,7 @@ static fmi2Status restore(Instance *inst, const char *function, const unsigned c
     fosusp_model_free(inst->model);
     inst->model = model;
     inst->x0 = x0;
+    inst->start_time = start_time;
     inst->outputs_current = 0;
     if (phase == PHASE_INITIALISED)
         inst->mode = STEPPING;

@@ -1,7 +1,8 @@
 """The model core in C (``model.h``, ``model.c``, ``kernel.c``, ``soe.c``): its library and functions, through ctypes.
 
 The core is compiled when the FMU is built (``fosusp build``, or ``build_scripts/build_fmu.py``) into
-``_kernel.so`` beside its sources, and the FMU carries the library and its sources.  The library
+``_kernel.so`` (Linux x86-64) and ``_kernel.dll`` (Windows x64) beside its sources, and the FMU carries the
+libraries and their sources; the one of the running platform is loaded.  The library
 records the digest of the sources it was compiled from (:mod:`sources`); loading refuses a library
 that is missing or was compiled from other sources.
 """
@@ -9,7 +10,7 @@ from __future__ import annotations
 
 import ctypes
 
-from .sources import LIBRARY, source_digest
+from .sources import LIBRARIES, LIBRARY, host_platform, source_digest
 
 #: valve modes (``Car.mode``)
 MIN, MAX, SLIDING = 0, 1, 2
@@ -56,6 +57,9 @@ class Car(ctypes.Structure):
 
 def _load() -> ctypes.CDLL:
     build_hint = "build it with `fosusp build` (or python build_scripts/build_fmu.py)"
+    if LIBRARY is None:
+        raise ImportError(f"the model core has no library for this platform ({host_platform()}); it is built "
+                          f"for {', '.join(LIBRARIES)} (the native FMU carries more platforms)")
     if not LIBRARY.is_file():
         raise ImportError(f"the compiled model core {LIBRARY} is missing; {build_hint}")
     lib = ctypes.CDLL(str(LIBRARY))

@@ -1,0 +1,75 @@
+"""Compile the model's C sources into shared libraries for every FMI platform, with the C compiler pip installs.
+
+The ``ziglang`` package (a dependency of fosusp) carries ``zig cc``, a clang that cross-compiles C for Linux
+against an old glibc, for Windows (MinGW) and for macOS, so building the FMUs needs no system compiler.
+Every library is built with the same IEEE flags (no fast-math, no contraction into fused multiply-adds):
+results then depend only on the C library's ``exp``, ``pow`` and ``lgamma``, never on the compiler's choices.
+The Linux libraries target glibc 2.17 (RHEL 7 and later) and need libc and libm only.
+"""
+from __future__ import annotations
+
+import functools
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Iterable, Mapping, NamedTuple
+
+
+class Platform(NamedTuple):
+    """An FMI binaries/ folder, the zig target that builds for it and its shared-library suffix."""
+
+    folder: str
+    target: str
+    suffix: str
+
+
+#: every platform the native FMU carries (the FMI 2.0 names; aarch64 under the FMI 3 names fmpy also reads)
+PLATFORMS = {p.folder: p for p in (
+    Platform("linux64", "x86_64-linux-gnu.2.17", ".so"),
+    Platform("win64", "x86_64-windows-gnu", ".dll"),
+    Platform("darwin64", "x86_64-macos", ".dylib"),
+    Platform("aarch64-linux", "aarch64-linux-gnu.2.17", ".so"),
+    Platform("aarch64-darwin", "aarch64-macos", ".dylib"),
+)}
+
+FLAGS = ("-O2", "-std=c99", "-ffp-contract=off", "-fno-fast-math", "-fPIC", "-shared", "-fvisibility=hidden")
+
+
+@functools.lru_cache(maxsize=None)
+def zig_version() -> str:
+    """The version of the installed ``zig`` (part of what a build's digest covers)."""
+    proc = subprocess.run([sys.executable, "-m", "ziglang", "version"], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"zig is not available (install the ziglang package: pip install ziglang):\n"
+                           f"{proc.stderr.strip()}")
+    return proc.stdout.strip()
+
+
+def compile_library(sources: Iterable[Path], output: Path, platform: str, include: Iterable[Path] = (),
+                    defines: Mapping[str, str] = {}) -> Path:
+    """Compile and link ``sources`` into the shared library ``output`` for ``platform`` (a key of PLATFORMS).
+
+    ``defines`` become ``-DNAME=VALUE``.  The library replaces ``output`` atomically (a process that loaded
+    the old one keeps its copy).  Raises RuntimeError with the compiler's message when compiling fails.
+    """
+    if platform not in PLATFORMS:
+        raise ValueError(f"platform {platform!r} is not known; allowed: {', '.join(PLATFORMS)}")
+    target = PLATFORMS[platform].target
+    output = Path(output)
+    with tempfile.TemporaryDirectory(dir=output.parent, prefix=".zig-") as scratch:
+        built = Path(scratch) / output.name   # zig writes import libraries and symbols beside a DLL: left here
+        command = [sys.executable, "-m", "ziglang", "cc", "-target", target, *FLAGS,
+                   *(f"-I{folder}" for folder in include), *(f"-D{k}={v}" for k, v in defines.items()),
+                   "-o", str(built), *(str(s) for s in sources)]
+        if "linux" in target:
+            command.append("-lm")
+        environment = {**os.environ, "ZIG_LOCAL_CACHE_DIR": str(Path(scratch) / "cache")}
+        proc = subprocess.run(command, capture_output=True, text=True, env=environment)
+        if proc.returncode != 0 or not built.is_file():
+            hint = " (install the ziglang package: pip install ziglang)" if "No module named" in proc.stderr else ""
+            raise RuntimeError(f"compiling {output.name} for {platform} failed{hint} "
+                               f"({' '.join(command)}):\n{proc.stderr.strip()}")
+        os.replace(built, output)   # the scratch folder is beside output: same file system
+    return output
