@@ -23,6 +23,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+from fmpy.cross_check.validate_vendor_repo import validate_test_fmu
 from fmpy.validation import validate_fmu
 
 from fosusp_fmu.fmu_runner import FmuSession, calloc, free
@@ -30,6 +31,8 @@ from fosusp_fmu.native_build import NATIVE_NAME, NATIVE_PLATFORMS, ensure_native
 from fosusp_fmu.roads import HarmonicRoad, MeasuredRoad, RandomRoad
 from fosusp_fmu.suspension import Suspension
 from fosusp_fmu.zig_cc import PLATFORMS
+
+import test_reference_result as reference_result
 
 STEP = 1e-3
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
@@ -396,3 +399,20 @@ def test_an_altered_state_is_refused(native):
     assert "fails its checksum" in fmu.recorder.last()[2]
     refused(lambda: fmu.deSerializeFMUstate(bytes(serialised[:50])))
     fmu.freeInstance()
+
+
+# --- the shipped cross-check reference ---------------------------------------------------------------------
+def test_native_fmu_reproduces_the_shipped_reference_result(native_path, tmp_path):
+    """The reference the pythonfmu FMU ships, replayed by fmpy's simulate_fmu on the native FMU (the check
+    and its tolerance are test_reference_result's)."""
+    reference_result.test_simulate_fmu_reproduces_the_reference_result(native_path, tmp_path)
+
+
+def test_native_fmu_with_the_reference_files_passes_the_cross_check_rules(native_path, tmp_path):
+    folder = tmp_path / "fmus" / "2.0" / "cs" / "linux64" / "fosusp" / "0.2.0" / NATIVE_NAME
+    folder.mkdir(parents=True)
+    shutil.copy(native_path, folder / f"{NATIVE_NAME}.fmu")
+    for suffix in ("_in.csv", "_ref.csv", "_ref.opt"):
+        shutil.copy(reference_result.REFERENCE / f"{reference_result.MODEL}{suffix}", folder / f"{NATIVE_NAME}{suffix}")
+    shutil.copy(reference_result.REFERENCE / "ReadMe.md", folder / "ReadMe.md")
+    assert validate_test_fmu(str(folder)) == []
