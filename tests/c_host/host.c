@@ -22,6 +22,12 @@
  *     --resources-uri U fmuResourceLocation to pass (default file://UNZIP_DIR/resources)
  *     --libpython PATH  dlopen PATH with RTLD_GLOBAL before the FMU: the in-program alternative to
  *                       LD_PRELOAD for making libpython's symbols visible to the FMU's library
+ *     --model-identifier ID  load binaries/<platform>/ID.<so|dll> (default SAFOIBSuspension)
+ *     --timing          print only the last DATA line, then "ELAPSED s" (wall-clock seconds of the
+ *                       stepping loop, from instantiation's end to the last step; a C master's cost)
+ *
+ * Built for Linux (cc host.c -ldl -lm) and for Windows (zig cc -target x86_64-windows-gnu host.c): there
+ * the library is binaries/win64/ID.dll, loaded with LoadLibrary, and --libpython is not available.
  *
  * Output, on stdout:  "DATA t x0_point x0_held out..." per communication point (the last point has
  *                     x0_held = nan: no step follows), all as %.17g so every double reads back exactly;
@@ -33,14 +39,51 @@
  *              fmi2Fatal (the instance is then abandoned, never freed, as FMI requires after fatal),
  *              4 an unexpected status.
  */
+#ifndef _WIN32
 #define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
+#endif
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _WIN32
+#include <windows.h>
+#define PLATFORM_LIBRARY "win64/%s.dll"
+#define RTLD_NOW 0
+#define RTLD_LOCAL 0
+#define RTLD_GLOBAL 0
+static void *dlopen(const char *path, int flags)
+{
+    (void)flags;
+    return (void *)LoadLibraryA(path);
+}
+static void *dlsym(void *lib, const char *name) { return (void *)GetProcAddress((HMODULE)lib, name); }
+static const char *dlerror(void)
+{
+    static char text[64];
+    snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
+    return text;
+}
+static double seconds(void)
+{
+    LARGE_INTEGER now, frequency;
+    QueryPerformanceCounter(&now);
+    QueryPerformanceFrequency(&frequency);
+    return (double)now.QuadPart / (double)frequency.QuadPart;
+}
+#else
+#include <dlfcn.h>
+#include <time.h>
+#define PLATFORM_LIBRARY "linux64/%s.so"
+static double seconds(void)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return (double)now.tv_sec + 1e-9 * (double)now.tv_nsec;
+}
+#endif
 
 /* --- the few FMI 2.0 declarations needed (fmi2FunctionTypes.h, fmi2TypesPlatform.h) ---------------- */
 typedef void *fmi2Component;
@@ -157,7 +200,9 @@ int main(int argc, char **argv)
     long k, n_steps;
     double step, amplitude, frequency;
     char *list, *token;
-    const char *libpython = NULL, *resources_uri = NULL;
+    const char *libpython = NULL, *resources_uri = NULL, *model_identifier = "SAFOIBSuspension";
+    int timing = 0;
+    double started = 0.0;
 
     if (argc < 10) {
         fprintf(stderr, "usage: %s UNZIP_DIR GUID INSTANCE_NAME STEP N_STEPS AMPLITUDE FREQUENCY X0_VR OUT_VRS "
@@ -194,6 +239,10 @@ int main(int argc, char **argv)
             resources_uri = argv[++i];
         } else if (strcmp(argv[i], "--libpython") == 0 && i + 1 < argc) {
             libpython = argv[++i];
+        } else if (strcmp(argv[i], "--model-identifier") == 0 && i + 1 < argc) {
+            model_identifier = argv[++i];
+        } else if (strcmp(argv[i], "--timing") == 0) {
+            timing = 1;
         } else {
             fprintf(stderr, "host: unknown or incomplete option %s\n", argv[i]);
             return 2;
@@ -204,7 +253,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "host: dlopen of libpython failed: %s\n", dlerror());
         return 2;
     }
-    snprintf(path, sizeof path, "%s/binaries/linux64/SAFOIBSuspension.so", argv[1]);
+    snprintf(path, sizeof path, "%s/binaries/" PLATFORM_LIBRARY, argv[1], model_identifier);
     void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (lib == NULL) {
         fprintf(stderr, "host: dlopen failed: %s\n", dlerror());
@@ -241,16 +290,19 @@ int main(int argc, char **argv)
     }
     check(exit_init(c), "fmi2ExitInitializationMode");
 
+    started = seconds();
     for (k = 0; k <= n_steps; k++) {
         double t = (double)k * step;
         double x0_point = amplitude * sin(2.0 * pi * frequency * t);
         double x0_held = amplitude * sin(2.0 * pi * frequency * (t + 0.5 * step));
         check(set_real(c, &x0_vr, 1, &x0_point), "fmi2SetReal");
         check(get_real(c, out_vr, (size_t)n_out, out), "fmi2GetReal");
-        printf("DATA %.17g %.17g %.17g", t, x0_point, k < n_steps ? x0_held : NAN);
-        for (i = 0; i < n_out; i++)
-            printf(" %.17g", out[i]);
-        printf("\n");
+        if (!timing || k == n_steps) {
+            printf("DATA %.17g %.17g %.17g", t, x0_point, k < n_steps ? x0_held : NAN);
+            for (i = 0; i < n_out; i++)
+                printf(" %.17g", out[i]);
+            printf("\n");
+        }
         if (k == n_steps)
             break;
         for (i = 0; i < n_nan; i++) {
@@ -269,6 +321,8 @@ int main(int argc, char **argv)
         check(set_real(c, &x0_vr, 1, &x0_held), "fmi2SetReal");
         check(do_step(c, t, step, fmi2True), "fmi2DoStep");
     }
+    if (timing)
+        printf("ELAPSED %.9g\n", seconds() - started);
     check(terminate(c), "fmi2Terminate");
     free_instance(c);
     printf("DONE\n");
