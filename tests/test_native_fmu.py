@@ -416,3 +416,21 @@ def test_native_fmu_with_the_reference_files_passes_the_cross_check_rules(native
         shutil.copy(reference_result.REFERENCE / f"{reference_result.MODEL}{suffix}", folder / f"{NATIVE_NAME}{suffix}")
     shutil.copy(reference_result.REFERENCE / "ReadMe.md", folder / "ReadMe.md")
     assert validate_test_fmu(str(folder)) == []
+
+
+# --- the pythonfmu FMU's core library -----------------------------------------------------------------------
+def test_pythonfmu_fmu_carries_the_core_for_every_platform_it_declares(fmu_path, tmp_path):
+    """pythonfmu's binaries/ declare linux64 and win64: the FMU carries the core's library for each, built
+    from the current sources (the digest the loader checks is in each), the DLL exporting what the .so does."""
+    from safoib_core.sources import LIBRARIES, source_digest
+
+    with zipfile.ZipFile(fmu_path) as archive:
+        declared = {name.split("/")[1] for name in archive.namelist() if name.startswith("binaries/")}
+        assert declared == set(LIBRARIES)
+        paths = {p: Path(archive.extract(f"resources/safoib_core/{lib.name}", tmp_path)) for p, lib in LIBRARIES.items()}
+    for library in paths.values():
+        assert source_digest().encode() in library.read_bytes()
+    linux = set(re.findall(r"\sg\s+DF \.text\s+\S+\s+(?:Base\s+)?(\S+)", _objdump("-T", str(paths["linux64"]))))
+    table = _objdump("-p", str(paths["win64"])).split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+    assert set(re.findall(r"\]\s+(\w+)", table)) == linux
+    assert {"fosusp_source_digest", "fosusp_model_step", "fosusp_state_restore"} <= linux
