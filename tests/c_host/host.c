@@ -23,8 +23,9 @@
  *     --libpython PATH  dlopen PATH with RTLD_GLOBAL before the FMU: the in-program alternative to
  *                       LD_PRELOAD for making libpython's symbols visible to the FMU's library
  *     --model-identifier ID  load binaries/<platform>/ID.<so|dll> (default SAFOIBSuspension)
- *     --timing          print only the last DATA line, then "ELAPSED s" (wall-clock seconds of the
- *                       stepping loop, from instantiation's end to the last step; a C master's cost)
+ *     --timing          print only the last DATA line, then "ELAPSED wall cpu": the wall-clock and the
+ *                       processor seconds (C clock()) of the stepping loop, from the end of
+ *                       initialisation to the last step (a C master's cost)
  *
  * Built for Linux (cc host.c -ldl -lm) and for Windows (zig cc -target x86_64-windows-gnu host.c): there
  * the library is binaries/win64/ID.dll, loaded with LoadLibrary, and --libpython is not available.
@@ -48,6 +49,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _WIN32
 #include <windows.h>
 #define PLATFORM_LIBRARY "win64/%s.dll"
@@ -75,7 +77,6 @@ static double seconds(void)
 }
 #else
 #include <dlfcn.h>
-#include <time.h>
 #define PLATFORM_LIBRARY "linux64/%s.so"
 static double seconds(void)
 {
@@ -203,6 +204,7 @@ int main(int argc, char **argv)
     const char *libpython = NULL, *resources_uri = NULL, *model_identifier = "SAFOIBSuspension";
     int timing = 0;
     double started = 0.0;
+    clock_t started_cpu = 0;
 
     if (argc < 10) {
         fprintf(stderr, "usage: %s UNZIP_DIR GUID INSTANCE_NAME STEP N_STEPS AMPLITUDE FREQUENCY X0_VR OUT_VRS "
@@ -291,6 +293,7 @@ int main(int argc, char **argv)
     check(exit_init(c), "fmi2ExitInitializationMode");
 
     started = seconds();
+    started_cpu = clock();
     for (k = 0; k <= n_steps; k++) {
         double t = (double)k * step;
         double x0_point = amplitude * sin(2.0 * pi * frequency * t);
@@ -322,7 +325,7 @@ int main(int argc, char **argv)
         check(do_step(c, t, step, fmi2True), "fmi2DoStep");
     }
     if (timing)
-        printf("ELAPSED %.9g\n", seconds() - started);
+        printf("ELAPSED %.9g %.9g\n", seconds() - started, (double)(clock() - started_cpu) / CLOCKS_PER_SEC);
     check(terminate(c), "fmi2Terminate");
     free_instance(c);
     printf("DONE\n");

@@ -1,0 +1,186 @@
+"""Native FMU benchmark: SAFOIBSuspensionNative against the pythonfmu SAFOIBSuspension and a trivial pythonfmu
+FMU, in one run of this script.
+
+* fmpy loop: the cost of one host step (set x0, fmi2DoStep, get one output through fmpy's ctypes
+  wrappers, :func:`bench_fmu_step.time_calls`), CPU time of this thread, median over blocks; the default
+  SA-FOIB at internal_step 1 ms (one substep per 1 ms step) and 0.5 ms (two);
+* harness: a 100 s class-C record (ISO 8608 class C at 20 m/s, 1 ms steps, default parameters, every output)
+  through :meth:`fosusp_fmu.fmu_runner.FmuSession.run`, which calls the FMU's library with ready ctypes
+  arguments; against the trivial FMU's fmpy loop over as many steps;
+* C master: ``tests/c_host/host.c`` (``--timing``: wall and processor time of its stepping loop: set x0
+  twice, get ten outputs and doStep per step, default parameters) over 100 000 steps of the native FMU (environment of PATH alone) and of the
+  pythonfmu FMU (with the environment :mod:`fosusp_fmu.host_env` gives).
+
+Every measurement is repeated (``--rounds``) and the median kept; the ratios are of medians.
+Usage:  python benchmarks/bench_native.py [--rounds 3]
+Prints a table and writes benchmarks/results/native.json and native.md.
+"""
+from __future__ import annotations
+
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # before numpy is imported
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from bench_fmu_step import CLOCK, Loaded, build_trivial, time_calls  # noqa: E402
+from fosusp_fmu import host_env  # noqa: E402
+from fosusp_fmu.fmu_build import ensure_fmu  # noqa: E402
+from fosusp_fmu.fmu_runner import FmuSession  # noqa: E402
+from fosusp_fmu.native_build import NATIVE_NAME, ensure_native_fmu  # noqa: E402
+from fosusp_fmu.roads import RandomRoad  # noqa: E402
+from fosusp_fmu.suspension import Suspension  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = Path(__file__).resolve().parent / "results"
+HOST_SOURCE = ROOT / "tests" / "c_host" / "host.c"
+RECORD = 100.0     # s, the class-C record
+STEP = 1e-3        # s
+HOST_STEPS = 100_000
+HOST_OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
+                "relative_acceleration", "inerter_force", "inertance")
+
+
+def fmpy_loop(loaded: Loaded, params: dict, calls: int, rounds: int) -> float:
+    """Median cost [us] of one fmpy host step over ``rounds`` x 5 blocks of ``calls``."""
+    fmu = loaded.instance(params)
+    output = "y" if "y" in loaded.vr else "body_acceleration"
+    costs, k = [], 0
+    for _ in range(rounds):
+        _, blocks, k = time_calls(fmu, loaded.vr["x0"], loaded.vr[output], STEP, calls, start=k)
+        costs += blocks
+    Loaded.free(fmu)
+    return 1e6 * float(np.median(costs))
+
+
+def harness_run(session: FmuSession, road, rounds: int) -> dict:
+    """CPU and wall seconds of the 100 s record through FmuSession.run (medians of ``rounds``)."""
+    cpu, wall = [], []
+    for _ in range(rounds):
+        begin, begin_wall = CLOCK(), time.perf_counter()
+        session.run(Suspension(), road)
+        cpu.append(CLOCK() - begin)
+        wall.append(time.perf_counter() - begin_wall)
+    return {"cpu_s": float(np.median(cpu)), "wall_s": float(np.median(wall))}
+
+
+def compile_host(folder: Path) -> Path:
+    """The C host, compiled with the system compiler or, without one, zig cc."""
+    exe = folder / "host"
+    compiler = shutil.which(os.environ.get("CC", "cc"))
+    command = [compiler] if compiler else [sys.executable, "-m", "ziglang", "cc"]
+    subprocess.run(command + ["-O2", "-std=c99", "-o", str(exe), str(HOST_SOURCE), "-ldl", "-lm"], check=True)
+    return exe
+
+
+def c_master(host: Path, session: FmuSession, identifier: str, env: dict, rounds: int) -> dict:
+    """Median wall and processor cost [us] of one step of the C host's loop over HOST_STEPS steps."""
+    vr = session.vr
+    args = [str(host), str(session.unzip_dir), session.model_description.guid, "bench", repr(STEP), str(HOST_STEPS),
+            "0.01", "1.5", str(vr["x0"]), ",".join(str(vr[o]) for o in HOST_OUTPUTS), "--model-identifier",
+            identifier, "--timing", "--no-logging"]
+    wall, cpu = [], []
+    for _ in range(rounds):
+        proc = subprocess.run(args, env=env, capture_output=True, text=True, check=True)
+        elapsed = [line.split()[1:] for line in proc.stdout.splitlines() if line.startswith("ELAPSED ")][0]
+        wall.append(1e6 * float(elapsed[0]) / HOST_STEPS)
+        cpu.append(1e6 * float(elapsed[1]) / HOST_STEPS)
+    return {"wall_us": float(np.median(wall)), "cpu_us": float(np.median(cpu))}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=3, help="repetitions of every measurement (median kept)")
+    parser.add_argument("--calls", type=int, default=20_000, help="calls per block of the fmpy loop")
+    args = parser.parse_args(argv)
+
+    native_path, pythonfmu_path = ensure_native_fmu(), ensure_fmu()
+    scratch = Path(tempfile.mkdtemp(prefix="bench_native_"))
+    try:
+        trivial = Loaded(build_trivial(scratch))
+        native, pythonfmu = Loaded(native_path), Loaded(pythonfmu_path)
+        results = {"machine": platform.platform(), "python": sys.version.split()[0], "rounds": args.rounds,
+                   "fmpy_loop_us": {}}
+        loop = results["fmpy_loop_us"]
+        loop["trivial_pythonfmu"] = fmpy_loop(trivial, {}, args.calls, args.rounds)
+        for internal_step in (1e-3, 5e-4):
+            for name, loaded in (("native", native), ("pythonfmu", pythonfmu)):
+                loop[f"{name}_internal_step_{internal_step:g}"] = fmpy_loop(
+                    loaded, {"internal_step": internal_step}, args.calls, args.rounds)
+        print("fmpy loop, us per step:", {k: round(v, 2) for k, v in loop.items()}, flush=True)
+
+        road = RandomRoad("C", speed=20.0, seed=11).sample_steps(STEP, RECORD)
+        steps = road.midpoint.size
+        harness = results["harness_100s_class_C"] = {}
+        with FmuSession(native_path) as ns, FmuSession(pythonfmu_path) as ps:
+            harness["native"] = harness_run(ns, road, args.rounds)
+            harness["pythonfmu"] = harness_run(ps, road, args.rounds)
+            harness["trivial_fmpy_loop_cpu_s"] = loop["trivial_pythonfmu"] * 1e-6 * steps
+            harness["steps"] = steps
+            print("harness, 100 s class C:", harness, flush=True)
+
+            host = compile_host(scratch)
+            master = results["c_master_us"] = {}
+            master["native"] = c_master(host, ns, NATIVE_NAME, {"PATH": "/usr/bin:/bin"}, args.rounds)
+            try:
+                env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON") and k != "LD_PRELOAD"}
+                env.update(host_env.host_environment())
+                master["pythonfmu"] = c_master(host, ps, "SAFOIBSuspension", env, args.rounds)
+            except host_env.HostEnvError as exc:
+                master["pythonfmu_skipped"] = str(exc)
+            print("C master, us per step:", master, flush=True)
+
+        results["ratios"] = ratios = {
+            "fmpy_native_over_pythonfmu": loop["native_internal_step_0.001"] / loop["pythonfmu_internal_step_0.001"],
+            "fmpy_native_over_trivial": loop["native_internal_step_0.001"] / loop["trivial_pythonfmu"],
+            "harness_native_over_trivial_loop": harness["native"]["cpu_s"] / harness["trivial_fmpy_loop_cpu_s"],
+            "harness_native_over_pythonfmu": harness["native"]["cpu_s"] / harness["pythonfmu"]["cpu_s"],
+        }
+        if "pythonfmu" in master:
+            ratios["c_master_native_over_pythonfmu_cpu"] = master["native"]["cpu_us"] / master["pythonfmu"]["cpu_us"]
+        print("ratios:", {k: round(v, 3) for k, v in ratios.items()})
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "native.json").write_text(json.dumps(results, indent=2) + "\n")
+    (RESULTS / "native.md").write_text(report(results))
+    print(f"wrote {RESULTS / 'native.json'} and {RESULTS / 'native.md'}")
+    return 0
+
+
+def report(r: dict) -> str:
+    loop, harness, master, ratios = r["fmpy_loop_us"], r["harness_100s_class_C"], r["c_master_us"], r["ratios"]
+    lines = ["# Native FMU against the pythonfmu FMU and a trivial pythonfmu FMU", "",
+             f"Machine: {r['machine']}, Python {r['python']}; medians of {r['rounds']} rounds.", "",
+             "## fmpy loop (set x0, doStep, get one output), us per step (CPU)", "",
+             "| FMU | internal step 1 ms | internal step 0.5 ms |", "|---|---|---|",
+             f"| trivial pythonfmu | {loop['trivial_pythonfmu']:.2f} | |"]
+    for name in ("native", "pythonfmu"):
+        lines.append(f"| {name} | {loop[f'{name}_internal_step_0.001']:.2f} | {loop[f'{name}_internal_step_0.0005']:.2f} |")
+    lines += ["", f"## Harness, 100 s class-C record ({harness['steps']} steps of 1 ms, default parameters)", "",
+              "| run | CPU s | wall s |", "|---|---|---|",
+              f"| native FMU, FmuSession.run | {harness['native']['cpu_s']:.3f} | {harness['native']['wall_s']:.3f} |",
+              f"| pythonfmu FMU, FmuSession.run | {harness['pythonfmu']['cpu_s']:.3f} | "
+              f"{harness['pythonfmu']['wall_s']:.3f} |",
+              f"| trivial pythonfmu FMU, fmpy loop, as many steps | {harness['trivial_fmpy_loop_cpu_s']:.3f} | |",
+              "", "## C master (tests/c_host/host.c), us per step, 100 000 steps", "",
+              f"- native: {master['native']['cpu_us']:.3f} CPU, {master['native']['wall_us']:.3f} wall"]
+    lines.append(f"- pythonfmu: {master['pythonfmu']['cpu_us']:.3f} CPU, {master['pythonfmu']['wall_us']:.3f} wall"
+                 if "pythonfmu" in master else f"- pythonfmu: not measured ({master.get('pythonfmu_skipped')})")
+    lines += ["", "## Ratios", ""] + [f"- {k}: {v:.3f}" for k, v in ratios.items()] + [""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
