@@ -434,3 +434,28 @@ def test_pythonfmu_fmu_carries_the_core_for_every_platform_it_declares(fmu_path,
     table = _objdump("-p", str(paths["win64"])).split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
     assert set(re.findall(r"\]\s+(\w+)", table)) == linux
     assert {"fosusp_source_digest", "fosusp_model_step", "fosusp_state_restore"} <= linux
+
+
+# machine of each binary as its header states it: ELF e_machine, PE machine, Mach-O cputype
+MACHINES = {"linux64": ("elf", 62), "aarch64-linux": ("elf", 183), "win64": ("pe", 0x8664),
+            "darwin64": ("macho", 0x01000007), "aarch64-darwin": ("macho", 0x0100000C)}
+
+
+def _machine(data: bytes):
+    if data[:4] == b"\x7fELF":
+        assert data[4] == 2 and data[16] == 3   # 64-bit, shared object
+        return "elf", int.from_bytes(data[18:20], "little")
+    if data[:2] == b"MZ":
+        pe = int.from_bytes(data[0x3C:0x40], "little")
+        assert data[pe:pe + 4] == b"PE\0\0"
+        return "pe", int.from_bytes(data[pe + 4:pe + 6], "little")
+    assert data[:4] == b"\xcf\xfa\xed\xfe"   # 64-bit Mach-O, little-endian
+    assert int.from_bytes(data[12:16], "little") == 6   # MH_DYLIB
+    return "macho", int.from_bytes(data[4:8], "little")
+
+
+@pytest.mark.parametrize("platform", NATIVE_PLATFORMS)
+def test_every_binary_is_a_library_for_its_platform(native_path, platform):
+    with zipfile.ZipFile(native_path) as archive:
+        data = archive.read(f"binaries/{platform}/{NATIVE_NAME}{PLATFORMS[platform].suffix}")
+    assert _machine(data) == MACHINES[platform]
