@@ -27,6 +27,8 @@ def read_csv(path):
 def test_build_writes_a_validated_fmu(tmp_path, capsys):
     summary = run_json(capsys, "build", "--dest", str(tmp_path))
     assert summary["validation_problems"] == 0 and (tmp_path / "SAFOIBSuspension.fmu").is_file()
+    assert summary["native_fmu"] == str(tmp_path / "SAFOIBSuspensionNative.fmu")
+    assert (tmp_path / "SAFOIBSuspensionNative.fmu").is_file()
 
 
 def test_demo_prints_the_three_rms_indices(capsys):
