@@ -20,6 +20,8 @@ import tempfile
 from pathlib import Path
 from typing import Iterable, Optional
 
+from .fmu_packages import isolate_modules
+
 ROOT = Path(__file__).resolve().parents[1]
 SOURCE = ROOT / "fmu_src"
 DIST = ROOT / "dist"
@@ -30,19 +32,15 @@ FMU_NAME = "SAFOIBSuspension.fmu"
 PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "documentation")
 
 
-def _core_sources():
-    """The model core's source list and digest (``fmu_src/safoib_core/sources.py``, read without loading the
-    core, whose library this module builds)."""
+def core_sources(source: Path = SOURCE):
+    """The model core's source list and digest of the FMU sources ``source`` (``safoib_core/sources.py``
+    there, read without loading the core, whose library this module builds)."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("_fosusp_core_sources", SOURCE / "safoib_core" / "sources.py")
+    spec = importlib.util.spec_from_file_location("_fosusp_core_sources", Path(source) / "safoib_core" / "sources.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
-
-
-CORE = _core_sources()
-KERNEL_LIBRARY = CORE.LIBRARY
 
 
 def digest_files(files: Iterable[Path], root: Path) -> str:
@@ -63,6 +61,8 @@ def source_digest(source: Path = SOURCE) -> str:
 def build_validated(script: Path, target: Path, project_files: Iterable[Path], digest: str, **options) -> Path:
     """Build the pythonfmu FMU of ``script`` into ``target``, validate it with fmpy, stamp it with ``digest``.
 
+    The FMU's Python code is renamed into a package of this build (:func:`.fmu_packages.isolate_modules`,
+    named after the FMU and :func:`build_digest`), so two builds never share a module in one process.
     ``options`` go to pythonfmu's ``FmuBuilder.build_FMU``.  Raises RuntimeError listing the
     validator's problems if there are any (``target`` is then left as it was).
     """
@@ -72,12 +72,13 @@ def build_validated(script: Path, target: Path, project_files: Iterable[Path], d
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=".build-") as scratch:
         built = Path(scratch) / target.name
         run_builder(script, built, project_files, options)
+        isolate_modules(built, build_digest(digest))
         problems = validate_fmu(str(built))
         if problems:
             raise RuntimeError(f"fmpy validation of the FMU built from {script} reported {len(problems)} "
                                f"problem(s):\n" + "\n".join(problems))
         os.replace(built, target)  # atomic: a reader sees the old FMU or the new one, never half of one
-    _stamp(target).write_text(digest + "\n")
+    _stamp(target).write_text(build_digest(digest) + "\n")
     return target
 
 
@@ -101,6 +102,18 @@ def run_builder(script: Path, built: Path, project_files: Iterable[Path], option
                            f"{proc.stderr.strip() or proc.stdout.strip()}")
 
 
+BUILD_CODE = (Path(__file__).resolve(), Path(__file__).resolve().with_name("fmu_packages.py"))
+"""The modules whose code shapes every FMU build (what is packed, and how it is renamed)."""
+
+
+def build_digest(digest: str) -> str:
+    """What identifies a build: the ``digest`` of its sources and the digest of :data:`BUILD_CODE`.
+
+    The FMU is stamped with it (a change of the build code rebuilds too) and its packages are named after it.
+    """
+    return f"{digest} build:{digest_files(BUILD_CODE, ROOT)}"
+
+
 def _stamp(target: Path) -> Path:
     return target.with_name(target.name + ".sha256")
 
@@ -108,44 +121,48 @@ def _stamp(target: Path) -> Path:
 def is_current(target: Path, digest: str) -> bool:
     """True when ``target`` exists and was built from sources of this ``digest``."""
     stamp = _stamp(target)
-    return target.is_file() and stamp.is_file() and stamp.read_text().strip() == digest
+    return target.is_file() and stamp.is_file() and stamp.read_text().strip() == build_digest(digest)
 
 
-def compile_kernel() -> Path:
-    """Compile the model core for every platform the pythonfmu FMU declares unless it was compiled from the
-    current sources; returns the library of the platform this process runs on.
+def compile_kernel(source: Path = SOURCE) -> Path:
+    """Compile the model core of the FMU sources ``source`` for every platform the pythonfmu FMU declares
+    unless it was compiled from the current sources; returns the library of the platform this process runs
+    on (None where the FMU carries none).
 
     Compiled with ``zig cc`` (:mod:`fosusp_fmu.zig_cc`: no system compiler needed; glibc 2.17 on Linux) into
     the libraries ``sources.LIBRARIES`` names, beside the sources.  Each library embeds the SHA-256 of the
     sources it was compiled from (the loader refuses any other); a stamp beside it records the same digest
-    for this check.  Only the core's API is exported (``-fvisibility=hidden``).  Raises RuntimeError with
-    the compiler's message when compiling fails.
+    for this check.  IEEE arithmetic (no fast-math, no fused multiply-adds); only the core's API is exported
+    (``-fvisibility=hidden``).  Raises RuntimeError with the compiler's message when compiling fails.
     """
     from .zig_cc import compile_library
 
-    digest = CORE.source_digest()
-    for platform, library in CORE.LIBRARIES.items():
+    core = core_sources(source)
+    digest = core.source_digest()
+    for platform, library in core.LIBRARIES.items():
         stamp = library.with_name(library.name + ".sha256")
         if library.is_file() and stamp.is_file() and stamp.read_text().strip() == digest:
             continue
-        compile_library(CORE.SOURCES, library, platform, defines={"FOSUSP_SOURCE_DIGEST": f'"{digest}"'})
+        compile_library(core.SOURCES, library, platform, defines={"FOSUSP_SOURCE_DIGEST": f'"{digest}"'})
         stamp.write_text(digest + "\n")
-    return KERNEL_LIBRARY
+    return core.LIBRARY
 
 
-def build_fmu(dest: Path = DIST) -> Path:
-    """Compile the kernel, build the FMU into ``dest``, validate it with fmpy and return its path.
+def build_fmu(dest: Path = DIST, source: Path = SOURCE) -> Path:
+    """Compile the kernel, build the FMU from the sources ``source`` (``fmu_src/`` or a copy of it) into
+    ``dest``, validate it with fmpy and return its path.
 
     Raises RuntimeError listing the validator's problems if there are any.
     """
-    if not (SOURCE / "safoib_fmu.py").exists():
-        raise RuntimeError(f"FMU sources not found under {SOURCE}; install fosusp in editable mode "
+    source = Path(source)
+    if not (source / "safoib_fmu.py").exists():
+        raise RuntimeError(f"FMU sources not found under {source}; install fosusp in editable mode "
                            f"(pip install -e .) from a checkout")
-    compile_kernel()
+    compile_kernel(source)
     return build_validated(
-        SOURCE / "safoib_fmu.py", dest / FMU_NAME, [SOURCE / "safoib_core", SOURCE / "fmi_description.py"],
-        source_digest(),
-        documentation_folder=SOURCE / "documentation",
+        source / "safoib_fmu.py", dest / FMU_NAME, [source / "safoib_core", source / "fmi_description.py"],
+        source_digest(source),
+        documentation_folder=source / "documentation",
         canGetAndSetFMUstate=True, canSerializeFMUstate=True, canHandleVariableCommunicationStepSize=True)
 
 

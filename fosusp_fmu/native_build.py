@@ -19,7 +19,7 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
 
-from .fmu_build import CORE, DIST, SOURCE, _stamp, ensure_fmu, is_current, source_digest
+from .fmu_build import DIST, SOURCE, _stamp, build_digest, core_sources, ensure_fmu, is_current, source_digest
 from .zig_cc import PLATFORMS, compile_library, zig_version
 
 NATIVE_NAME = "SAFOIBSuspensionNative"
@@ -90,13 +90,14 @@ def build_native_fmu(dest: Path = DIST) -> Path:
     target = dest / NATIVE_FMU_NAME
     with tempfile.TemporaryDirectory(dir=dest, prefix=".native-build-") as scratch:
         scratch = Path(scratch)
+        core = core_sources(SOURCE)
         binaries = []
         for folder in NATIVE_PLATFORMS:
             library = scratch / "binaries" / folder / (NATIVE_NAME + PLATFORMS[folder].suffix)
             library.parent.mkdir(parents=True)
-            compile_library([GLUE, *CORE.SOURCES], library, folder, include=[fmi_headers(), CORE.HERE],
+            compile_library([GLUE, *core.SOURCES], library, folder, include=[fmi_headers(), core.HERE],
                             defines={"FOSUSP_NATIVE_GUID": f'"{guid}"', "FOSUSP_API": "",
-                                     "FOSUSP_SOURCE_DIGEST": f'"{CORE.source_digest()}"'})
+                                     "FOSUSP_SOURCE_DIGEST": f'"{core.source_digest()}"'})
             binaries.append(library)
         built = scratch / NATIVE_FMU_NAME
         with zipfile.ZipFile(built, "w", zipfile.ZIP_DEFLATED) as archive:
@@ -113,7 +114,7 @@ def build_native_fmu(dest: Path = DIST) -> Path:
             raise RuntimeError(f"fmpy validation of the native FMU reported {len(problems)} problem(s):\n"
                                + "\n".join(problems))
         os.replace(built, target)
-    _stamp(target).write_text(digest + "\n")
+    _stamp(target).write_text(build_digest(digest) + "\n")   # what is_current compares
     return target
 
 

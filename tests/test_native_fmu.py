@@ -427,7 +427,9 @@ def test_pythonfmu_fmu_carries_the_core_for_every_platform_it_declares(fmu_path,
     with zipfile.ZipFile(fmu_path) as archive:
         declared = {name.split("/")[1] for name in archive.namelist() if name.startswith("binaries/")}
         assert declared == set(LIBRARIES)
-        paths = {p: Path(archive.extract(f"resources/safoib_core/{lib.name}", tmp_path)) for p, lib in LIBRARIES.items()}
+        members = archive.namelist()   # the core is packed under a package named after the build
+        paths = {p: Path(archive.extract(next(m for m in members if m.endswith(f"/safoib_core/{lib.name}")), tmp_path))
+                 for p, lib in LIBRARIES.items()}
     for library in paths.values():
         assert source_digest().encode() in library.read_bytes()
     linux = set(re.findall(r"\sg\s+DF \.text\s+\S+\s+(?:Base\s+)?(\S+)", _objdump("-T", str(paths["linux64"]))))

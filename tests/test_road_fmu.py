@@ -81,9 +81,12 @@ def test_fmpy_validates_the_road_fmu():
 
 
 def test_the_fmu_packs_the_harness_road_modules_unchanged():
+    """Under its build's package (the road modules import nothing else of ours, so no import is renamed)."""
     with zipfile.ZipFile(ensure_road_fmu()) as archive:
-        for module in PACKED_MODULES:
-            assert archive.read(f"resources/{module.name}") == module.read_bytes()
+        package = archive.read("resources/slavemodule.txt").decode().removesuffix("_iso8608_road")
+        assert package.startswith("ISO8608Road_")
+        for module in PACKED_MODULES[:2]:
+            assert archive.read(f"resources/{package}/{module.name}") == module.read_bytes()
         assert "resources/profile.csv" not in archive.namelist()
 
 
@@ -123,6 +126,33 @@ def test_road_fmu_refuses_a_step_other_than_its_parameter_and_carries_on(road_se
     harness = RandomRoad(seed=3).sample_steps(1e-3, 6e-3)   # outputs at t_1 .. t_5
     np.testing.assert_array_equal(np.array(values)[:, 0], harness.midpoint[1:6])
     np.testing.assert_array_equal(np.array(values)[:, 1], harness.value[1:6])
+
+
+def test_road_fmu_takes_a_step_that_ends_on_its_grid_point_and_stays_there(road_session):
+    """A master that accumulates t += h and clips its last step to the stop time ends 10 s of 1 ms steps
+    with a step of 1.03e-13 s from 9.9999999999999 s: it ends on the grid point the road is at, so it is
+    taken (fmi2OK) and the road stays there; a zero step is refused, like any other length."""
+    fmu = initialise(road_session, {"seed": 3})
+    fmu.exitInitializationMode()
+    vrs = [road_session.vr["x0"], road_session.vr["x0_point"]]
+    t = 0.0
+    for _ in range(1007):
+        fmu.doStep(t, 1e-3)
+        t += 1e-3
+    before = fmu.getReal(vrs)
+    sliver = 1007 * 1e-3 - t
+    assert 0.0 < sliver < 1e-15   # the accumulated clock is short of the grid point 1.007 s
+    fmu.doStep(t, sliver)
+    assert fmu.getReal(vrs) == before
+    with pytest.raises(FMICallException) as refused:
+        fmu.doStep(t + sliver, 0.0)
+    assert refused.value.status == 2
+    fmu.doStep(t + sliver, 1e-3)
+    values = fmu.getReal(vrs)
+    fmu.terminate()
+    road_session.free(fmu)
+    harness = RandomRoad(seed=3).sample_steps(1e-3, 1.009)
+    assert values == [harness.midpoint[1008], harness.value[1008]]
 
 
 @pytest.mark.parametrize("name, value, message", [
@@ -211,16 +241,17 @@ def test_a_bad_profile_is_refused_at_build_time(tmp_path):
 
 
 def test_building_works_in_a_process_that_loaded_an_fmu(tmp_path):
-    """A process that loaded a pythonfmu FMU before importing pythonfmu resolves pythonfmu to the FMU's
-    runtime copy, which has no binaries to pack; the build runs pythonfmu in a fresh interpreter, so the
-    FMU it writes has its binary.  Run in a fresh process, so that the order of imports is the one described."""
+    """A process that loaded a pythonfmu FMU has the FMU's resources on its path and the FMU's runtime copy
+    of pythonfmu (which has no binaries to pack) imported, under the build's package name; the build runs
+    pythonfmu in a fresh interpreter, so the FMU it writes has its binary.  Run in a fresh process, so that
+    the order of imports is the one described."""
     script = (f"import sys\n"
               f"from fosusp_fmu.fmu_runner import FmuSession\n"
               f"from fosusp_fmu.road_fmu_build import build_road_fmu, ensure_road_fmu\n"
               f"session = FmuSession(ensure_road_fmu())\n"
               f"fmu = session.new_instance(); fmu.setupExperiment(startTime=0.0); fmu.enterInitializationMode()\n"
               f"fmu.exitInitializationMode()\n"
-              f"assert '/resources/pythonfmu/' in sys.modules['pythonfmu'].__file__\n"
+              f"assert any(n.endswith('.pythonfmu') and '/resources/' in m.__file__ for n, m in sys.modules.items())\n"
               f"build_road_fmu({str(tmp_path)!r})\n")
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr

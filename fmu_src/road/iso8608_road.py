@@ -19,8 +19,11 @@ communication point t_k = k step the FMU outputs
 
 This is exactly what the harness feeds the suspension (midpoint held over each step, point value set
 when the outputs at t_k are read).  Because the midpoint needs the length of the next step before it
-is taken, the step is a parameter, and every doStep must be exactly that long.  A profile ends: a
-step past its end is refused, and ``x0`` at the last point, whose step would leave the profile, is NaN.
+is taken, the step is a parameter, and every doStep must be exactly that long, with one exception: a
+step that ends, within the clock tolerance, at the grid point the road is at already leaves the road
+there.  A master that accumulates t += h and clips its last step to the stop time sends such a step
+(about 1e-13 s after 10 s of 1 ms steps).  A profile ends: a step past its end is refused, and ``x0`` at
+the last point, whose step would leave the profile, is NaN.
 """
 from __future__ import annotations
 
@@ -33,7 +36,7 @@ import numpy as np
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
-from fmi_description import add_units, escape_log
+from fmi_description import add_units, escape_log, log_refusal
 from iso8608_ou import CONVENTIONS, ROAD_CLASSES, STARTS, ISO8608Process, check_choice, check_speed
 from road_profile import profile_duration, profile_elevation, read_profile_csv
 
@@ -114,7 +117,7 @@ class ISO8608Road(Fmi2Slave):
     description = ("ISO 8608 random road (classes A-H) as an exactly sampled Ornstein-Uhlenbeck process at "
                    "constant speed, or a measured profile packed at build time; output x0 is the road at the "
                    "midpoint of the coming step")
-    version = "0.2.0"
+    version = "0.3.0"
     license = "MIT"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=1e-3)
 
@@ -137,7 +140,12 @@ class ISO8608Road(Fmi2Slave):
 
     # --- logging and parameters ----------------------------------------------------------------------
     def _error(self, message: str) -> None:
-        self.log(escape_log(f"[{self.instance_name}] {message}"), Fmi2Status.error)
+        """Log why a call ends in fmi2Error or fmi2Fatal (an error)."""
+        log_refusal(self, message)
+
+    def _discard(self, message: str) -> None:
+        """Log why a call returns fmi2Discard (a warning: the instance stays usable)."""
+        log_refusal(self, message, discard=True)
 
     def _set_parameter(self, name: str, value) -> None:
         if self._initialized:
@@ -195,24 +203,27 @@ class ISO8608Road(Fmi2Slave):
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if not self._initialized:
-            self._error("doStep called before initialisation finished (call exitInitializationMode first)")
+            self._discard("doStep called before initialisation finished (call exitInitializationMode first)")
             return False
         if self._terminated:
-            self._error("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
+            self._discard("doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
         step = self._values["step"]
-        if not abs(step_size - step) <= STEP_RTOL * step:  # NaN-safe
-            self._error(f"doStep with communication step {step_size!r} s, but the road is realised on "
-                        f"step = {step!r} s (set the parameter step to the master's communication step)")
-            return False
         now = self._start_time + self._k * step
-        if not abs(current_time - now) <= STEP_RTOL * max(step, abs(now)):
-            self._error(f"doStep at current time {current_time!r} s, but the road is at {now!r} s")
+        clock = STEP_RTOL * max(step, abs(now))
+        if step_size > 0.0 and abs(current_time - now) <= clock and abs(current_time + step_size - now) <= clock:
+            return True   # the master's clock catching up with the grid point the road is at
+        if not abs(step_size - step) <= STEP_RTOL * step:  # NaN-safe
+            self._discard(f"doStep with communication step {step_size!r} s, but the road is realised on "
+                          f"step = {step!r} s (set the parameter step to the master's communication step)")
+            return False
+        if not abs(current_time - now) <= clock:
+            self._discard(f"doStep at current time {current_time!r} s, but the road is at {now!r} s")
             return False
         end = self._source.end
         if (self._k + 1) * step > end * (1.0 + STEP_RTOL):
-            self._error(f"doStep from {current_time!r} s by {step_size!r} s leaves the measured profile, which "
-                        f"ends at {end!r} s (its length over the speed)")
+            self._discard(f"doStep from {current_time!r} s by {step_size!r} s leaves the measured profile, which "
+                          f"ends at {end!r} s (its length over the speed)")
             return False
         self._k += 1
         return True
