@@ -409,7 +409,7 @@ def test_native_fmu_reproduces_the_shipped_reference_result(native_path, tmp_pat
 
 
 def test_native_fmu_with_the_reference_files_passes_the_cross_check_rules(native_path, tmp_path):
-    folder = tmp_path / "fmus" / "2.0" / "cs" / "linux64" / "fosusp" / "0.2.0" / NATIVE_NAME
+    folder = tmp_path / "fmus" / "2.0" / "cs" / "linux64" / "fosusp" / _description(native_path).get("version") / NATIVE_NAME
     folder.mkdir(parents=True)
     shutil.copy(native_path, folder / f"{NATIVE_NAME}.fmu")
     for suffix in ("_in.csv", "_ref.csv", "_ref.opt"):
