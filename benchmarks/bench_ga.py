@@ -40,7 +40,7 @@ from pymoo.algorithms.soo.nonconvex.ga import GA
 from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
                                        Scenario, paper_objective)
 from fosusp_fmu.evaluation import DaskEngine, LocalEngine
-from fosusp_fmu.fmu_build import process_fmu
+from fosusp_fmu.harness_fmu import process_fmu
 from fosusp_fmu.indices import INDICES
 from fosusp_fmu.optimisation import jsonable, optimise
 from fosusp_fmu.optimisation_report import (PAPER_TABLE_4, rms_table, rms_table_markdown, save_result,

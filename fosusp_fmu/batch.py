@@ -29,7 +29,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from tqdm import tqdm
 
-from .fmu_build import process_fmu
+from .harness_fmu import process_fmu
 from .fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuError, FmuSession, Result
 from .interruptible_session import InterruptibleSession
 from .interrupts import STOP_SIGNALS

@@ -38,7 +38,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from . import host_env
-from .fmu_build import DIST, build_fmu, process_fmu
+from .fmu_build import DIST, build_fmu
+from .harness_fmu import process_fmu
 from .interrupts import GUARD, Interrupted
 from .outputs import OutputFolderError, ResultFolder, check_destination
 from .suspension import Suspension

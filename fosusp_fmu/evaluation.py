@@ -26,7 +26,7 @@ import numpy as np
 
 from .batch import Task, run_many, run_task
 from .design_problem import Outcome, SuspensionDesignProblem
-from .fmu_build import process_fmu
+from .harness_fmu import process_fmu
 from .fmu_runner import FmuSession
 from .scheduler_address import SchedulerError, scheduler_location
 
@@ -134,7 +134,7 @@ def run_on_dask_worker(task: Task, fmu_path: Optional[str]) -> Any:
     """Run one task on a Dask worker with that worker process's own FMU session.
 
     ``fmu_path`` is the client's FMU; a worker that cannot see that file (another machine) locates or
-    builds its own with :func:`~fosusp_fmu.fmu_build.process_fmu`.  A process lock serialises the runs of
+    builds its own with :func:`~fosusp_fmu.harness_fmu.process_fmu`.  A process lock serialises the runs of
     the worker's threads: pythonfmu FMUs must not be driven from several threads of one process at once
     (with ``threads_per_worker=1``, the advice, the lock is never contended).
     """
@@ -153,7 +153,7 @@ class DaskEngine(_ClosingEngine):
     :meth:`close`) or a ``distributed.Client`` the caller owns.  Start the workers with one thread each
     (``dask worker --nthreads 1 ...`` or ``LocalCluster(threads_per_worker=1)``): the FMU runs of one
     worker process are serialised anyway.  The workers need fosusp installed (the same version);
-    ``fmu_path`` (default: this process's FMU, :func:`~fosusp_fmu.fmu_build.process_fmu`) is used where the
+    ``fmu_path`` (default: this process's FMU, :func:`~fosusp_fmu.harness_fmu.process_fmu`) is used where the
     workers can see it.
     """
 

@@ -9,16 +9,14 @@ rebuilds exactly when the FMU is missing or the sources changed.
 """
 from __future__ import annotations
 
-import atexit
 import hashlib
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
-from typing import Iterable, Optional
+from typing import Iterable
 
 from .fmu_packages import isolate_modules
 
@@ -167,32 +165,6 @@ def build_fmu(dest: Path = DIST, source: Path = SOURCE) -> Path:
 
 
 def ensure_fmu(dest: Path = DIST) -> Path:
-    """Path of an up-to-date FMU, building it first if it is missing or older than ``fmu_src/``.
-
-    ``FOSUSP_FMU`` in the environment names a prebuilt FMU to use as it is.
-    """
-    override = os.environ.get("FOSUSP_FMU")
-    if override:
-        path = Path(override)
-        if not path.is_file():
-            raise FileNotFoundError(f"FOSUSP_FMU = {override!r} is not a file")
-        return path
+    """Path of an up-to-date FMU, building it first if it is missing or older than ``fmu_src/``."""
     target = dest / FMU_NAME
     return target if is_current(target, source_digest()) else build_fmu(dest)
-
-
-_PROCESS_FMU: Optional[Path] = None
-
-
-def process_fmu() -> Path:
-    """The FMU this process works with: a private copy of :func:`ensure_fmu`'s, made on the first call.
-
-    A long run (a GA, a report) must not mix two models when ``fmu_src/`` changes and ``dist/`` is
-    rebuilt meanwhile: every session and worker of the process (and its forked workers) uses the copy.
-    """
-    global _PROCESS_FMU
-    if _PROCESS_FMU is None:
-        folder = Path(tempfile.mkdtemp(prefix="fosusp-fmu-"))
-        atexit.register(shutil.rmtree, folder, True)
-        _PROCESS_FMU = Path(shutil.copy2(ensure_fmu(), folder / FMU_NAME))
-    return _PROCESS_FMU

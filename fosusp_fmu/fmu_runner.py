@@ -27,7 +27,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 from fmpy.fmi1 import calloc, free
 from fmpy.logging import addLoggerProxy
 
-from .fmu_build import process_fmu
+from .harness_fmu import process_fmu
 from .fmu_unpack import unpack
 from .pythonfmu_exit import finalize_at_exit
 from .roads import RoadSamples

@@ -119,14 +119,6 @@ def build_native_fmu(dest: Path = DIST) -> Path:
 
 
 def ensure_native_fmu(dest: Path = DIST) -> Path:
-    """Path of an up-to-date native FMU, building it first if it is missing or its sources changed.
-
-    ``FOSUSP_NATIVE_FMU`` in the environment names a prebuilt native FMU to use as it is.
-    """
-    override = os.environ.get("FOSUSP_NATIVE_FMU")
-    if override:
-        if not Path(override).is_file():
-            raise FileNotFoundError(f"FOSUSP_NATIVE_FMU = {override!r} is not a file")
-        return Path(override)
+    """Path of an up-to-date native FMU, building it first if it is missing or its sources changed."""
     target = Path(dest) / NATIVE_FMU_NAME
     return target if is_current(target, native_digest()) else build_native_fmu(dest)

@@ -167,3 +167,40 @@ def test_killing_a_parallel_run_leaves_no_worker_behind(tmp_path):
         alive = [w for w in workers if os.path.exists(f"/proc/{w}") and
                  open(f"/proc/{w}/stat").read().split()[2] != "Z"]
     assert not alive, f"workers {alive} outlived their parent"
+
+
+def test_the_harness_runs_the_native_fmu_unless_told_otherwise(monkeypatch, tmp_path):
+    """FOSUSP_FMU: unset or 'native' the native FMU, 'pythonfmu' the pythonfmu FMU, a path that file; anything
+    else is refused naming the value and what is allowed."""
+    from fosusp_fmu.harness_fmu import chosen_fmu
+    from fosusp_fmu.native_build import NATIVE_FMU_NAME
+
+    monkeypatch.delenv("FOSUSP_FMU", raising=False)
+    assert chosen_fmu().name == NATIVE_FMU_NAME
+    for value, name in (("native", NATIVE_FMU_NAME), ("pythonfmu", FMU_NAME)):
+        monkeypatch.setenv("FOSUSP_FMU", value)
+        assert chosen_fmu().name == name
+    pinned = tmp_path / "pinned.fmu"
+    pinned.write_bytes(ensure_fmu().read_bytes())
+    monkeypatch.setenv("FOSUSP_FMU", str(pinned))
+    assert chosen_fmu() == pinned
+    monkeypatch.setenv("FOSUSP_FMU", "pythonfmu2")
+    with pytest.raises(FileNotFoundError, match="FOSUSP_FMU = 'pythonfmu2' is neither 'native', 'pythonfmu' nor"):
+        chosen_fmu()
+
+
+def test_both_fmus_give_the_harness_the_same_run():
+    """The harness's run of an AVS design with a valve lag on a class-C road, 3 s at 1 ms, through the native
+    and the pythonfmu FMU: every output equal bit for bit (one core, one compiler and flags)."""
+    from fosusp_fmu.fmu_runner import FmuSession
+    from fosusp_fmu.native_build import ensure_native_fmu
+
+    s = Suspension(mu=1.4, lambda_max=0.4, lambda_min=0.05, valve_time_constant=0.005)
+    road = RandomRoad("C", seed=4).sample_steps(1e-3, 3.0)
+    runs = []
+    for fmu in (ensure_native_fmu(), ensure_fmu()):
+        with FmuSession(fmu) as session:
+            runs.append(session.run(s, road, numerics={"internal_step": 2.5e-4}))
+    assert runs[0].outputs.keys() == runs[1].outputs.keys()
+    for name in runs[0].outputs:
+        assert np.array_equal(runs[0].outputs[name], runs[1].outputs[name]), name

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..batch import default_workers
-from ..fmu_build import process_fmu
+from ..harness_fmu import process_fmu
 from ..optimisation import jsonable
 from . import claims as cl
 from . import layout
