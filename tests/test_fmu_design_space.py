@@ -129,7 +129,7 @@ def test_class_c_body_acceleration_rms_is_the_trajectory_s(session, design):
 @pytest.mark.parametrize("mu", [1.5, 1.9])
 def test_real_valve_approaches_the_ideal_one_as_its_time_constant_shrinks(session, mu):
     """valve_time_constant 20, 5, 1 ms against 0 (ideal), 3 Hz: the first harmonic of body_acceleration
-    approaches the ideal valve's (measured gaps at mu 1.9: 7.7 %, 0.53 %, 0.005 %); at 1 ms within 0.5 %.
+    approaches the ideal valve's (measured gaps at mu 1.9: 7.7 %, 0.56 %, 0.025 %); at 1 ms within 0.5 %.
     The valve never slides, and its actual inertance stays within [b_min, b_max] and lags the command."""
     base = Suspension(mu=mu, lambda_max=0.5, lambda_min=0.2, control=1)
     ideal, _, _ = harmonic_run(session, base, 3.0, 2, outputs=INDICES)
