@@ -198,7 +198,7 @@ def exact_at(mu: float, g: list, n: int, steps: int):
     t = np.arange(n + 1, n + 1 + steps) * STEP
     error = float(np.max(np.abs(np.array(values) - analytic(mu, t))) / OMEGA ** mu)
     return {"cost_us_per_step": float(np.median(times) * 1e6), "steps_timed": steps, "error_rel": error,
-            "state_bytes_model": memory.state_bytes, "held_array_bytes": int(4 * 8 * memory._capacity)}
+            "state_bytes_model": memory.state_bytes}
 
 
 def machine() -> dict:
