@@ -31,3 +31,17 @@ def session(fmu_path):
 
     with FmuSession(fmu_path) as s:
         yield s
+
+
+@pytest.fixture(scope="module")
+def road_session(tmp_path_factory):
+    """A private copy of the up-to-date road FMU, extracted and loaded once per test module."""
+    import shutil
+
+    from fosusp_fmu.fmu_runner import FmuSession
+    from fosusp_fmu.road_fmu_build import ensure_road_fmu
+
+    dest = tmp_path_factory.mktemp("road") / "ISO8608Road.fmu"
+    shutil.copy2(ensure_road_fmu(), dest)
+    with FmuSession(dest) as session:
+        yield session

@@ -7,7 +7,6 @@ category logStatusError).  Both FMUs, the suspension and the road.
 from __future__ import annotations
 
 import ctypes
-import shutil
 
 import pytest
 from fmpy.fmi1 import calloc, free
@@ -15,7 +14,6 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard, fmi2Error, fmi2Warning)
 
 from fosusp_fmu.fmu_runner import FmuSession
-from fosusp_fmu.road_fmu_build import ensure_road_fmu
 
 FMI2_FATAL = 4
 
@@ -56,14 +54,6 @@ def status_of(call) -> int:
     except Exception as exc:  # fmpy's FMICallException
         return exc.status
     return 0
-
-
-@pytest.fixture(scope="module")
-def road_session(tmp_path_factory):
-    dest = tmp_path_factory.mktemp("road") / "ISO8608Road.fmu"
-    shutil.copy2(ensure_road_fmu(), dest)
-    with FmuSession(dest) as session:
-        yield session
 
 
 def test_a_discarded_step_of_the_suspension_is_logged_as_a_warning(session):

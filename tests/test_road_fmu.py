@@ -6,7 +6,6 @@ value held over [t_k, t_k + h], ``x0_point`` the value at t_k.  Compared with ex
 """
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 import zipfile
@@ -30,15 +29,6 @@ CASES = {
 }
 DEFAULTS = {"road_class": "C", "speed": 20.0, "seed": 0, "convention": "unit", "start": "zero", "step": 1e-3}
 N_STEPS = 3000           # more than one chunk of the FMU's half-grid draws (2048 values)
-
-
-@pytest.fixture(scope="module")
-def road_session(tmp_path_factory):
-    """A private copy of the up-to-date road FMU, extracted and loaded once."""
-    dest = tmp_path_factory.mktemp("road") / "ISO8608Road.fmu"
-    shutil.copy2(ensure_road_fmu(), dest)
-    with FmuSession(dest) as session:
-        yield session
 
 
 def initialise(session: FmuSession, parameters: dict):
