@@ -53,8 +53,8 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.logging import addLoggerProxy  # noqa: E402
 
-from fosusp_fmu.fmu_build import ensure_fmu  # noqa: E402
-from fosusp_fmu.pythonfmu_exit import finalize_at_exit  # noqa: E402
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu  # noqa: E402
+from fosusp_fmu.fmi.pythonfmu_exit import finalize_at_exit  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"

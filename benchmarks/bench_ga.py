@@ -37,13 +37,13 @@ from pathlib import Path
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.algorithms.soo.nonconvex.ga import GA
 
-from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
+from fosusp_fmu.design.problem import (DEFAULT_BOUNDS, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
                                        Scenario, paper_objective)
-from fosusp_fmu.evaluation import DaskEngine, LocalEngine
-from fosusp_fmu.harness_fmu import process_fmu
+from fosusp_fmu.design.evaluation import DaskEngine, LocalEngine
+from fosusp_fmu.fmi.fmu_choice import process_fmu
 from fosusp_fmu.indices import INDICES
-from fosusp_fmu.optimisation import jsonable, optimise
-from fosusp_fmu.optimisation_report import (PAPER_TABLE_4, rms_table, rms_table_markdown, save_result,
+from fosusp_fmu.design.optimisation import jsonable, optimise
+from fosusp_fmu.design.report import (PAPER_TABLE_4, rms_table, rms_table_markdown, save_result,
                                             table4_suspensions)
 from fosusp_fmu.roads import RandomRoad
 

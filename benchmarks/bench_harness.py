@@ -17,13 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from fosusp_fmu.analytical import lyapunov_rms, random_rms
-from fosusp_fmu.batch import Task, default_workers, run_many
-from fosusp_fmu.fmu_build import ensure_fmu
-from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.studies.batch import Task, default_workers, run_many
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu
+from fosusp_fmu.fmi.session import FmuSession
 from fosusp_fmu.indices import INDICES, index_rms
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
-from fosusp_fmu.sweeps import frequency_sweep
+from fosusp_fmu.studies.sweeps import frequency_sweep
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

@@ -15,9 +15,9 @@ import platform
 import time
 from pathlib import Path
 
-from fosusp_fmu.fmu_build import ensure_fmu
-from fosusp_fmu.fmu_runner import FmuSession
-from fosusp_fmu.interruptible_session import InterruptibleSession
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu
+from fosusp_fmu.fmi.session import FmuSession
+from fosusp_fmu.fmi.interruptible import InterruptibleSession
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
 

@@ -5,11 +5,11 @@ FMU, in one run of this script.
   wrappers, :func:`bench_fmu_step.time_calls`), CPU time of this thread, median over blocks; the default
   SA-FOIB at internal_step 1 ms (one substep per 1 ms step) and 0.5 ms (two);
 * harness: a 100 s class-C record (ISO 8608 class C at 20 m/s, 1 ms steps, default parameters, every output)
-  through :meth:`fosusp_fmu.fmu_runner.FmuSession.run`, which calls the FMU's library with ready ctypes
+  through :meth:`fosusp_fmu.fmi.session.FmuSession.run`, which calls the FMU's library with ready ctypes
   arguments; against the trivial FMU's fmpy loop over as many steps;
 * C master: ``tests/c_host/host.c`` (``--timing``: wall and processor time of its stepping loop: set x0
   twice, get ten outputs and doStep per step, default parameters) over 100 000 steps of the native FMU (environment of PATH alone) and of the
-  pythonfmu FMU (with the environment :mod:`fosusp_fmu.host_env` gives).
+  pythonfmu FMU (with the environment :mod:`fosusp_fmu.fmi.host_env` gives).
 
 Every measurement is repeated (``--rounds``) and the median kept; the ratios are of medians.
 Usage:  python benchmarks/bench_native.py [--rounds 3]
@@ -35,10 +35,10 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 from bench_fmu_step import CLOCK, Loaded, build_trivial, time_calls  # noqa: E402
-from fosusp_fmu import host_env  # noqa: E402
-from fosusp_fmu.fmu_build import ensure_fmu  # noqa: E402
-from fosusp_fmu.fmu_runner import FmuSession  # noqa: E402
-from fosusp_fmu.native_build import NATIVE_NAME, ensure_native_fmu  # noqa: E402
+from fosusp_fmu.fmi import host_env  # noqa: E402
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu  # noqa: E402
+from fosusp_fmu.fmi.session import FmuSession  # noqa: E402
+from fosusp_fmu.packaging.native_fmu import NATIVE_NAME, ensure_native_fmu  # noqa: E402
 from fosusp_fmu.roads import RandomRoad  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
 

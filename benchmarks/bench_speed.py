@@ -50,8 +50,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_fmu_step import Loaded, build_trivial  # noqa: E402
-from fosusp_fmu.fmu_build import ensure_fmu, run_builder  # noqa: E402
-from fosusp_fmu.fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuSession, undeclared_functions  # noqa: E402
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu, run_builder  # noqa: E402
+from fosusp_fmu.fmi.session import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuSession, undeclared_functions  # noqa: E402
 from fosusp_fmu.roads import RandomRoad  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
 

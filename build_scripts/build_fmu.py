@@ -12,8 +12,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from fosusp_fmu.fmu_build import DIST, build_fmu
-from fosusp_fmu.native_build import build_native_fmu
+from fosusp_fmu.packaging.pythonfmu_fmu import DIST, build_fmu
+from fosusp_fmu.packaging.native_fmu import build_native_fmu
 
 from build_road_fmu import build_road_and_system
 

@@ -15,9 +15,9 @@ import sys
 from pathlib import Path
 from typing import Optional
 
-from fosusp_fmu.fmu_build import DIST, FMU_NAME
-from fosusp_fmu.fmu_system import build_system
-from fosusp_fmu.road_fmu_build import build_road_fmu
+from fosusp_fmu.packaging.pythonfmu_fmu import DIST, FMU_NAME
+from fosusp_fmu.packaging.systems import build_system
+from fosusp_fmu.packaging.road_fmu import build_road_fmu
 
 
 def build_road_and_system(dest: Path, profile: Optional[Path] = None) -> int:

@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 from fmpy import read_model_description, simulate_fmu
 
-from fosusp_fmu.fmu_build import ensure_fmu
-from fosusp_fmu.pythonfmu_exit import finalize_at_exit
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu
+from fosusp_fmu.fmi.pythonfmu_exit import finalize_at_exit
 from fosusp_fmu.roads import RandomRoad
 
 REFERENCE = Path(__file__).resolve().parents[1] / "fmu_src" / "reference"

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from fosusp_fmu.fmu_build import compile_kernel
-from fosusp_fmu.pythonfmu_exit import finalize_at_exit
+from fosusp_fmu.packaging.pythonfmu_fmu import compile_kernel
+from fosusp_fmu.fmi.pythonfmu_exit import finalize_at_exit
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src"))
@@ -19,7 +19,7 @@ finalize_at_exit()   # tests load FMUs through fmpy directly too: keep pythonfmu
 @pytest.fixture(scope="session")
 def fmu_path():
     """An up-to-date dist/SAFOIBSuspension.fmu (built from fmu_src/ if missing or stale)."""
-    from fosusp_fmu.fmu_build import ensure_fmu
+    from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu
 
     return ensure_fmu()
 
@@ -27,7 +27,7 @@ def fmu_path():
 @pytest.fixture(scope="session")
 def session(fmu_path):
     """One extracted FMU with its library loaded, shared by the FMU tests."""
-    from fosusp_fmu.fmu_runner import FmuSession
+    from fosusp_fmu.fmi.session import FmuSession
 
     with FmuSession(fmu_path) as s:
         yield s
@@ -38,8 +38,8 @@ def road_session(tmp_path_factory):
     """A private copy of the up-to-date road FMU, extracted and loaded once per test module."""
     import shutil
 
-    from fosusp_fmu.fmu_runner import FmuSession
-    from fosusp_fmu.road_fmu_build import ensure_road_fmu
+    from fosusp_fmu.fmi.session import FmuSession
+    from fosusp_fmu.packaging.road_fmu import ensure_road_fmu
 
     dest = tmp_path_factory.mktemp("road") / "ISO8608Road.fmu"
     shutil.copy2(ensure_road_fmu(), dest)

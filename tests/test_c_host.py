@@ -7,7 +7,7 @@ initialisation mode, steps a harmonic road and prints every output with ``%.17g`
 reads back exactly).  Its timing is the harness's: at ``t_k`` it sets ``x0 = x0(t_k)`` and reads the
 outputs, then holds ``x0(t_k + h/2)`` over ``doStep(t_k, h)``.
 
-What a C host needs (measured; ``fosusp_fmu.host_env`` provides it): pythonfmu's library does not link
+What a C host needs (measured; ``fosusp_fmu.fmi.host_env`` provides it): pythonfmu's library does not link
 libpython, so libpython's symbols must be global before the FMU is loaded (``LD_PRELOAD`` of the very
 interpreter build whose packages are used, or ``dlopen(..., RTLD_GLOBAL)`` by the host itself), else
 dlopen fails with ``undefined symbol: _Py_NoneStruct``; ``PYTHONHOME = sys.base_prefix``, else the
@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fosusp_fmu import host_env
+from fosusp_fmu.fmi import host_env
 from fosusp_fmu.roads import RoadSamples
 from fosusp_fmu.suspension import Suspension
 
@@ -111,15 +111,57 @@ def run_host(host, unzip_dir, session, params, env, instance="car", extra=(), n_
                 ["--real", f"{vr[name]}={float(value)!r}"]
     args += list(extra)
     proc = subprocess.run(list(prefix) + args, env=env, capture_output=True, text=True, timeout=TIMEOUT)
-    rows = [line.split()[1:] for line in proc.stdout.splitlines() if line.startswith("DATA ")]
-    data = None
-    if rows:
-        table = np.array(rows, dtype=float)
-        data = {"time": table[:, 0], "x0_point": table[:, 1], "x0_held": table[:, 2][:-1]}
-        data.update({o: table[:, 3 + i] for i, o in enumerate(OUTPUTS)})
+    data = host_rows(proc.stdout)
     logs = [line.split(": ", 1)[1] for line in proc.stderr.splitlines() if line.startswith("LOG ")]
     discards = [int(line.split()[1]) for line in proc.stdout.splitlines() if line.startswith("DISCARD ")]
     return proc, data, logs, discards
+
+
+def host_rows(stdout, tag="DATA"):
+    """The host's lines of one tag (DATA, or REPLAY for --state-at) as {"time", "x0_point", "x0_held", outputs...};
+    None when there is none."""
+    rows = [line.split()[1:] for line in stdout.splitlines() if line.startswith(tag + " ")]
+    if not rows:
+        return None
+    table = np.array(rows, dtype=float)
+    data = {"time": table[:, 0], "x0_point": table[:, 1], "x0_held": table[:, 2][:-1]}
+    data.update({o: table[:, 3 + i] for i, o in enumerate(OUTPUTS)})
+    return data
+
+
+def state_size(stdout) -> int:
+    """The serialised state's size from the host's STATE line (``--state-at``)."""
+    (line,) = [line for line in stdout.splitlines() if line.startswith("STATE ")]
+    return int(line.split()[2])
+
+
+def zig_program(source: Path, exe: Path, target: str, *flags: str) -> Path:
+    """``source`` compiled into the program ``exe`` for the zig ``target`` with ``zig cc`` (the ziglang package:
+    the cross compiler of the builds), warnings refused."""
+    proc = subprocess.run([sys.executable, "-m", "ziglang", "cc", "-target", target, "-O2", "-std=c99", "-Wall",
+                           "-Wextra", *flags, "-o", str(exe), str(source)], capture_output=True, text=True)
+    assert proc.returncode == 0 and exe.is_file(), proc.stderr
+    assert "warning" not in proc.stderr, proc.stderr
+    return exe
+
+
+def wine_command() -> str:
+    """The wine program (skip when Wine is not installed)."""
+    wine = shutil.which("wine") or shutil.which("wine64")
+    if wine is None:
+        pytest.skip("Wine is not installed (apt-get install wine64)")
+    return wine
+
+
+def wine_environment(folder: Path) -> dict:
+    """An environment for one Wine run: its own prefix under ``folder``, no Python variable, Wine's debug
+    output off."""
+    return {"PATH": "/usr/bin:/bin", "WINEPREFIX": str(folder / "wine"), "WINEDEBUG": "-all", "HOME": str(folder)}
+
+
+def windows_path(path: Path) -> str:
+    """``path`` as Wine's Z: drive shows it."""
+    return "Z:" + str(path).replace("/", "\\")
 
 
 def describe(proc):
@@ -254,9 +296,35 @@ def test_host_run_gives_the_c_host_what_it_needs(host, unzip_dir, session, host_
     """``host-run -- HOST ...`` started without LD_PRELOAD, PYTHONHOME or PYTHONPATH: the C host gets them
     from it, loads the FMU and gives fmpy's result (to the RTOL above)."""
     bare = {k: v for k, v in host_environment.items() if k not in host_env.VARIABLES}
-    prefix = [sys.executable, "-m", "fosusp_fmu.host_env", "host-run", "--"]
+    prefix = [sys.executable, "-m", "fosusp_fmu.fmi.host_env", "host-run", "--"]
     proc, data, logs, _ = run_host(host, unzip_dir, session, Suspension().as_dict(), bare, n_steps=300,
                                    prefix=prefix)
     assert proc.returncode == 0 and "DONE" in proc.stdout, describe(proc)
     assert logs == [], logs
+    assert_agree(data, fmpy_run(session, Suspension(), data))
+
+
+def test_c_host_state_rewinds_bit_for_bit_and_an_altered_state_is_refused(host, unzip_dir, session, host_environment):
+    """``--state-at 437``: fmi2GetFMUstate, its size, serialisation and deserialisation mid-run leave the run
+    equal to fmpy's (RTOL) and to an undisturbed host run (bit for bit); fmi2SetFMUstate of the deserialised
+    state rewinds, and steps 437..N run again give the same outputs bit for bit.  The state with a byte flipped
+    is taken by pythonfmu's fmi2DeSerializeFMUstate (it keeps the bytes as they are) and refused by
+    fmi2SetFMUstate with the model's message, as fmi2Fatal: pythonfmu 0.7.0 turns the exception its
+    ``_set_fmu_state`` must raise into fmi2Fatal (its only route, as for a refused parameter), so the host
+    abandons the instance (exit 3)."""
+    at = 437
+    params = Suspension().as_dict()
+    proc, data, logs, _ = run_host(host, unzip_dir, session, params, host_environment, extra=["--state-at", str(at)])
+    assert proc.returncode == 3 and "DONE" not in proc.stdout, describe(proc)
+    size = state_size(proc.stdout)
+    assert f"CORRUPT {size // 2} fmi2SetFMUstate fatal" in proc.stdout, describe(proc)
+    assert f"[car] FMU state refused: the serialised state of {size} bytes fails its checksum (truncated or altered)" \
+        in logs, logs
+    _, undisturbed, _, _ = run_host(host, unzip_dir, session, params, host_environment)
+    replay = host_rows(proc.stdout, "REPLAY")
+    np.testing.assert_array_equal(replay["time"], data["time"][at:])
+    for name in OUTPUTS:
+        np.testing.assert_array_equal(data[name], undisturbed[name], err_msg=name)
+        np.testing.assert_array_equal(replay[name], data[name][at:], err_msg=name)
+    assert len(set(replay["inertance"])) >= 2   # the valve switches in the steps run again
     assert_agree(data, fmpy_run(session, Suspension(), data))

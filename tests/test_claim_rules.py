@@ -9,18 +9,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fosusp_fmu.design_problem import PAPER_OPTIMUM
+from fosusp_fmu.design.problem import PAPER_OPTIMUM
 from fosusp_fmu.indices import INDICES, Peak, ResonancePeaks
-from fosusp_fmu.reproduce import harmonic_claims as hc
-from fosusp_fmu.reproduce import road_claims as rc
-from fosusp_fmu.reproduce import verdicts as v
-from fosusp_fmu.reproduce.judgement import PAPERS_DESIGN_TEXT, Data, comparator
+from fosusp_fmu.reproduce.claims import harmonic_peaks as hp
+from fosusp_fmu.reproduce.claims import optimisation as op
+from fosusp_fmu.reproduce.claims import printed_numbers as pn
+from fosusp_fmu.reproduce.claims import psd_bands as pb
+from fosusp_fmu.reproduce.claims import road_comparisons as rc
+from fosusp_fmu.reproduce.claims import verdicts as v
+from fosusp_fmu.reproduce.claims.judgement import PAPERS_DESIGN_TEXT, Data, Tolerances, comparator, rms_change
+from fosusp_fmu.reproduce.claims.printed_numbers import PAPER_PERCENT
+from fosusp_fmu.reproduce.claims.table import STATEMENTS
 from fosusp_fmu.reproduce.design import OTHER_THREE, OUR_OPTIMUM, PAPER_DESIGN, RETUNED, DesignStudy
 from fosusp_fmu.reproduce.models import DEFAULTS
 from fosusp_fmu.reproduce.runs import RoadRun
-from fosusp_fmu.reproduce.tolerances import PAPER_PERCENT, Tolerances
 from fosusp_fmu.reproduce.uncertainty import BatchRecord, Interval
-from fosusp_fmu.valve_duty import ValveDuty
+from fosusp_fmu.indices.valve_duty import ValveDuty
 
 NO_VALVE = ValveDuty(events_per_second=0.0, fraction_at_b_max=1.0, fraction_at_b_min=0.0, fraction_sliding=0.0,
                      travel=0.0, travel_per_second=0.0, duration=1.0)
@@ -80,12 +84,12 @@ def test_sizes_and_parts_combine():
 
 # --- harmonic rules --------------------------------------------------------------------------------------
 def test_shape_counts_changes_within_the_tolerance_as_none():
-    assert hc.shape([1.0, 0.995, 0.99], 0.001) == v.DEC
-    assert hc.shape([1.0, 0.995, 0.99], 0.02) == v.FLAT  # the same data, below a larger tolerance
-    assert hc.shape([1.0, 0.9, 0.905], 0.001) == v.VALLEY
-    assert hc.shape([1.0, 0.9, 0.905], 0.01) == v.DEC  # its rise is not resolved: a valley not resolved
-    assert hc.shape(np.linspace(1.0, 0.99, 50), 0.001) == v.DEC  # a fine grid: every step tiny, the fall not
-    assert hc.shape([3.0, 1.0, 2.0, 1.0], 0.001) == v.OTHER
+    assert hp.shape([1.0, 0.995, 0.99], 0.001) == v.DEC
+    assert hp.shape([1.0, 0.995, 0.99], 0.02) == v.FLAT  # the same data, below a larger tolerance
+    assert hp.shape([1.0, 0.9, 0.905], 0.001) == v.VALLEY
+    assert hp.shape([1.0, 0.9, 0.905], 0.01) == v.DEC  # its rise is not resolved: a valley not resolved
+    assert hp.shape(np.linspace(1.0, 0.99, 50), 0.001) == v.DEC  # a fine grid: every step tiny, the fall not
+    assert hp.shape([3.0, 1.0, 2.0, 1.0], 0.001) == v.OTHER
 
 
 def _table(value: float) -> dict:
@@ -97,7 +101,7 @@ def _table(value: float) -> dict:
                                              (1.004, v.UNRESOLVED)])
 def test_peak_comparison_decides_beyond_the_tolerance(ratio, expected):
     """Claimed smaller, tolerance 0.5 %: 1 % smaller agrees, 1 % larger differs, 0.1-0.4 % not resolved."""
-    judgement = hc._compare([("x", _table(ratio), _table(1.0))], [(INDICES[0], "low")], {(INDICES[0], "low"): -1},
+    judgement = hp._compare([("x", _table(ratio), _table(1.0))], [(INDICES[0], "low")], {(INDICES[0], "low"): -1},
                             0.005, "test")
     assert judgement.verdict == expected and judgement.tolerance.startswith("0.5 %")
 
@@ -106,7 +110,7 @@ def test_peak_comparison_decides_beyond_the_tolerance(ratio, expected):
                                               ((1.0, 1.03, 1.06), v.DIFFERS)])
 def test_harmonic_trend_decides_beyond_the_tolerance(values, expected):
     """Claimed decreasing with a 1 % tolerance: a 6 % fall agrees, a 0.2 % fall is not resolved, a rise differs."""
-    judgement = hc._trend([_table(x) for x in values], [(INDICES[0], "low")], v.DEC, 0.01, "test")
+    judgement = hp._trend([_table(x) for x in values], [(INDICES[0], "low")], v.DEC, 0.01, "test")
     assert judgement.verdict == expected
 
 
@@ -141,7 +145,7 @@ def _data(study: DesignStudy, psd_tolerance: float = 0.1) -> Data:
     return Data(None, None, {}, {"defaults": study}, Tolerances(1e-6, 0.003, psd_tolerance))
 
 
-PAPER_CHANGE = rc.TABLE4_OPT_VS_SA
+PAPER_CHANGE = pn.TABLE4_OPT_VS_SA
 
 
 @pytest.mark.parametrize("levels, expected", [
@@ -154,7 +158,7 @@ PAPER_CHANGE = rc.TABLE4_OPT_VS_SA
     # BA down instead of up: decided against in one part
     ({**{n: (1 + PAPER_CHANGE[n] / 100) ** 2 for n in INDICES}, INDICES[0]: 0.9}, v.IN_PART)])
 def test_table4_changes_are_compared_as_numbers(levels, expected):
-    rule = rc._changes(PAPER_DESIGN, "SA-FOIB", rc.SIGNS, PAPER_CHANGE)
+    rule = pn._changes(PAPER_DESIGN, "SA-FOIB", pn.SIGNS, PAPER_CHANGE)
     study = _study({"SA-FOIB": _run(1.0, noise=1e-6), PAPER_DESIGN: _run(levels, noise=1e-6)})
     judgement = rule(_data(study), DEFAULTS)
     assert judgement.verdict == expected, judgement.text
@@ -163,10 +167,10 @@ def test_table4_changes_are_compared_as_numbers(levels, expected):
 def test_linear_pairs_are_compared_exactly():
     """The P-FOIB against the traditional suspension: exact values, the tolerance the paper's rounding only."""
     noisy = _study({"traditional": _run(1.0, noise=0.5), "P-FOIB": _run(1.0, noise=0.5)})
-    judgement = rc._changes("P-FOIB", "traditional", {n: 1 for n in INDICES}, {n: 0.0 for n in INDICES})(
+    judgement = pn._changes("P-FOIB", "traditional", {n: 1 for n in INDICES}, {n: 0.0 for n in INDICES})(
         _data(noisy), DEFAULTS)
     assert "(exact)" in judgement.text and judgement.verdict != v.UNRESOLVED  # the noisy runs are not read
-    change, source = rc._change(noisy, "P-FOIB", "traditional", INDICES[0])
+    change, source = rms_change(noisy, "P-FOIB", "traditional", INDICES[0])
     assert source == "exact" and change.half_width == 0.0 and PAPER_PERCENT == 0.005
 
 
@@ -185,27 +189,37 @@ def test_psd_bands_decide_beyond_the_tolerance(low, high, expected):
     """Claimed higher below 1 Hz and lower above, tolerance 10 %: a 5 % difference is not resolved."""
     runs = {o: _run(1.0) for o in OTHER_THREE}
     runs[PAPER_DESIGN] = _run(1.0, psd_low=low, psd_high=high)
-    assert rc._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
+    assert pb._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
 
 
 def test_the_papers_own_numbers_contradict_its_text():
-    judgement = rc._paper_consistency(None, DEFAULTS)
+    judgement = pn._paper_consistency(None, DEFAULTS)
     assert judgement.verdict == v.DIFFERS and "follow from its RMS values" in judgement.text
 
 
 # --- every optimised-design rule reads the paper's design -----------------------------------------------------
-OPTIMISED = [c for c in rc.rules() if comparator(c[3]) == PAPERS_DESIGN_TEXT]
+OPTIMISED = [s for s in STATEMENTS if comparator(s.rule) == PAPERS_DESIGN_TEXT]
 
 
 def test_the_optimised_design_claims_are_the_expected_ones():
-    quotes = [q for _, q, *_ in OPTIMISED]
-    assert len(OPTIMISED) == 6, quotes  # C36 absolute, C39 changes, C40-C41 extremes, the goal, C44 PSD
+    # the absolute values, the Table 4 changes, the two extremes, the GA's goal, the PSD bands
+    assert [s.id for s in OPTIMISED] == ["C38", "C42", "C43", "C44", "C45", "C48"]
 
 
-@pytest.mark.parametrize("place, quote, kind, rule", OPTIMISED, ids=[q[:40] for _, q, *_ in OPTIMISED])
-def test_each_optimised_design_rule_reads_the_papers_design(place, quote, kind, rule):
+def test_the_claims_table_refuses_ids_with_a_gap():
+    """Each kind numbers its own statements; the table takes them in id order only when the ids run on."""
+    from fosusp_fmu.reproduce.claims.table import _in_table_order
+
+    assert _in_table_order(STATEMENTS[::-1]) == STATEMENTS
+    with pytest.raises(ValueError, match=r"claim ids \['C01', 'C02', 'C03', 'C05'.* are not allowed"):
+        _in_table_order(STATEMENTS[:3] + STATEMENTS[4:])
+
+
+@pytest.mark.parametrize("statement", OPTIMISED, ids=[s.id for s in OPTIMISED])
+def test_each_optimised_design_rule_reads_the_papers_design(statement):
     """With our GA optimum's run made very different, the judgement is unchanged; with the paper's design's
     run changed, it changes: the rule reads the paper's design, not ours."""
+    rule = statement.rule
     base = {o: _run(1.0, psd_low=1.0, psd_high=1.0) for o in OTHER_THREE}
     paper = _run(0.8, psd_low=2.0, psd_high=0.5)
     first = rule(_data(_study({**base, PAPER_DESIGN: paper, OUR_OPTIMUM: _run(1.0)})), DEFAULTS)
@@ -223,7 +237,7 @@ def test_exact_peak_tolerance_is_the_refinement_error_of_the_peaks():
     made four times finer (resonance_peaks documents 5e-6 at 100 points per decade; ours has about 210)."""
     from fosusp_fmu.reproduce.harmonic import passive_figures
     from fosusp_fmu.reproduce.settings import QUICK
-    from fosusp_fmu.reproduce.tolerances import exact_peak_tolerance
+    from fosusp_fmu.reproduce.claims.harmonic_peaks import exact_peak_tolerance
 
     assert 0.0 <= exact_peak_tolerance(passive_figures(QUICK)) < 1e-4
 
@@ -233,7 +247,7 @@ def test_psd_tolerance_is_the_welch_error_of_a_band_power_ratio():
     band: the ratio is 20 % off.  Both scaled alike (the realisation's own departure from the road's spectrum,
     which a ratio on one record cancels): no error again."""
     from fosusp_fmu.analytical import linear_gains
-    from fosusp_fmu.reproduce.tolerances import psd_band_tolerance
+    from fosusp_fmu.reproduce.claims.psd_bands import psd_band_tolerance
 
     road = DEFAULTS.road
     f = np.linspace(0.0, 25.0, 501)
@@ -243,10 +257,10 @@ def test_psd_tolerance_is_the_welch_error_of_a_band_power_ratio():
         return s, road, RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, exact, np.zeros(1), {}, 0.0, NO_VALVE)
 
     a, b, high = DEFAULTS.traditional, DEFAULTS.p_foib, np.where(f >= 1.0, 1.2, 1.0)
-    assert psd_band_tolerance([[triple(a, 1.0), triple(b, 1.0)]], rc.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
-    assert psd_band_tolerance([[triple(a, high), triple(b, 1.0)]], rc.PSD_BANDS) == pytest.approx(0.2, rel=1e-9)
-    assert psd_band_tolerance([[triple(a, high), triple(b, high)]], rc.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
-    assert psd_band_tolerance([[triple(a, high)], [triple(b, 1.0)]], rc.PSD_BANDS) == 0.0  # two records: no pair
+    assert psd_band_tolerance([[triple(a, 1.0), triple(b, 1.0)]], pb.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
+    assert psd_band_tolerance([[triple(a, high), triple(b, 1.0)]], pb.PSD_BANDS) == pytest.approx(0.2, rel=1e-9)
+    assert psd_band_tolerance([[triple(a, high), triple(b, high)]], pb.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
+    assert psd_band_tolerance([[triple(a, high)], [triple(b, 1.0)]], pb.PSD_BANDS) == 0.0  # two records: no pair
 
 
 def test_each_figure_uses_its_own_averaging_tolerance(monkeypatch):
@@ -255,12 +269,12 @@ def test_each_figure_uses_its_own_averaging_tolerance(monkeypatch):
     assert tol.averaging("Figure 9") == 1e-4 and tol.averaging("Figure 8") == 0.003 and tol.averaging() == 0.003
     assert tol.peak(False, True, figure="Figure 9") == pytest.approx(1e-4 + 1e-6, rel=1e-12)
     sa = (1.05, 1.02, 1.0, 0.999)
-    monkeypatch.setattr(hc, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
-    monkeypatch.setattr(hc, "_sa_over", lambda column, figure, values: _tables(sa))
-    monkeypatch.setattr(hc, "_passive_at", lambda column, figure, lam: _table(1.0))
-    judged = hc._fig9_ba_high(Data(None, None, {}, {}, tol), DEFAULTS)
+    monkeypatch.setattr(hp, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
+    monkeypatch.setattr(hp, "_sa_over", lambda column, figure, values: _tables(sa))
+    monkeypatch.setattr(hp, "_passive_at", lambda column, figure, lam: _table(1.0))
+    judged = hp._fig9_ba_high(Data(None, None, {}, {}, tol), DEFAULTS)
     assert judged.verdict == v.AGREES and judged.tolerance.startswith("0.0101 %"), judged
-    assert hc._fig9_ba_high(_data(_study({})), DEFAULTS).verdict == v.UNRESOLVED
+    assert hp._fig9_ba_high(_data(_study({})), DEFAULTS).verdict == v.UNRESOLVED
 
 
 def test_points_the_paper_does_not_use_are_ours():
@@ -341,7 +355,7 @@ def test_road_minimum_is_near_the_papers_order(levels, expected):
 
 # --- absolute values, the GA's goal, convergence ----------------------------------------------------------
 def test_absolute_values_within_the_papers_rounding_and_the_fit_target():
-    from fosusp_fmu.optimisation_report import PAPER_TABLE_4
+    from fosusp_fmu.design.report import PAPER_TABLE_4
 
     def steady(factor: float, spread: float) -> RoadRun:
         """A run at factor x the paper's RMS whose batches differ by ``spread`` (relative, alternating)."""
@@ -349,13 +363,13 @@ def test_absolute_values_within_the_papers_rounding_and_the_fit_target():
         ms = {n: (factor * getattr(PAPER_TABLE_4["SA-FOIB"], n)) ** 2 * wobble for n in INDICES}
         return RoadRun(BatchRecord(ms), FREQUENCY, {}, np.zeros(1), {}, 0.0, NO_VALVE)
 
-    rule = rc._absolute("SA-FOIB", "SA-FOIB")
+    rule = pn._absolute("SA-FOIB", "SA-FOIB")
     assert rule(_data(_study({"SA-FOIB": steady(1.0, 1e-6)})), DEFAULTS).verdict == v.AGREES
     # 1 % above: beyond a narrow interval and the paper's rounding, within a wide one (batches 10 % apart)
     assert rule(_data(_study({"SA-FOIB": steady(1.01, 1e-6)})), DEFAULTS).verdict == v.DIFFERS
     assert rule(_data(_study({"SA-FOIB": steady(1.01, 0.1)})), DEFAULTS).verdict == v.AGREES
     # the traditional suspension is linear: its exact RMS is read, and in a matched column it is the fit target
-    trad = rc._absolute("traditional", "traditional")
+    trad = pn._absolute("traditional", "traditional")
     study = _study({"traditional": _run(1.0)})
     assert "(exact)" in trad(_data(study), DEFAULTS).text
     matched = DEFAULTS.__class__("matched", DEFAULTS.baseline, DEFAULTS.road)
@@ -382,12 +396,12 @@ def _ga_study(bests, noise: float):
 
 def test_convergence_at_the_papers_generation_within_the_noise():
     """Converged at the paper's 18th generation: what the GA still gains after it is within J's noise."""
-    gen = rc.PAPER_GA_GENERATIONS
+    gen = op.PAPER_GA_GENERATIONS
     settles = [2.0 - 0.01 * min(k, gen - 1) for k in range(gen + 5)]  # best from the 18th (index 17) on
-    assert rc._convergence(_data(_ga_study(settles, 1e-3)), DEFAULTS).verdict == v.AGREES
+    assert op._convergence(_data(_ga_study(settles, 1e-3)), DEFAULTS).verdict == v.AGREES
     keeps_going = [2.0 - 0.01 * k for k in range(gen + 5)]  # 0.04 gained after it, noise 0.001
-    assert rc._convergence(_data(_ga_study(keeps_going, 1e-3)), DEFAULTS).verdict == v.DIFFERS
-    short = rc._convergence(_data(_ga_study(settles[:8], 1e-3)), DEFAULTS)
+    assert op._convergence(_data(_ga_study(keeps_going, 1e-3)), DEFAULTS).verdict == v.DIFFERS
+    short = op._convergence(_data(_ga_study(settles[:8], 1e-3)), DEFAULTS)
     assert short.verdict == v.NOT_REPRODUCIBLE and "fewer generations" in short.text
 
 
@@ -403,10 +417,10 @@ def _tables(values):
     ((0.95, 0.97, 1.02, 1.05), v.DIFFERS)])  # first smaller, last larger
 def test_fig9_ba_high_peak_first_larger_then_smaller(monkeypatch, sa, expected):
     """SA-FOIB over the P-FOIB of the same λmax (here all 1): ratios against the claimed larger-then-smaller."""
-    monkeypatch.setattr(hc, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
-    monkeypatch.setattr(hc, "_sa_over", lambda column, figure, values: _tables(sa))
-    monkeypatch.setattr(hc, "_passive_at", lambda column, figure, lam: _table(1.0))
-    judgement = hc._fig9_ba_high(_data(_study({}), 0.1), DEFAULTS)
+    monkeypatch.setattr(hp, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
+    monkeypatch.setattr(hp, "_sa_over", lambda column, figure, values: _tables(sa))
+    monkeypatch.setattr(hp, "_passive_at", lambda column, figure, lam: _table(1.0))
+    judgement = hp._fig9_ba_high(_data(_study({}), 0.1), DEFAULTS)
     assert judgement.verdict == expected, judgement.text
 
 
@@ -416,10 +430,10 @@ def test_fig9_ba_high_peak_first_larger_then_smaller(monkeypatch, sa, expected):
     ((1.06, 1.03, 0.99, 0.95), v.DIFFERS, "")])
 def test_fig10_ba_high_peak_against_the_traditional(monkeypatch, sa, expected, crossing):
     grid = np.linspace(0.0, 0.08, len(sa))
-    monkeypatch.setattr(hc, "_grid", lambda figure: grid)
-    monkeypatch.setattr(hc, "_sa_over", lambda column, figure, values: _tables(sa))
-    monkeypatch.setattr(hc, "_passive_at", lambda column, figure, lam: _table(1.0))
-    judgement = hc._fig10_ba_high_vs_traditional(_data(_study({})), DEFAULTS)
+    monkeypatch.setattr(hp, "_grid", lambda figure: grid)
+    monkeypatch.setattr(hp, "_sa_over", lambda column, figure, values: _tables(sa))
+    monkeypatch.setattr(hp, "_passive_at", lambda column, figure, lam: _table(1.0))
+    judgement = hp._fig10_ba_high_vs_traditional(_data(_study({})), DEFAULTS)
     assert judgement.verdict == expected, judgement.text
     assert crossing in judgement.text
 
@@ -430,9 +444,9 @@ def test_fig8_like_the_passive_compares_shapes(monkeypatch):
     data = Data(None, None, {}, {}, tol)
 
     def judged(sa, pf):
-        monkeypatch.setattr(hc, "_fig8", lambda d, c: _tables(sa))
-        monkeypatch.setattr(hc, "_fig3", lambda d, c: _tables(pf))
-        return hc._fig8_like_passive(data, DEFAULTS).verdict
+        monkeypatch.setattr(hp, "_fig8", lambda d, c: _tables(sa))
+        monkeypatch.setattr(hp, "_fig3", lambda d, c: _tables(pf))
+        return hp._fig8_like_passive(data, DEFAULTS).verdict
 
     assert judged((1.0, 0.9, 0.8), (1.0, 0.95, 0.9)) == v.AGREES
     assert judged((1.0, 0.999, 0.998), (1.0, 0.95, 0.9)) == v.UNRESOLVED  # 0.2 % within the 0.3 % tolerance
@@ -443,8 +457,8 @@ def test_averaging_tolerance_is_the_largest_error_at_the_peaks():
     """An FMU sweep 1 % above the averaging solution everywhere: |averaging / FMU - 1| = 1 - 1/1.01."""
     from fosusp_fmu.reproduce.harmonic import CurveSet, gains, peaks_of
     from fosusp_fmu.reproduce.settings import HARMONIC_FREQUENCIES
-    from fosusp_fmu.reproduce.tolerances import averaging_peak_tolerance
-    from fosusp_fmu.sweeps import FrequencyResponse
+    from fosusp_fmu.reproduce.claims.harmonic_peaks import averaging_peak_tolerance
+    from fosusp_fmu.studies.sweeps import FrequencyResponse
 
     s = DEFAULTS.sa_foib
     f = np.geomspace(0.5, 20.0, 36)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.signal import sosfreqz
 
-from fosusp_fmu.comfort import (COMFORT_SCALE, SETTLING_TIME, SLOWEST_DECAY_RATE, comfort_indices,
+from fosusp_fmu.indices.comfort import (COMFORT_SCALE, SETTLING_TIME, SLOWEST_DECAY_RATE, comfort_indices,
                                 comfort_reaction, weighted_acceleration, wk_response, wk_sos)
 
 STEP = 1e-3

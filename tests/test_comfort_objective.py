@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 from pymoo.algorithms.soo.nonconvex.ga import GA
 
-from fosusp_fmu.comfort import weighted_rms
-from fosusp_fmu.design_problem import (DESIGN_VARIABLES, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
+from fosusp_fmu.indices.comfort import weighted_rms
+from fosusp_fmu.design.problem import (DESIGN_VARIABLES, PAPER_OPTIMUM, PaperDesignProblem, ParetoDesignProblem,
                                        Scenario, comfort_rms_indices, rms_indices)
-from fosusp_fmu.evaluation import LocalEngine
+from fosusp_fmu.design.evaluation import LocalEngine
 from fosusp_fmu.indices import INDICES
-from fosusp_fmu.optimisation import optimise
+from fosusp_fmu.design.optimisation import optimise
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
 

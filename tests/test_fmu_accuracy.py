@@ -5,7 +5,11 @@ solved here directly from its 2x2 complex dynamic stiffness matrix
 ``[K - w^2 (M + b e e^T [mu=2]) + j w C + b (j w)^mu e e^T [mu<2]] X = [0, kt] X0``.
 The FMU's steady-state first harmonic is measured by projection on exp(-j w t) over an integer number
 of periods after the start-up transient.  Input timing: the road is held at each step's midpoint and the
-outputs are read with the road at the communication point (see fosusp_fmu.fmu_runner).
+outputs are read with the road at the communication point (see fosusp_fmu.fmi.session).
+
+The accuracy is the model core's, which both FMUs run; it is measured here through the native FMU (a
+third of the pythonfmu FMU's time per step), which gives the pythonfmu FMU's outputs bit for bit over the
+optimiser's whole box and every road kind (tests/test_native_fmu.py).
 """
 from __future__ import annotations
 
@@ -19,6 +23,16 @@ from fosusp_fmu.roads import HarmonicRoad, Road
 from fosusp_fmu.suspension import Suspension
 
 INDICES = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load")
+
+
+@pytest.fixture(scope="module")
+def session():
+    """The native FMU, extracted once for this module's runs."""
+    from fosusp_fmu.fmi.session import FmuSession
+    from fosusp_fmu.packaging.native_fmu import ensure_native_fmu
+
+    with FmuSession(ensure_native_fmu()) as s:
+        yield s
 
 
 def two_mass_response(s: Suspension, f: float) -> dict:

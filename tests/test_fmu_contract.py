@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from fosusp_fmu.fmu_runner import FmuError
+from fosusp_fmu.fmi.session import FmuError
 from fosusp_fmu.suspension import Suspension
 
 DESIGN_VARIABLES = {

@@ -1,7 +1,7 @@
 """Each FMU build runs its own Python code and its own compiled core, even beside other builds in one process.
 
 The build renames the FMU's Python code into a package named after the FMU and the digest of its
-sources (``fosusp_fmu/fmu_packages.py``).  Checked through fmpy in this (pytest) process, which already
+sources (``fosusp_fmu/packaging/build_packages.py``).  Checked through fmpy in this (pytest) process, which already
 has the source tree's ``safoib_core`` and ``fmi_description`` on its path:
 
 * two builds whose sources differ in one message (a copy of ``fmu_src/`` with the core's parameter
@@ -19,10 +19,10 @@ from pathlib import Path
 
 import pytest
 
-from fosusp_fmu.fmu_build import SOURCE, build_fmu
-from fosusp_fmu.fmu_packages import package_name, rewrite_imports
-from fosusp_fmu.fmu_runner import FmuError, FmuSession
-from fosusp_fmu.road_fmu_build import ensure_road_fmu
+from fosusp_fmu.packaging.pythonfmu_fmu import SOURCE, build_fmu
+from fosusp_fmu.packaging.build_packages import package_name, rewrite_imports
+from fosusp_fmu.fmi.session import FmuError, FmuSession
+from fosusp_fmu.packaging.road_fmu import ensure_road_fmu
 
 ORIGINAL = "is not allowed; allowed:"
 REWORDED = "is not allowed in the second build; allowed:"

@@ -13,7 +13,7 @@ from fmpy.fmi1 import calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard, fmi2Error, fmi2Warning)
 
-from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.fmi.session import FmuSession
 
 FMI2_FATAL = 4
 

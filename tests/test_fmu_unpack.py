@@ -15,11 +15,11 @@ import sys
 
 import pytest
 
-from fosusp_fmu.fmu_unpack import FALLBACKS, is_safe_folder, unpack_root
+from fosusp_fmu.fmi.unpack import FALLBACKS, is_safe_folder, unpack_root
 
 HARNESS = """
 import sys
-from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.fmi.session import FmuSession
 with FmuSession(sys.argv[1]) as session:
     fmu = session.instantiate({})
     fmu.doStep(0.0, 1e-3)

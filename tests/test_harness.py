@@ -10,12 +10,12 @@ import pytest
 from scipy.integrate import quad
 
 from fosusp_fmu.analytical import linear_gains, lyapunov_rms, random_rms
-from fosusp_fmu.batch import Task, TaskFailure, run_many
-from fosusp_fmu.fmu_build import FMU_NAME, ensure_fmu
+from fosusp_fmu.studies.batch import Task, TaskFailure, run_many
+from fosusp_fmu.packaging.pythonfmu_fmu import FMU_NAME, ensure_fmu
 from fosusp_fmu.indices import INDICES, index_rms, resonance_peaks
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
-from fosusp_fmu.sweeps import compare_averaging, frequency_sweep
+from fosusp_fmu.studies.sweeps import compare_averaging, frequency_sweep
 
 TRANSIENT = 5.0      # s left out of every RMS: the road starts at 0 and its correlation time is 0.7 s
 DURATION = 105.0     # s per realisation
@@ -131,7 +131,7 @@ def test_fmu_is_built_when_missing_and_rebuilt_only_when_sources_change(tmp_path
 
 KILLED_RUN = """
 import sys
-from fosusp_fmu.batch import Task, run_many
+from fosusp_fmu.studies.batch import Task, run_many
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
 import os
@@ -172,8 +172,8 @@ def test_killing_a_parallel_run_leaves_no_worker_behind(tmp_path):
 def test_the_harness_runs_the_native_fmu_unless_told_otherwise(monkeypatch, tmp_path):
     """FOSUSP_FMU: unset or 'native' the native FMU, 'pythonfmu' the pythonfmu FMU, a path that file; anything
     else is refused naming the value and what is allowed."""
-    from fosusp_fmu.harness_fmu import chosen_fmu
-    from fosusp_fmu.native_build import NATIVE_FMU_NAME
+    from fosusp_fmu.fmi.fmu_choice import chosen_fmu
+    from fosusp_fmu.packaging.native_fmu import NATIVE_FMU_NAME
 
     monkeypatch.delenv("FOSUSP_FMU", raising=False)
     assert chosen_fmu().name == NATIVE_FMU_NAME
@@ -192,8 +192,8 @@ def test_the_harness_runs_the_native_fmu_unless_told_otherwise(monkeypatch, tmp_
 def test_both_fmus_give_the_harness_the_same_run():
     """The harness's run of an AVS design with a valve lag on a class-C road, 3 s at 1 ms, through the native
     and the pythonfmu FMU: every output equal bit for bit (one core, one compiler and flags)."""
-    from fosusp_fmu.fmu_runner import FmuSession
-    from fosusp_fmu.native_build import ensure_native_fmu
+    from fosusp_fmu.fmi.session import FmuSession
+    from fosusp_fmu.packaging.native_fmu import ensure_native_fmu
 
     s = Suspension(mu=1.4, lambda_max=0.4, lambda_min=0.05, valve_time_constant=0.005)
     road = RandomRoad("C", seed=4).sample_steps(1e-3, 3.0)

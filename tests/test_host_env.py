@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy
 import pytest
 
-from fosusp_fmu import host_env
+from fosusp_fmu.fmi import host_env
 
 
 @pytest.fixture
@@ -28,7 +28,7 @@ def needed():
 
 
 def run_module(*args: str, env=None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "fosusp_fmu.host_env", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "fosusp_fmu.fmi.host_env", *args], capture_output=True, text=True,
                           timeout=60, env=env)
 
 

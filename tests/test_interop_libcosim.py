@@ -38,8 +38,8 @@ except ImportError as exc:  # pragma: no cover - depends on the environment
     pytest.skip(f"libcosimpy cannot be imported ({exc}); install it with 'pip install libcosimpy' "
                 f"to run the libcosim interoperability test", allow_module_level=True)
 
-from fosusp_fmu.fmu_build import ensure_fmu
-from fosusp_fmu.fmu_runner import FmuSession
+from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu
+from fosusp_fmu.fmi.session import FmuSession
 from fosusp_fmu.roads import Road, RoadSamples
 from fosusp_fmu.suspension import Suspension
 

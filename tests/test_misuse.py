@@ -37,7 +37,7 @@ import pytest
 from fmpy.fmi2 import FMU2Slave, fmi2ModelExchange
 from hypothesis import HealthCheck, event, example, given, settings, strategies as st
 
-from fosusp_fmu.fmu_runner import FmuError
+from fosusp_fmu.fmi.session import FmuError
 from fosusp_fmu.suspension import Suspension
 from safoib_core.parameters import MAX_ROAD_INPUT, PARAMETERS
 
@@ -766,7 +766,7 @@ def test_instantiate_refuses_a_wrong_guid_or_type(host, what):
 
 TWO_SESSIONS = """
 import gc, sys
-from fosusp_fmu.fmu_runner import FmuError, FmuSession
+from fosusp_fmu.fmi.session import FmuError, FmuSession
 from fosusp_fmu.suspension import Suspension
 first, second = FmuSession(), FmuSession()
 try:

@@ -26,11 +26,11 @@ from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
 from fmpy.cross_check.validate_vendor_repo import validate_test_fmu
 from fmpy.validation import validate_fmu
 
-from fosusp_fmu.fmu_runner import FmuSession, calloc, free
-from fosusp_fmu.native_build import NATIVE_NAME, NATIVE_PLATFORMS, ensure_native_fmu, fmi_headers
+from fosusp_fmu.fmi.session import FmuSession, calloc, free
+from fosusp_fmu.packaging.native_fmu import NATIVE_NAME, NATIVE_PLATFORMS, ensure_native_fmu, fmi_headers
 from fosusp_fmu.roads import HarmonicRoad, MeasuredRoad, RandomRoad
 from fosusp_fmu.suspension import Suspension
-from fosusp_fmu.zig_cc import PLATFORMS
+from fosusp_fmu.packaging.zig_cc import PLATFORMS
 
 import test_reference_result as reference_result
 

@@ -9,8 +9,8 @@ import shutil
 import numpy as np
 import pytest
 
-from fosusp_fmu.fmu_runner import FmuSession
-from fosusp_fmu.native_build import NATIVE_FMU_NAME, ensure_native_fmu
+from fosusp_fmu.fmi.session import FmuSession
+from fosusp_fmu.packaging.native_fmu import NATIVE_FMU_NAME, ensure_native_fmu
 from fosusp_fmu.suspension import Suspension
 
 libcosim = pytest.importorskip("test_interop_libcosim", reason="libcosimpy cannot be imported")

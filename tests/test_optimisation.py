@@ -14,13 +14,13 @@ import pytest
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.algorithms.soo.nonconvex.ga import GA
 
-from fosusp_fmu.batch import TaskFailure
-from fosusp_fmu.design_problem import (DEFAULT_BOUNDS, DESIGN_VARIABLES, PAPER_OPTIMUM, PaperDesignProblem,
+from fosusp_fmu.studies.batch import TaskFailure
+from fosusp_fmu.design.problem import (DEFAULT_BOUNDS, DESIGN_VARIABLES, PAPER_OPTIMUM, PaperDesignProblem,
                                        ParetoDesignProblem, Scenario)
-from fosusp_fmu.evaluation import DaskEngine, LocalEngine
+from fosusp_fmu.design.evaluation import DaskEngine, LocalEngine
 from fosusp_fmu.indices import INDICES, IndexRMS
-from fosusp_fmu.optimisation import CheckpointError, load_checkpoint, optimise
-from fosusp_fmu.optimisation_report import rms_table, rms_table_markdown, save_result, table4_suspensions
+from fosusp_fmu.design.optimisation import CheckpointError, load_checkpoint, optimise
+from fosusp_fmu.design.report import rms_table, rms_table_markdown, save_result, table4_suspensions
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
 
@@ -182,7 +182,7 @@ def test_failed_evaluations_are_reported_and_infeasible(caplog):
     scenario = Scenario(road=RandomRoad("C", seed=2), duration=1.0, transient=0.5)
     bounds = {**DEFAULT_BOUNDS, "lambda_max": (0.1, 0.5), "lambda_min": (0.0, 0.05), "mu": (1.6, 2.4)}
     p = PaperDesignProblem(scenario, bounds=bounds)
-    with caplog.at_level("WARNING", logger="fosusp_fmu.design_problem"):
+    with caplog.at_level("WARNING", logger="fosusp_fmu.design.problem"):
         result = optimise(p, GA(pop_size=6), 2, engine=LocalEngine(workers=2), seed=3, progress=False)
     assert result.failures, "expected some designs with mu > 2"
     for failure in result.failures:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fosusp_fmu import plots
+from fosusp_fmu.reporting import plots
 from fosusp_fmu.indices import INDICES
 
 

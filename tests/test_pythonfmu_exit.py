@@ -18,7 +18,7 @@ import sys
 
 import pytest
 
-from fosusp_fmu.pythonfmu_exit import finalize_pythonfmu_libraries, loaded_fmu_libraries
+from fosusp_fmu.fmi.pythonfmu_exit import finalize_pythonfmu_libraries, loaded_fmu_libraries
 
 VALGRIND = shutil.which("valgrind")
 ERROR_STATUS = 99
@@ -32,8 +32,8 @@ SUPPRESSIONS = """{
 """
 PROBE = """
 import atexit, sys
-from fosusp_fmu.fmu_runner import FmuSession
-from fosusp_fmu import pythonfmu_exit
+from fosusp_fmu.fmi.session import FmuSession
+from fosusp_fmu.fmi import pythonfmu_exit
 
 session = FmuSession(sys.argv[1])
 fmu = session.instantiate({})

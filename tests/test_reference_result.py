@@ -26,7 +26,7 @@ import sys
 import numpy as np
 from fmpy import read_model_description, simulate_fmu
 from fmpy.util import read_ref_opt_file
-from fosusp_fmu.pythonfmu_exit import finalize_at_exit
+from fosusp_fmu.fmi.pythonfmu_exit import finalize_at_exit
 finalize_at_exit()
 fmu, folder, out = sys.argv[1:]
 options = read_ref_opt_file(f"{folder}/SAFOIBSuspension_ref.opt")
@@ -60,7 +60,7 @@ def test_one_version_names_the_package_the_fmus_and_their_states(fmu_path):
     from importlib.metadata import version
 
     from fmpy import read_model_description
-    from fosusp_fmu.road_fmu_build import ensure_road_fmu
+    from fosusp_fmu.packaging.road_fmu import ensure_road_fmu
     from safoib_core.kernel import VERSION
 
     assert version("fosusp") == VERSION

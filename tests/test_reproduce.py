@@ -20,8 +20,9 @@ import pytest
 
 from fosusp_fmu.cli import main
 from fosusp_fmu.reproduce import claims as cl
-from fosusp_fmu.reproduce import verdicts as v
-from fosusp_fmu.reproduce.judgement import OURS_TEXT, PAPERS_DESIGN_TEXT
+from fosusp_fmu.reproduce.claims import verdicts as v
+from fosusp_fmu.reproduce.claims.averaging import AVERAGING_TOLERANCE
+from fosusp_fmu.reproduce.claims.judgement import OURS_TEXT, PAPERS_DESIGN_TEXT
 from fosusp_fmu.reproduce.settings import CAPTIONS, QUICK
 from fosusp_fmu.reproduce.uncertainty import batch_mean_squares, rms_interval
 
@@ -61,7 +62,7 @@ def _recording(save):
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     """The quick report through ``fosusp reproduce --quick --json``: (folder, printed summary)."""
-    from fosusp_fmu import plots
+    from fosusp_fmu.reporting import plots
 
     out = tmp_path_factory.mktemp("report")
     printed = io.StringIO()
@@ -209,7 +210,7 @@ def _expected(row, result):
         return v.with_size(v.of_signs(signs, [1 if float(p) > 0 else -1 for *_, p in parts]), within)
     if rule == "averaging" and "largest" in result:
         worst = [float(x) for x in re.findall(r"(\d+\.\d+) % at", result)]
-        return v.AGREES if max(worst) <= 100 * cl.AVERAGING_TOLERANCE else v.DIFFERS
+        return v.AGREES if max(worst) <= 100 * AVERAGING_TOLERANCE else v.DIFFERS
     if rule == "psd":
         tolerance = _tolerance(row["tolerance"])
         bands = re.findall(r"below 1 Hz ([\d.e+ →-]+), above ([\d.e+ →-]+?);?(?= [A-Z]|\s\()", result)
@@ -352,7 +353,7 @@ def test_quick_settings_keep_the_captions_values():
 def test_matched_parameters_reproduce_the_papers_traditional_row_within_bounds():
     """The search is exact (no simulation): the chosen set hits the paper's three values within the stated
     3 % and stays inside the plausible bounds; our defaults miss the wheel load by more than half."""
-    from fosusp_fmu.optimisation_report import PAPER_TABLE_4
+    from fosusp_fmu.design.report import PAPER_TABLE_4
     from fosusp_fmu.reproduce.parameter_match import BOUNDS, CONTACT_RATIO, GRAVITY, MATCH_TOLERANCE, match_parameters
 
     match = match_parameters()

@@ -16,8 +16,8 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from fosusp_fmu.fmu_runner import FmuSession
-from fosusp_fmu.road_fmu_build import PACKED_MODULES, build_road_fmu, ensure_road_fmu
+from fosusp_fmu.fmi.session import FmuSession
+from fosusp_fmu.packaging.road_fmu import PACKED_MODULES, build_road_fmu, ensure_road_fmu
 from fosusp_fmu.roads import MeasuredRoad, RandomRoad
 
 BUILD_SCRIPT = Path(__file__).resolve().parents[1] / "build_scripts" / "build_road_fmu.py"
@@ -236,8 +236,8 @@ def test_building_works_in_a_process_that_loaded_an_fmu(tmp_path):
     pythonfmu in a fresh interpreter, so the FMU it writes has its binary.  Run in a fresh process, so that
     the order of imports is the one described."""
     script = (f"import sys\n"
-              f"from fosusp_fmu.fmu_runner import FmuSession\n"
-              f"from fosusp_fmu.road_fmu_build import build_road_fmu, ensure_road_fmu\n"
+              f"from fosusp_fmu.fmi.session import FmuSession\n"
+              f"from fosusp_fmu.packaging.road_fmu import build_road_fmu, ensure_road_fmu\n"
               f"session = FmuSession(ensure_road_fmu())\n"
               f"fmu = session.new_instance(); fmu.setupExperiment(startTime=0.0); fmu.enterInitializationMode()\n"
               f"fmu.exitInitializationMode()\n"

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.stats import multivariate_normal, norm
 
-from fosusp_fmu.road_holding import (STANDARD_GRAVITY, exact_road_holding, exceedance_covariance,
+from fosusp_fmu.indices.road_holding import (STANDARD_GRAVITY, exact_road_holding, exceedance_covariance,
                                      gaussian_exceedance, liftoff_fraction_standard_error, road_holding,
                                      static_wheel_load, wheel_load_autocorrelation)
 from fosusp_fmu.roads import RandomRoad

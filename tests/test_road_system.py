@@ -41,11 +41,11 @@ except ImportError as exc:  # pragma: no cover - depends on the environment
     pytest.skip(f"libcosimpy cannot be imported ({exc}); install it with 'pip install libcosimpy' "
                 f"to run the road + suspension system tests", allow_module_level=True)
 
-from fosusp_fmu.fmu_build import FMU_NAME, ensure_fmu
-from fosusp_fmu.fmu_runner import FmuSession
-from fosusp_fmu.fmu_system import ROAD as ROAD_SIMULATOR
-from fosusp_fmu.fmu_system import SSP_NAME, build_system, write_osp_structure, write_ssp
-from fosusp_fmu.road_fmu_build import ROAD_FMU_NAME, ensure_road_fmu
+from fosusp_fmu.packaging.pythonfmu_fmu import FMU_NAME, ensure_fmu
+from fosusp_fmu.fmi.session import FmuSession
+from fosusp_fmu.packaging.systems import ROAD as ROAD_SIMULATOR
+from fosusp_fmu.packaging.systems import SSP_NAME, build_system, write_osp_structure, write_ssp
+from fosusp_fmu.packaging.road_fmu import ROAD_FMU_NAME, ensure_road_fmu
 from fosusp_fmu.roads import RandomRoad, RoadSamples
 from fosusp_fmu.suspension import Suspension
 

@@ -5,12 +5,12 @@ import json
 
 import pytest
 
-from fosusp_fmu.comfort import comfort_indices
+from fosusp_fmu.indices.comfort import comfort_indices
 from fosusp_fmu.indices import INDICES, index_rms, run_indices
-from fosusp_fmu.road_holding import road_holding
+from fosusp_fmu.indices.road_holding import road_holding
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
-from fosusp_fmu.valve_duty import valve_duty
+from fosusp_fmu.indices.valve_duty import valve_duty
 
 TRANSIENT = 4.0
 

@@ -29,10 +29,10 @@ from fmpy.fmi1 import FMICallException, calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
-from fosusp_fmu.fmu_build import FMU_NAME, ensure_fmu
-from fosusp_fmu import fmu_system
-from fosusp_fmu.fmu_system import ROAD, SSP_NAME, SUSPENSION, osp_structure, write_ssp
-from fosusp_fmu.road_fmu_build import ROAD_FMU_NAME, ensure_road_fmu
+from fosusp_fmu.packaging.pythonfmu_fmu import FMU_NAME, ensure_fmu
+from fosusp_fmu.packaging import systems
+from fosusp_fmu.packaging.systems import ROAD, SSP_NAME, SUSPENSION, osp_structure, write_ssp
+from fosusp_fmu.packaging.road_fmu import ROAD_FMU_NAME, ensure_road_fmu
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
@@ -180,6 +180,6 @@ def test_no_component_is_named_like_a_variable_of_either_fmu(runs, tmp_path):
 
 
 def test_a_component_named_like_a_variable_is_refused(monkeypatch):
-    monkeypatch.setattr(fmu_system, "ROAD", "road")
+    monkeypatch.setattr(systems, "ROAD", "road")
     with pytest.raises(ValueError, match=r"simulator name\(s\) \['road'\] equal variable names of ISO8608Road.fmu"):
-        fmu_system.ssd_structure(ensure_road_fmu(), ensure_fmu())
+        systems.ssd_structure(ensure_road_fmu(), ensure_fmu())

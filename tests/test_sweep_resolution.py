@@ -1,4 +1,4 @@
-"""What a sweep resolves: the bound of :func:`fosusp_fmu.sweeps.resolved_frequency` against the exact
+"""What a sweep resolves: the bound of :func:`fosusp_fmu.studies.sweeps.resolved_frequency` against the exact
 frequency response, and its refusal (or, with ``--skip-unresolved``, its warning) on the command line.
 
 The FMU's gains depart from the exact ones as (f h)^2 (trapezoidal rule, internal substep h) plus a
@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 from fosusp_fmu.analytical import linear_gains
-from fosusp_fmu.batch import run_many
-from fosusp_fmu.fmu_variables import parameters
+from fosusp_fmu.studies.batch import run_many
+from fosusp_fmu.fmi.variables import parameters
 from fosusp_fmu.indices import INDICES
 from fosusp_fmu.suspension import Suspension
-from fosusp_fmu.sweeps import (DEFAULT_INTERNAL_STEP, RESOLUTION_TOLERANCE, UnresolvedFrequencyError,
+from fosusp_fmu.studies.sweeps import (DEFAULT_INTERNAL_STEP, RESOLUTION_TOLERANCE, UnresolvedFrequencyError,
                                frequency_sweep, harmonic_task, resolved_frequency)
 
 FOSUSP = [sys.executable, "-m", "fosusp_fmu.cli"]

@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fosusp_fmu.fmu_runner import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES
+from fosusp_fmu.fmi.session import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES
 from fosusp_fmu.roads import RandomRoad
 from fosusp_fmu.suspension import Suspension
-from fosusp_fmu.valve_duty import VALVE_OUTPUTS, valve_duty
+from fosusp_fmu.indices.valve_duty import VALVE_OUTPUTS, valve_duty
 
 B_MAX, B_MIN = 32.0, 4.0
 

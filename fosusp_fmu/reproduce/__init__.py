@@ -5,10 +5,25 @@ judges the paper's claims on that data (:mod:`.claims`) and lays everything out 
 ``report.md`` with one PNG and one CSV per figure, one CSV per table, ``claims.csv`` and
 ``summary.json`` (files, settings, wall and CPU time per study, key numbers).
 
+The studies:
+
 * :mod:`.harmonic`: Figures 2-3 (P-FOIB), 7 (averaging against the FMU), 8-12 (SA-FOIB and its peaks).
 * :mod:`.random_road`: Figures 13-15 and Tables 2-3, with batch-means intervals (:mod:`.uncertainty`).
 * :mod:`.design`: Figures 16-18 and Table 4: the GA, the retuned passive damper, the compared suspensions.
 * :mod:`.parameter_match`: a plausible parameter set for the paper's traditional row, the second column.
+
+What they stand on: :mod:`.settings` (the captions' parameters, the full and quick resolutions),
+:mod:`.models` (the two model columns), :mod:`.runs` (the FMU runs they share, and the study clock),
+:mod:`.uncertainty` (batch-means and paired intervals).  Above them:
+
+* :mod:`.claims`: the claims, one module per kind of rule with its tolerances (harmonic peaks,
+  random-road comparisons, the paper's printed numbers, its optimisation, PSD bands, the averaging
+  method), the judging pieces they share, the tolerances' measurement and the claims table;
+* :mod:`.layout`: one module per section of ``report.md``, written through :mod:`.report` (the report
+  folder: text, figures, tables and their CSV files).
+
+No module of the package imports the package itself: each imports the modules it uses, and this file
+imports them all.
 """
 from __future__ import annotations
 
@@ -20,11 +35,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
-from ..batch import default_workers
-from ..harness_fmu import process_fmu
-from ..optimisation import jsonable
-from . import claims as cl
+from ..studies.batch import default_workers
+from ..fmi.fmu_choice import process_fmu
+from ..design.optimisation import jsonable
 from . import layout
+from .claims import COLUMNS, Data, build_claims, measure
 from .design import design_study
 from .harmonic import harmonic_studies
 from .models import DEFAULTS
@@ -33,7 +48,6 @@ from .random_road import random_road_study
 from .report import Report
 from .runs import Runs, StudyClock
 from .settings import CAPTIONS, FULL, QUICK, SECOND_ROAD_SEED
-from .tolerances import measure
 
 __all__ = ["reproduce", "FULL", "QUICK"]
 
@@ -86,9 +100,9 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
                                    progress)
     linear = [[(s.suspensions[n], s.validation_road, s.runs[n]) for n in s.runs if s.suspensions[n].is_linear]
               for s in design.values()]
-    tolerances = measure(harmonic, linear, cl.PSD_BANDS)
-    claims = clock.run("claims", lambda: cl.build_claims(cl.Data(settings, harmonic, road, design, tolerances),
-                                                         columns, family, second_road), progress)
+    tolerances = measure(harmonic, linear)
+    claims = clock.run("claims", lambda: build_claims(Data(settings, harmonic, road, design, tolerances), columns,
+                                                   family, second_road), progress)
     design = {name: design[name] for name in columns}
     road = {name: road[name] for name in columns}
 
@@ -116,7 +130,7 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
         "tolerances": tolerances.describe(), "study_times_s": clock.times, "key_numbers": _key_numbers(match, design, claims),
         "wall_time_s": total,
     })
-    report.csv("claims", cl.COLUMNS, [c.row() for c in claims])
+    report.csv("claims", COLUMNS, [c.row() for c in claims])
     report.write(summary)
     if progress:
         print(f"[fosusp reproduce] report complete in {total:.1f} s", flush=True,  # the caller says where

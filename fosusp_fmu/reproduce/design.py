@@ -1,6 +1,6 @@
 """Design studies (the paper's Figures 16-18 and Table 4), returned as data, per model column.
 
-* The GA (pymoo's GA through the FMU on :class:`~fosusp_fmu.design_problem.PaperDesignProblem`) on the
+* The GA (pymoo's GA through the FMU on :class:`~fosusp_fmu.design.problem.PaperDesignProblem`) on the
   column's road realisation: every design sees the same record (common random numbers).
 * The retuned passive damper: the traditional suspension with the damping that minimises the exact
   objective J (a one-dimensional search on the exact RMS, no simulation); the baseline any semi-active
@@ -19,9 +19,9 @@ from pymoo.algorithms.soo.nonconvex.ga import GA
 from scipy.optimize import minimize_scalar
 
 from ..analytical import lyapunov_rms
-from ..design_problem import DEFAULT_BOUNDS, PAPER_OBJECTIVE_TERMS, PAPER_OPTIMUM, PaperDesignProblem, Scenario
-from ..evaluation import LocalEngine
-from ..optimisation import OptimisationResult, optimise
+from ..design.problem import DEFAULT_BOUNDS, PAPER_OBJECTIVE_TERMS, PAPER_OPTIMUM, PaperDesignProblem, Scenario
+from ..design.evaluation import LocalEngine
+from ..design.optimisation import OptimisationResult, optimise
 from ..roads import RandomRoad
 from ..suspension import Suspension
 from .models import ModelColumn

@@ -15,11 +15,11 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ..analytical import averaging_gains, linear_gains, slow_flow
-from ..batch import Task, run_many
+from ..studies.batch import Task, run_many
 from ..indices import INDICES, ResonancePeaks, resonance_peaks
 from ..roads import HarmonicRoad
 from ..suspension import Suspension
-from ..sweeps import HARMONIC_STEP, FrequencyResponse
+from ..studies.sweeps import HARMONIC_STEP, FrequencyResponse
 from .runs import Runs
 from .settings import CAPTIONS, HARMONIC_AMPLITUDE, HARMONIC_FREQUENCIES, PEAK_PARAMETER_POINTS, Settings
 

@@ -28,7 +28,7 @@ from scipy.stats import norm
 
 from ..analytical import lyapunov_rms
 from ..indices import INDICES, IndexRMS
-from ..optimisation_report import PAPER_TABLE_4
+from ..design.report import PAPER_TABLE_4
 from ..roads import CONVENTIONS, RandomRoad
 from ..suspension import Suspension
 from .models import DEFAULTS, ModelColumn

@@ -3,7 +3,7 @@
 * Random road: one run per suspension and road on the common realisation, reduced inside the worker to
   its per-batch mean squares (:class:`~.uncertainty.BatchRecord`), its PSD and a short excerpt.
 * Harmonic road: the first-harmonic steady state of each (suspension, frequency), all the sweeps of a
-  study as one batch of tasks (:func:`fosusp_fmu.sweeps.harmonic_task`).
+  study as one batch of tasks (:func:`fosusp_fmu.studies.sweeps.harmonic_task`).
 """
 from __future__ import annotations
 
@@ -16,14 +16,14 @@ from typing import Dict, List, Sequence, Tuple
 
 import numpy as np
 
-from ..batch import Task, run_many
-from ..comfort import weighted_rms
-from ..fmu_runner import Result
+from ..studies.batch import Task, run_many
+from ..indices.comfort import weighted_rms
+from ..fmi.session import Result
 from ..indices import INDICES, psd
-from ..valve_duty import VALVE_OUTPUTS, ValveDuty, valve_duty
+from ..indices.valve_duty import VALVE_OUTPUTS, ValveDuty, valve_duty
 from ..roads import RandomRoad
 from ..suspension import Suspension
-from ..sweeps import FrequencyResponse, harmonic_task
+from ..studies.sweeps import FrequencyResponse, harmonic_task
 from .settings import EXCERPT, HARMONIC_AMPLITUDE, PSD_MAX_FREQUENCY, ROAD_STEP, TRANSIENT
 from .uncertainty import BatchRecord, batch_mean_squares
 

@@ -69,7 +69,7 @@ from typing import Callable
 
 import numpy as np
 
-from fosusp_fmu.pythonfmu_exit import finalize_at_exit
+from fosusp_fmu.fmi.pythonfmu_exit import finalize_at_exit
 
 #: outputs saved, by default
 OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2",
@@ -206,7 +206,7 @@ def main(argv=None) -> int:
 def run_and_save(program: str, simulate: Callable[[], dict], out: str) -> int:
     """Save what ``simulate`` returns to the ``.npz`` file ``out`` and return 0, or return 2 (message on
     stderr) when libcosim or the input refused the run.  The process then exits normally: the exit
-    handler registered here (``fosusp_fmu.pythonfmu_exit``) keeps the pythonfmu library libcosim loaded
+    handler registered here (``fosusp_fmu.fmi.pythonfmu_exit``) keeps the pythonfmu library libcosim loaded
     from writing into freed memory at exit (before it, about 1 in 15 runs aborted there)."""
     finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
     try:

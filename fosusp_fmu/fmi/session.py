@@ -1,0 +1,266 @@
+"""Drive the SAFOIBSuspension FMU in-process through fmpy and return its outputs as numpy arrays.
+
+The harness talks to the model only through FMI.  :class:`FmuSession` extracts the FMU once and
+reuses the extracted folder and the model description for every run (one fresh instance per run,
+freed afterwards), so sweeps pay the extraction cost once.
+
+Input timing: the FMU holds its input over each communication step (it cannot interpolate inputs).
+At every communication point ``t_k`` the session sets ``x0 = road(t_k)`` and reads the outputs (so
+``wheel_dynamic_load`` uses the road there), then sets the value to hold over ``[t_k, t_k + h]`` and
+steps.  Holding the road at the step midpoint keeps the input error second order in ``h``; holding
+``road(t_k)`` instead lags the road by half a step.  ``Road.sample_steps`` (:mod:`fosusp_fmu.roads`) gives both.
+"""
+from __future__ import annotations
+
+import ctypes
+import itertools
+import shutil
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, Iterable, Mapping, Optional
+
+import numpy as np
+from fmpy import read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.fmi1 import calloc, free
+from fmpy.logging import addLoggerProxy
+
+from .fmu_choice import process_fmu
+from .unpack import unpack
+from .pythonfmu_exit import finalize_at_exit
+from ..roads import RoadSamples
+from ..suspension import Suspension
+
+#: outputs recorded by default: every output of the FMU
+OUTPUT_NAMES = (
+    "body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
+    "relative_velocity", "relative_acceleration", "inerter_force", "inertance", "inertance_command",
+)
+INTEGER_OUTPUT_NAMES = ("inertance_state", "valve_sliding", "switch_count")
+
+
+#: a run calls :meth:`FmuSession.after_steps` every this many communication steps (and after the last)
+REPORT_EVERY = 16
+
+
+class FmuError(RuntimeError):
+    """The FMU refused a call; the message carries what the FMU logged."""
+
+
+@dataclass
+class Result:
+    """Time series of one run: ``time`` and every output by name, plus the run's metadata."""
+
+    time: np.ndarray
+    outputs: Dict[str, np.ndarray]
+    suspension: Suspension
+    step: float
+    numerics: Dict[str, float] = field(default_factory=dict)
+    road: Optional[RoadSamples] = None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.outputs[name]
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1] - self.time[0])
+
+
+def _dispatch_message(component, instance_name, status, category, message) -> None:
+    """The process's one FMI logger: hands each message to the log of the instance's session."""
+    text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
+    name = instance_name.decode("utf-8", "replace") if isinstance(instance_name, bytes) else str(instance_name)
+    log = _LOGS.get(name)
+    if log is not None:
+        log.append(text)
+    else:  # an instance this module did not create: do not lose the message
+        print(f"[{name}] {text}", file=sys.stderr)
+
+
+# fmpy's native logger proxy (which formats the printf-style messages) keeps ONE target logger per
+# process, so the callbacks are created once, never freed, and route by instance name.
+_LOGS: Dict[str, list] = {}
+_INSTANCE_NUMBERS = itertools.count(1)
+CALLBACKS = fmi2CallbackFunctions()
+CALLBACKS.logger = fmi2CallbackLoggerTYPE(_dispatch_message)
+CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+addLoggerProxy(ctypes.byref(CALLBACKS))
+
+
+def undeclared_functions(fmu: FMU2Slave, *names: str):
+    """The functions ``names`` of ``fmu``'s shared library with no declared argument types (status as int)."""
+    library = ctypes.CDLL(fmu.dll._name)   # the same loaded library; its function objects are its own
+    return tuple(getattr(library, name) for name in names)
+
+
+class FmuSession:
+    """An extracted FMU with its shared library loaded once, ready for many runs in this process.
+
+    Messages the FMU logs for this session's instances are collected in :attr:`log` (cleared at every
+    instantiation) and quoted in the :class:`FmuError` raised when a call fails.  Instance names are
+    unique in the process, so several sessions keep their messages apart.
+    """
+
+    def __init__(self, fmu_path: Optional[Path] = None):
+        self.fmu_path = Path(fmu_path) if fmu_path is not None else process_fmu()
+        self.model_description = read_model_description(str(self.fmu_path))
+        self.unzip_dir = unpack(self.fmu_path)
+        self.vr = {v.name: v.valueReference for v in self.model_description.modelVariables}
+        self.types = {v.name: v.type for v in self.model_description.modelVariables}
+        self.log: list[str] = []
+        finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
+        # holds the shared library open for the session's lifetime; instances get wrappers of their own
+        self._library = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
+                                  modelIdentifier=self.model_description.coSimulation.modelIdentifier)
+
+    def close(self) -> None:
+        """Delete the extracted folder.
+
+        The shared library stays loaded: pythonfmu's library runs Python objects in this interpreter, and
+        unloading it while any of them is alive crashes the process at garbage collection.
+        """
+        shutil.rmtree(self.unzip_dir, ignore_errors=True)
+
+    def __enter__(self) -> "FmuSession":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --- instances ---------------------------------------------------------------------------------
+    def instantiate(self, parameters: Mapping[str, float]) -> FMU2Slave:
+        """A new initialised instance with ``parameters`` (FMU variable name -> value) set.
+
+        Raises :class:`FmuError` with the FMU's logged message when it refuses the parameters.
+        """
+        unknown = sorted(set(parameters) - set(self.vr))
+        if unknown:
+            raise KeyError(f"the FMU has no variable(s) {unknown}; known: {sorted(self.vr)}")
+        self.log.clear()
+        fmu = self.new_instance()
+        try:
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            self.set(fmu, parameters)
+            fmu.exitInitializationMode()
+        except Exception as exc:
+            # The FMU refuses through fmi2Fatal (pythonfmu's only error route outside doStep).  FMI forbids
+            # any further call on the instance, fmi2FreeInstance included, and pythonfmu 0.7.0 corrupts
+            # the interpreter if it is freed: the instance is abandoned.
+            raise FmuError(self._message(exc)) from None
+        return fmu
+
+    def new_instance(self, name: Optional[str] = None, logging: bool = True) -> FMU2Slave:
+        """An instantiated, not yet initialised instance whose messages go to :attr:`log`.
+
+        ``name`` must be unique in the process (default: a fresh ``fosuspN``); for hosts that drive the
+        FMI calls themselves (tests of the FMU's state machine, for example).
+        """
+        name = name if name is not None else f"fosusp{next(_INSTANCE_NUMBERS)}"
+        fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
+                        modelIdentifier=self.model_description.coSimulation.modelIdentifier, instanceName=name)
+        _LOGS[name] = self.log
+        fmu.instantiate(loggingOn=logging, callbacks=CALLBACKS)
+        return fmu
+
+    @staticmethod
+    def free(fmu: FMU2Slave) -> None:
+        """Free an instance (never one that returned fmi2Fatal); the library stays loaded for the next one."""
+        fmu.fmi2FreeInstance(fmu.component)
+        fmu.component = None
+        _LOGS.pop(fmu.instanceName, None)
+
+    def _message(self, exc) -> str:
+        """``exc`` (an exception or a status text) with what the FMU logged."""
+        # pythonfmu adds a generic "Fatal py exception encountered" line after the model's own message
+        own = [m for m in self.log if not m.startswith("Fatal py exception")]
+        logged = "; ".join(own or self.log) or "no message logged"
+        return f"{exc} -- FMU said: {logged}"
+
+    def set(self, fmu: FMU2Slave, values: Mapping[str, float]) -> None:
+        """Set variables by name (Real or Integer)."""
+        for name, value in values.items():
+            if self.types[name] == "Integer":
+                fmu.setInteger([self.vr[name]], [int(value)])
+            else:
+                fmu.setReal([self.vr[name]], [float(value)])
+
+    # --- runs --------------------------------------------------------------------------------------
+    def after_steps(self, time: float) -> None:
+        """Called by :meth:`run` between two FMI calls every :data:`REPORT_EVERY` steps and after the last,
+        with the simulated time reached; sessions that show progress or stop on request override it."""
+
+    def run(self, suspension: Suspension, road: RoadSamples, numerics: Optional[Mapping[str, float]] = None,
+            outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES) -> Result:
+        """Simulate from rest over the grid of ``road`` (one communication step per grid step).
+
+        ``road.value[k]`` is the road at ``t_k`` (set when the outputs there are read), ``road.midpoint[k]``
+        the value held over ``[t_k, t_k+1]``.  ``numerics`` sets the FMU's numerics parameters
+        (internal_step, fractional_memory, ...).
+        """
+        x0_points = np.asarray(road.value, dtype=float)
+        x0_held = np.asarray(road.midpoint, dtype=float)
+        step = road.step
+        n = x0_held.size
+        if x0_points.size != n + 1:
+            raise ValueError(f"road has {x0_points.size} grid values; expected len(midpoint) + 1 = {n + 1}")
+        outputs = tuple(outputs)
+        reals = [o for o in outputs if self.types[o] == "Real"]
+        ints = [o for o in outputs if self.types[o] == "Integer"]
+        fmu = self.instantiate({**suspension.as_dict(), **dict(numerics or {})})
+        try:
+            x0_vr = (ctypes.c_uint * 1)(self.vr["x0"])
+            x0_value = (ctypes.c_double * 1)()
+            real_vrs = (ctypes.c_uint * len(reals))(*[self.vr[o] for o in reals])
+            int_vrs = (ctypes.c_uint * len(ints))(*[self.vr[o] for o in ints])
+            # the FMU writes each point's outputs straight into its row of these buffers
+            real_buf = (ctypes.c_double * ((n + 1) * len(reals)))()
+            int_buf = (ctypes.c_int * ((n + 1) * len(ints)))()
+            real_row, int_row = ctypes.sizeof(ctypes.c_double) * len(reals), ctypes.sizeof(ctypes.c_int) * len(ints)
+            # first elements as scalars: byref(first, offset) is a pointer of the type the functions take
+            real_first = ctypes.c_double.from_buffer(real_buf) if reals else ctypes.c_double()
+            int_first = ctypes.c_int.from_buffer(int_buf) if ints else ctypes.c_int()
+            byref = ctypes.byref
+            # The FMI functions of the library fmpy loaded, called without fmpy's per-call wrapper and
+            # without declared argument types (converting declared arguments cost about 0.25 us each,
+            # measured: a third of this loop's own time): every argument is a ready ctypes object of the
+            # FMI type (pointer-sized component, size_t counts, doubles) or a small Python int (an
+            # fmi2Boolean).  The loop checks the status codes itself (fmi2OK = 0, fmi2Warning = 1).
+            set_real, get_real, get_int, do_step = undeclared_functions(
+                fmu, "fmi2SetReal", "fmi2GetReal", "fmi2GetInteger", "fmi2DoStep")
+            component = ctypes.c_void_p(fmu.component)
+            one = ctypes.c_size_t(1)
+            now, step_size = ctypes.c_double(0.0), ctypes.c_double(step)
+            n_reals, n_ints = ctypes.c_size_t(len(reals)), ctypes.c_size_t(len(ints))
+            points, held = x0_points.tolist(), x0_held.tolist()
+            # blocks of REPORT_EVERY steps, so that the inner loop tests nothing but the status codes
+            for block in range(0, n + 1, REPORT_EVERY):
+                for k in range(block, min(block + REPORT_EVERY, n + 1)):
+                    x0_value[0] = points[k]
+                    status = (set_real(component, x0_vr, one, x0_value)
+                              | get_real(component, real_vrs, n_reals, byref(real_first, k * real_row)))
+                    if ints:
+                        status |= get_int(component, int_vrs, n_ints, byref(int_first, k * int_row))
+                    if status > 1:
+                        raise FmuError(f"setting x0 or reading the outputs at t = {k * step} s failed: "
+                                       f"{self._message(f'status {status}')}")
+                    if k == n:
+                        break
+                    x0_value[0] = held[k]
+                    now.value = k * step
+                    status = set_real(component, x0_vr, one, x0_value) | do_step(component, now, step_size, 1)
+                    if status > 1:
+                        raise FmuError(f"doStep at t = {k * step} s failed: {self._message(f'status {status}')}")
+                if block < n:   # (the block [n, n] holds the last point alone: no step taken)
+                    self.after_steps(min(block + REPORT_EVERY, n) * step)
+        finally:
+            fmu.terminate()
+            self.free(fmu)
+        real_data = np.ctypeslib.as_array(real_buf).reshape(n + 1, len(reals)).copy()
+        int_data = np.ctypeslib.as_array(int_buf).reshape(n + 1, len(ints)).astype(np.int64)
+        data = {o: real_data[:, i] for i, o in enumerate(reals)}
+        data.update({o: int_data[:, i] for i, o in enumerate(ints)})
+        return Result(np.asarray(road.time, dtype=float), data, suspension, step, dict(numerics or {}), road)

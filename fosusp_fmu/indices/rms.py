@@ -1,0 +1,45 @@
+"""RMS of a random-road run over its stationary window (the start-up transient dropped).
+
+:func:`window` is the one definition of that window, used by every index computed from a time series.
+"""
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+import numpy as np
+
+from ..performance import INDICES, IndexRMS
+
+
+def window(t, x, transient: float) -> tuple[np.ndarray, np.ndarray]:
+    """Samples with t >= t[0] + transient (at least 2 of them)."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.shape != x.shape or t.ndim != 1:
+        raise ValueError(f"time and signal must be 1-D arrays of equal length, got shapes {t.shape} and {x.shape}")
+    if not (math.isfinite(transient) and transient >= 0.0):
+        raise ValueError(f"transient = {transient!r} s is not allowed; it must be finite and >= 0")
+    keep = t >= t[0] + transient
+    if np.count_nonzero(keep) < 2:
+        raise ValueError(f"transient = {transient!r} s leaves fewer than 2 samples of a series spanning "
+                         f"{t[-1] - t[0]!r} s")
+    return t[keep], x[keep]
+
+
+def stationary_rms(t, x, transient: float = 0.0) -> float:
+    """RMS sqrt(mean(x^2)) of the samples at t >= t[0] + transient (a uniform time grid is assumed).
+
+    The mean is not removed: the indices are deviations from static equilibrium, whose mean is zero.
+    """
+    _, x = window(t, x, transient)
+    return float(np.sqrt(np.mean(x * x)))
+
+
+def index_rms(series: Mapping[str, np.ndarray], transient: float = 0.0, time_key: str = "time") -> IndexRMS:
+    """Stationary RMS of the three indices from a time-series mapping (or an fmpy result array).
+
+    ``series[time_key]`` holds the times, ``series[name]`` each index of :data:`INDICES`.
+    """
+    t = series[time_key]
+    return IndexRMS(*(stationary_rms(t, series[name], transient) for name in INDICES))

@@ -1,0 +1,170 @@
+"""Matplotlib figures for the reproduction report (Agg backend: no display needed).
+
+Almost every figure of the report shows the three performance indices side by side, so there is one
+general helper, :func:`index_figure`: a grid with one column per index (BA, SDD, WDL; or any outputs
+named) and one row per :class:`Row`, each row a set of :class:`Curve` objects over a common x quantity.
+Two rules keep every figure readable: an axis asked to be logarithmic is drawn linear when its data
+span less than a decade (:data:`LOG_SPAN`; log ticks on a few per cent of range say nothing), and each
+row's legend sits outside its panels, so it never covers data.  The helpers only
+draw: the numbers come from the studies in :mod:`fosusp_fmu.reproduce`, which also write every plotted array to
+CSV (the GA convergence plot is :func:`fosusp_fmu.design.report.plot_convergence`).
+"""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping, Optional, Sequence, Tuple
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+import numpy as np  # noqa: E402
+
+from ..indices import INDICES  # noqa: E402
+
+INDEX_TITLES = {"body_acceleration": "body acceleration (BA)",
+                "suspension_deflection": "suspension deflection (SDD)",
+                "wheel_dynamic_load": "wheel dynamic load (WDL)"}
+"""Panel titles of the three indices."""
+INDEX_SHORT = {"body_acceleration": "BA", "suspension_deflection": "SDD", "wheel_dynamic_load": "WDL"}
+"""Short index names, used with a row title."""
+
+STYLES = {"line": dict(linestyle="-", marker=""), "dashed": dict(linestyle="--", marker=""),
+          "dotted": dict(linestyle=":", marker=""), "markers": dict(linestyle="", marker="o", markersize=4),
+          "linemarkers": dict(linestyle="-", marker="o", markersize=4)}
+"""Named line styles a :class:`Curve` can ask for."""
+LOG_SPAN = 10.0
+"""A logarithmic axis is kept only where the data's largest positive value exceeds this times the smallest."""
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One labelled curve per index: ``y[index]`` over ``x`` (indices missing from ``y`` are not drawn)."""
+
+    label: Optional[str]
+    x: np.ndarray
+    y: Mapping[str, np.ndarray]
+    style: str = "line"
+    color: Optional[str] = None
+    width: float = 1.3
+
+
+@dataclass(frozen=True)
+class Row:
+    """A row of panels (one per index or output) sharing an x quantity, with per-panel y labels.
+
+    ``logx`` and ``logy`` ask for logarithmic axes (kept only where the data span a decade, see
+    :data:`LOG_SPAN`); ``hlines`` and ``vlines`` draw a horizontal and a vertical reference line per index, ``panel_notes`` a
+    short text (an RMS, say) after the panel's title, ``shade = (x0, x1, label)`` a grey band (a start-up
+    transient).
+    """
+
+    curves: Sequence[Curve]
+    xlabel: str
+    ylabels: Mapping[str, str]
+    logx: bool = False
+    logy: bool = False
+    title: str = ""
+    hlines: Mapping[str, float] = field(default_factory=dict)
+    panel_notes: Mapping[str, str] = field(default_factory=dict)
+    shade: Optional[Tuple[float, float, str]] = None
+    vlines: Mapping[str, float] = field(default_factory=dict)
+
+
+def _draw(ax, curve: Curve, name: str) -> None:
+    if name in curve.y:
+        ax.plot(curve.x, curve.y[name], label=curve.label, color=curve.color, linewidth=curve.width,
+                **STYLES[curve.style])
+
+
+def index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool = False,
+                 names: Sequence[str] = INDICES) -> Path:
+    """Save a grid of panels, one column per name in ``names`` (default the three indices) and one row
+    per :class:`Row` (transposed if ``vertical``).
+
+    The legend of each row is drawn once, outside its panels: right of the row (or, ``vertical``, right
+    of the column's first panel).  Returns ``path``.
+    """
+    with plt.rc_context({"axes.formatter.useoffset": False}):  # tick labels show the values themselves
+        return _index_figure(path, rows, title, vertical, list(names))
+
+
+def _scale(log: bool, values: Sequence[np.ndarray]) -> str:
+    """'log' if asked for and the positive finite values span at least :data:`LOG_SPAN`, else 'linear'."""
+    if not log:
+        return "linear"
+    data = np.concatenate([np.asarray(v, dtype=float).ravel() for v in values]) if values else np.array([])
+    data = data[np.isfinite(data) & (data > 0.0)]
+    return "log" if data.size and data.max() >= LOG_SPAN * data.min() else "linear"
+
+
+def _legend(axes: Sequence, vertical: bool) -> None:
+    """One legend for the panels ``axes`` of a row (labels in drawing order, each once), outside them."""
+    handles: dict = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, handle)
+    if handles:
+        anchor = axes[0] if vertical else axes[-1]
+        anchor.legend(list(handles.values()), list(handles), fontsize=7, loc="upper left",
+                      bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+
+
+def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, names: Sequence[str]) -> Path:
+    n = len(rows)
+    shape = (len(names), n) if vertical else (n, len(names))
+    size = (10.5 * n, 3.0 * len(names)) if vertical else (4.7 * len(names) + 3.0, 3.9 * n)
+    fig, axes = plt.subplots(*shape, figsize=size, squeeze=False, sharex="col" if vertical else False,
+                             layout="constrained")
+    for r, row in enumerate(rows):
+        panels = []
+        for i, name in enumerate(names):
+            ax = axes[i, r] if vertical else axes[r, i]
+            panels.append(ax)
+            for curve in row.curves:
+                _draw(ax, curve, name)
+            if name in row.hlines:
+                ax.axhline(row.hlines[name], color="0.5", linewidth=0.8, linestyle="-.")
+            if row.shade is not None:
+                ax.axvspan(row.shade[0], row.shade[1], color="0.92", zorder=0, label=row.shade[2] if i == 0 else None)
+            if name in row.vlines:
+                ax.axvline(row.vlines[name], color="0.3", linewidth=0.8, linestyle="-.")
+            drawn = [c for c in row.curves if name in c.y]
+            ax.set_xscale(_scale(row.logx, [c.x for c in drawn]))
+            ax.set_yscale(_scale(row.logy, [c.y[name] for c in drawn]))
+            ax.set_ylabel(row.ylabels[name])
+            if not vertical or i == len(names) - 1:
+                ax.set_xlabel(row.xlabel)
+            short, full = INDEX_SHORT.get(name, name), INDEX_TITLES.get(name, name)
+            panel = f"{short}: {row.title}" if row.title else full
+            ax.set_title(f"{panel}: {row.panel_notes[name]}" if name in row.panel_notes else panel, fontsize=9)
+            ax.grid(True, which="both", alpha=0.3)
+        _legend(panels, vertical)
+    fig.suptitle(textwrap.fill(title, int(11 * size[0])))
+    return _save(fig, path)
+
+
+def _save(fig, path: Path) -> Path:
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def convergence_figure(path: Path, series: Mapping[str, tuple], reference: Mapping[str, float], title: str) -> Path:
+    """Best and mean objective per generation for several runs (``series[label] = (generation, best,
+    mean)``), with horizontal reference levels (``reference[label] = value``)."""
+    fig, ax = plt.subplots(1, 1, figsize=(10.0, 4.5), layout="constrained")
+    for i, (label, (gens, best, mean)) in enumerate(series.items()):
+        ax.plot(gens, best, "o-", color=f"C{i}", label=f"{label}: best")
+        ax.plot(gens, mean, "s--", color=f"C{i}", alpha=0.6, label=f"{label}: mean (feasible)")
+    for i, (label, value) in enumerate(reference.items()):
+        ax.axhline(value, color=f"C{i + len(series)}", linestyle="-.", linewidth=1.0, label=label)
+    ax.set_xlabel("generation")
+    ax.set_ylabel("J")
+    ax.grid(True, alpha=0.3)
+    _legend([ax], vertical=False)
+    fig.suptitle(textwrap.fill(title, 100), fontsize=10)
+    return _save(fig, path)

@@ -1,0 +1,157 @@
+"""The road kinds: ISO 8608 random road, harmonic road, measured profile, and their samples on a grid.
+
+The random road is the exactly sampled Ornstein-Uhlenbeck process of :mod:`fosusp_fmu.roads.iso8608_ou` (the model,
+the conventions and the sampling are described there and in docs/model.md; the road FMU packs that same module).  Its
+one-sided PSD in temporal frequency f [Hz] is ``G(f) = 2 q g^2 / (a^2 + (2 pi f)^2) = 2 q Gq n0^2 u /
+(f0^2 + f^2)``, while ISO 8608 at speed u reads ``G_iso(f) = Gd(f/u)/u = Gq n0^2 u / f^2``: the
+``"unit"`` convention (q = 1) is twice ISO 8608 above f0, ``"iso"`` (q = 1/2) equals it.  For the same
+seed the ``"unit"`` path is exactly sqrt(2) times the ``"iso"`` path.
+
+The reference paper does not say which intensity it used; ``"unit"`` is the usual choice in the suspension
+literature.
+"""
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .iso8608_ou import (CONVENTIONS, CUTOFF_SPATIAL_FREQUENCY, N0, ROAD_CLASSES, STARTS, ISO8608Process,
+                         check_speed, iso8608_gq)
+from .road_profile import profile_duration, profile_elevation, read_profile_csv
+
+__all__ = ["CONVENTIONS", "CUTOFF_SPATIAL_FREQUENCY", "N0", "ROAD_CLASSES", "STARTS", "iso8608_gq",
+           "RoadSamples", "Road", "RandomRoad", "HarmonicRoad", "MeasuredRoad"]
+
+
+@dataclass(frozen=True)
+class RoadSamples:
+    """Road values on a uniform grid of step h: at the grid points t_k = k h and at the midpoints t_k + h/2.
+
+    ``midpoint[k]`` is x0(t_k + h/2), the value to hold over the step [t_k, t_k + h] (holding the
+    midpoint value removes the half-step lag that holding x0(t_k) would give).
+    """
+
+    time: np.ndarray
+    value: np.ndarray
+    midpoint: np.ndarray
+
+    @property
+    def step(self) -> float:
+        """The grid step h [s]."""
+        return float(self.time[1] - self.time[0])
+
+
+class Road(ABC):
+    """A road input x0(t); subclasses define ``sample(t)`` for increasing times t >= 0."""
+
+    @abstractmethod
+    def sample(self, t) -> np.ndarray:
+        """x0 [m] at the increasing times t [s]."""
+
+    def sample_steps(self, step: float, duration: float) -> RoadSamples:
+        """One path on the grid of step/2 from 0 to ``duration``, split into grid points and step midpoints.
+
+        This is :meth:`sample_grid` with spacing step/2, so grid values and midpoint values belong to the
+        same path (the exact OU bridge is not needed: the half grid is itself sampled exactly).
+        """
+        if not (math.isfinite(step) and step > 0.0 and math.isfinite(duration) and duration >= step):
+            raise ValueError(f"step = {step!r} s and duration = {duration!r} s are not allowed; need "
+                             f"0 < step <= duration, both finite")
+        n = int(round(duration / step))
+        if not math.isclose(n * step, duration, rel_tol=1e-9):
+            raise ValueError(f"duration = {duration!r} s is not an integer number of steps of {step!r} s")
+        x = self.sample_grid(0.5 * step, 2 * n + 1)
+        return RoadSamples(time=step * np.arange(n + 1), value=x[0::2], midpoint=x[1::2])
+
+    def sample_grid(self, spacing: float, count: int) -> np.ndarray:
+        """x0 at t_j = j ``spacing`` for j = 0 .. count - 1."""
+        return self.sample(spacing * np.arange(count))
+
+
+@dataclass(frozen=True)
+class RandomRoad(ISO8608Process, Road):
+    """ISO 8608 random road of class ``road_class`` at ``speed`` [m/s] as an exactly sampled OU process.
+
+    ``convention`` is ``"unit"`` (q = 1, default, PSD twice ISO 8608) or ``"iso"`` (q = 1/2, PSD equal
+    to ISO 8608); ``start`` is ``"zero"`` (default: x0(0) = 0, as the car starts at rest) or
+    ``"stationary"`` (x0(0) drawn from N(0, var)); paths are reproducible from ``seed`` (see
+    :class:`fosusp_fmu.roads.iso8608_ou.ISO8608Process`, which gives the model's parameters and :meth:`sample`).
+    On a uniform grid (:meth:`sample_grid`, hence :meth:`sample_steps`) the path is the
+    :class:`fosusp_fmu.roads.iso8608_ou.GridStream` the road FMU draws: for a seed and a step, the same numbers as the
+    FMU's, and the first values of a longer run equal a shorter run's.
+    """
+
+    def psd(self, f) -> np.ndarray:
+        """One-sided PSD [m^2/Hz] of the road model at f [Hz]: 2 q g^2 / (a^2 + (2 pi f)^2)."""
+        w = 2.0 * math.pi * np.asarray(f, dtype=float)
+        return 2.0 * self.intensity * self.noise_gain ** 2 / (self.decay_rate ** 2 + w ** 2)
+
+    def two_sided_psd(self, f) -> np.ndarray:
+        """Two-sided PSD [m^2/Hz] at f [Hz] (half the one-sided value; integrates to the variance over R)."""
+        return 0.5 * self.psd(f)
+
+    def iso_psd(self, f) -> np.ndarray:
+        """ISO 8608 one-sided PSD at speed u in temporal frequency [m^2/Hz]: Gq n0^2 u / f^2."""
+        return self.gq * N0 ** 2 * self.speed / np.asarray(f, dtype=float) ** 2
+
+    def sample_grid(self, spacing: float, count: int) -> np.ndarray:
+        """x0 at t_j = j ``spacing``, j = 0 .. count - 1: the first ``count`` values of the grid stream."""
+        return self.grid(spacing).take(count)
+
+
+@dataclass(frozen=True)
+class HarmonicRoad(Road):
+    """Harmonic road x0 = amplitude cos(2 pi frequency t), amplitude [m], frequency [Hz] > 0."""
+
+    amplitude: float
+    frequency: float
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.amplitude) and self.amplitude > 0.0):
+            raise ValueError(f"amplitude = {self.amplitude!r} is not allowed; it must be a finite number > 0 [m]")
+        if not (math.isfinite(self.frequency) and self.frequency > 0.0):
+            raise ValueError(f"frequency = {self.frequency!r} is not allowed; it must be a finite number > 0 [Hz]")
+
+    def sample(self, t) -> np.ndarray:
+        """x0(t) [m]."""
+        return self.amplitude * np.cos(2.0 * math.pi * self.frequency * np.asarray(t, dtype=float))
+
+
+@dataclass(frozen=True)
+class MeasuredRoad(Road):
+    """A measured elevation profile driven at constant ``speed``: x0(t) = elevation at distance d0 + u t.
+
+    Between profile points the elevation is interpolated linearly; the vehicle starts at the first point
+    d0.  Elevations are used as given (subtract the first one to start the car at rest on the road).
+    """
+
+    distance: np.ndarray
+    elevation: np.ndarray
+    speed: float
+
+    def __post_init__(self) -> None:
+        check_speed(self.speed)
+
+    @classmethod
+    def from_csv(cls, path: str | Path, speed: float) -> "MeasuredRoad":
+        """Read a profile from a CSV file and check it (format: :func:`fosusp_fmu.roads.road_profile.read_profile_csv`).
+
+        One ``distance,elevation`` point per line in metres, distance strictly increasing, an optional
+        header line; anything else raises ValueError naming the file, the line number and what is allowed.
+        """
+        speed = check_speed(speed)
+        distance, elevation = read_profile_csv(path)
+        return cls(distance=distance, elevation=elevation, speed=speed)
+
+    @property
+    def duration(self) -> float:
+        """Time [s] to drive the whole profile."""
+        return profile_duration(self.distance, self.speed)
+
+    def sample(self, t) -> np.ndarray:
+        """x0(t) [m] for 0 <= t <= duration, by linear interpolation in distance."""
+        return profile_elevation(self.distance, self.elevation, self.speed, t)

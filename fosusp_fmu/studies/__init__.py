@@ -1,0 +1,7 @@
+"""Studies made of many FMU runs.
+
+* :mod:`.batch`: independent runs (:class:`~.batch.Task`) in parallel worker processes, with progress;
+* :mod:`.sweeps`: harmonic frequency sweeps through the FMU and their comparison with the averaging solution.
+
+Imports :mod:`fosusp_fmu.fmi` (the runs), :mod:`fosusp_fmu.indices` and :mod:`fosusp_fmu.analytical`.
+"""
