@@ -4,15 +4,20 @@ FMU, in one run of this script.
 * fmpy loop: the cost of one host step (set x0, fmi2DoStep, get one output through fmpy's ctypes
   wrappers, :func:`bench_fmu_step.time_calls`), CPU time of this thread, median over blocks; the default
   SA-FOIB at internal_step 1 ms (one substep per 1 ms step) and 0.5 ms (two);
-* harness: a 100 s class-C record (ISO 8608 class C at 20 m/s, 1 ms steps, default parameters, every output)
-  through :meth:`fosusp_fmu.fmi.session.FmuSession.run`, which calls the FMU's library with ready ctypes
-  arguments; against the trivial FMU's fmpy loop over as many steps;
+* harness: a 100 s class-C record (ISO 8608 class C at 20 m/s, 1 ms steps, default parameters) through
+  :meth:`fosusp_fmu.fmi.session.FmuSession.run`, which calls the FMU's library with ready ctypes arguments,
+  with every output (five FMI calls per step) and with the three index outputs the optimiser and the sweeps
+  read (no fmi2GetInteger: four calls); against the trivial FMU's fmpy loop over as many steps.  Measured in
+  rounds, each round running all of them one after the other, so that each ratio is taken within a round
+  (this machine's speed changes by up to 2x from one second to the next: ratios of medians taken minutes
+  apart are not comparable); the median and the range of the rounds' ratios are reported;
 * C master: ``tests/c_host/host.c`` (``--timing``: wall and processor time of its stepping loop: set x0
   twice, get ten outputs and doStep per step, default parameters) over 100 000 steps of the native FMU (environment of PATH alone) and of the
   pythonfmu FMU (with the environment :mod:`fosusp_fmu.fmi.host_env` gives).
 
-Every measurement is repeated (``--rounds``) and the median kept; the ratios are of medians.
-Usage:  python benchmarks/bench_native.py [--rounds 3]
+Every measurement is repeated (``--rounds``) and the median kept; the harness's ratios are medians of the
+rounds' ratios, the others ratios of medians.
+Usage:  python benchmarks/bench_native.py [--rounds 7]
 Prints a table and writes benchmarks/results/native.json and native.md.
 """
 from __future__ import annotations
@@ -29,7 +34,6 @@ import shutil  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -39,6 +43,7 @@ from fosusp_fmu.fmi import host_env  # noqa: E402
 from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu  # noqa: E402
 from fosusp_fmu.fmi.session import FmuSession  # noqa: E402
 from fosusp_fmu.packaging.native_fmu import NATIVE_NAME, ensure_native_fmu  # noqa: E402
+from fosusp_fmu.performance import INDICES  # noqa: E402
 from fosusp_fmu.roads import RandomRoad  # noqa: E402
 from fosusp_fmu.suspension import Suspension  # noqa: E402
 
@@ -64,15 +69,31 @@ def fmpy_loop(loaded: Loaded, params: dict, calls: int, rounds: int) -> float:
     return 1e6 * float(np.median(costs))
 
 
-def harness_run(session: FmuSession, road, rounds: int) -> dict:
-    """CPU and wall seconds of the 100 s record through FmuSession.run (medians of ``rounds``)."""
-    cpu, wall = [], []
+def harness_rounds(native: FmuSession, pythonfmu: FmuSession, trivial: Loaded, road, rounds: int) -> dict:
+    """The 100 s record, round by round: CPU seconds of FmuSession.run on the native FMU with every output and
+    with the index outputs, on the pythonfmu FMU with every output, and of the trivial FMU's fmpy loop over as
+    many steps; each ratio per round, then the medians and the rounds' ranges."""
+    runs = {"native": (native, None), "native_index_outputs": (native, INDICES), "pythonfmu": (pythonfmu, None)}
+    cpu = {name: [] for name in (*runs, "trivial_fmpy_loop")}
+    steps = road.midpoint.size
+    fmu, k = trivial.instance({}), 0
     for _ in range(rounds):
-        begin, begin_wall = CLOCK(), time.perf_counter()
-        session.run(Suspension(), road)
-        cpu.append(CLOCK() - begin)
-        wall.append(time.perf_counter() - begin_wall)
-    return {"cpu_s": float(np.median(cpu)), "wall_s": float(np.median(wall))}
+        for name, (session, outputs) in runs.items():
+            begin = CLOCK()
+            session.run(Suspension(), road, **({"outputs": outputs} if outputs else {}))
+            cpu[name].append(CLOCK() - begin)
+        _, blocks, k = time_calls(fmu, trivial.vr["x0"], trivial.vr["y"], STEP, steps // 5, blocks=5, start=k)
+        cpu["trivial_fmpy_loop"].append(float(np.sum(blocks)) * (steps // 5))
+    Loaded.free(fmu)
+    per_round = {"native_over_trivial_loop": np.divide(cpu["native"], cpu["trivial_fmpy_loop"]),
+                 "native_index_outputs_over_trivial_loop": np.divide(cpu["native_index_outputs"],
+                                                                     cpu["trivial_fmpy_loop"]),
+                 "native_over_pythonfmu": np.divide(cpu["native"], cpu["pythonfmu"])}
+    return {"steps": steps,
+            "cpu_s": {name: {"median": float(np.median(v)), "min": float(min(v)), "max": float(max(v))}
+                      for name, v in cpu.items()},
+            "ratios": {name: {"median": float(np.median(v)), "min": float(min(v)), "max": float(max(v)),
+                              "rounds": [round(float(x), 4) for x in v]} for name, v in per_round.items()}}
 
 
 def compile_host(folder: Path) -> Path:
@@ -101,7 +122,7 @@ def c_master(host: Path, session: FmuSession, identifier: str, env: dict, rounds
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=3, help="repetitions of every measurement (median kept)")
+    parser.add_argument("--rounds", type=int, default=7, help="repetitions of every measurement (median kept)")
     parser.add_argument("--calls", type=int, default=20_000, help="calls per block of the fmpy loop")
     args = parser.parse_args(argv)
 
@@ -121,14 +142,10 @@ def main(argv=None) -> int:
         print("fmpy loop, us per step:", {k: round(v, 2) for k, v in loop.items()}, flush=True)
 
         road = RandomRoad("C", speed=20.0, seed=11).sample_steps(STEP, RECORD)
-        steps = road.midpoint.size
-        harness = results["harness_100s_class_C"] = {}
         with FmuSession(native_path) as ns, FmuSession(pythonfmu_path) as ps:
-            harness["native"] = harness_run(ns, road, args.rounds)
-            harness["pythonfmu"] = harness_run(ps, road, args.rounds)
-            harness["trivial_fmpy_loop_cpu_s"] = loop["trivial_pythonfmu"] * 1e-6 * steps
-            harness["steps"] = steps
-            print("harness, 100 s class C:", harness, flush=True)
+            harness = results["harness_100s_class_C"] = harness_rounds(ns, ps, trivial, road, args.rounds)
+            print("harness, 100 s class C, CPU s:", {k: round(v["median"], 3) for k, v in harness["cpu_s"].items()},
+                  flush=True)
 
             host = compile_host(scratch)
             master = results["c_master_us"] = {}
@@ -144,8 +161,7 @@ def main(argv=None) -> int:
         results["ratios"] = ratios = {
             "fmpy_native_over_pythonfmu": loop["native_internal_step_0.001"] / loop["pythonfmu_internal_step_0.001"],
             "fmpy_native_over_trivial": loop["native_internal_step_0.001"] / loop["trivial_pythonfmu"],
-            "harness_native_over_trivial_loop": harness["native"]["cpu_s"] / harness["trivial_fmpy_loop_cpu_s"],
-            "harness_native_over_pythonfmu": harness["native"]["cpu_s"] / harness["pythonfmu"]["cpu_s"],
+            **{f"harness_{name}": v["median"] for name, v in harness["ratios"].items()},
         }
         if "pythonfmu" in master:
             ratios["c_master_native_over_pythonfmu_cpu"] = master["native"]["cpu_us"] / master["pythonfmu"]["cpu_us"]
@@ -168,13 +184,17 @@ def report(r: dict) -> str:
              f"| trivial pythonfmu | {loop['trivial_pythonfmu']:.2f} | |"]
     for name in ("native", "pythonfmu"):
         lines.append(f"| {name} | {loop[f'{name}_internal_step_0.001']:.2f} | {loop[f'{name}_internal_step_0.0005']:.2f} |")
+    cpu, named = harness["cpu_s"], {"native": "native FMU, FmuSession.run, every output",
+                                     "native_index_outputs": "native FMU, FmuSession.run, the three index outputs",
+                                     "pythonfmu": "pythonfmu FMU, FmuSession.run, every output",
+                                     "trivial_fmpy_loop": "trivial pythonfmu FMU, fmpy loop, as many steps"}
     lines += ["", f"## Harness, 100 s class-C record ({harness['steps']} steps of 1 ms, default parameters)", "",
-              "| run | CPU s | wall s |", "|---|---|---|",
-              f"| native FMU, FmuSession.run | {harness['native']['cpu_s']:.3f} | {harness['native']['wall_s']:.3f} |",
-              f"| pythonfmu FMU, FmuSession.run | {harness['pythonfmu']['cpu_s']:.3f} | "
-              f"{harness['pythonfmu']['wall_s']:.3f} |",
-              f"| trivial pythonfmu FMU, fmpy loop, as many steps | {harness['trivial_fmpy_loop_cpu_s']:.3f} | |",
-              "", "## C master (tests/c_host/host.c), us per step, 100 000 steps", "",
+              f"CPU seconds over {r['rounds']} rounds, each round running every row one after the other.", "",
+              "| run | median | min | max |", "|---|---|---|---|"]
+    lines += [f"| {named[k]} | {v['median']:.3f} | {v['min']:.3f} | {v['max']:.3f} |" for k, v in cpu.items()]
+    lines += ["", "Ratios within a round:", "", "| ratio | median | min | max |", "|---|---|---|---|"]
+    lines += [f"| {k} | {v['median']:.3f} | {v['min']:.3f} | {v['max']:.3f} |" for k, v in harness["ratios"].items()]
+    lines += ["", "## C master (tests/c_host/host.c), us per step, 100 000 steps", "",
               f"- native: {master['native']['cpu_us']:.3f} CPU, {master['native']['wall_us']:.3f} wall"]
     lines.append(f"- pythonfmu: {master['pythonfmu']['cpu_us']:.3f} CPU, {master['pythonfmu']['wall_us']:.3f} wall"
                  if "pythonfmu" in master else f"- pythonfmu: not measured ({master.get('pythonfmu_skipped')})")
