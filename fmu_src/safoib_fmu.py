@@ -8,6 +8,7 @@ machine checks, validation messages, and the FMU state with its serialisation.  
 from __future__ import annotations
 
 import ctypes
+import math
 import operator
 from collections import OrderedDict
 from typing import Any, Dict, Optional
@@ -19,8 +20,8 @@ from pythonfmu.enums import Fmi2Status
 from fmi_description import add_units, escape_log, log_refusal
 from safoib_core.parameters import NAMES, PARAMETERS, ParameterError, SuspensionParameters
 from safoib_core.kernel import VERSION
-from safoib_core.quarter_car import (OUTPUTS, DivergenceError, InputError, QuarterCar, StateError, restore_state,
-                                     save_state)
+from safoib_core.quarter_car import (OUTPUTS, DivergenceError, InputError, QuarterCar, StateError, input_refusal,
+                                     restore_state, save_state)
 
 # SI base-unit exponents of every unit used above
 UNITS = {
@@ -115,14 +116,19 @@ class SAFOIBSuspension(Fmi2Slave):
         self._cache = None
 
     def _set_input(self, value: float) -> None:
-        self._x0 = float(value)
+        """Take a road input; a non-finite one is refused where it enters (so every saved state restores)."""
+        value = float(value)
+        if not math.isfinite(value):
+            message = input_refusal(value)
+            self._error(f"fmi2SetReal refused: {message}")
+            raise InputError(message)   # pythonfmu 0.7.0 reports it as fmi2Fatal
+        self._x0 = value
         self._cache = None
 
     def set_real(self, vrs, values):
         """The road input alone (the host loop's every step) without the generic lookup."""
         if len(vrs) == 1 and vrs[0] == self._x0_reference:
-            self._x0 = float(values[0])   # as _set_input, inlined for the host loop
-            self._cache = None
+            self._set_input(values[0])
         else:
             super().set_real(vrs, values)
 
@@ -205,11 +211,8 @@ class SAFOIBSuspension(Fmi2Slave):
                           if car is None or not self._initialized else
                           "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
             return False
-        now = car.time
-        if not abs(current_time - now) <= 1e-9 * max(1.0, abs(now)):  # NaN-safe
-            self._discard(f"doStep at current time {current_time!r} s, but the FMU is at {now!r} s")
-            return False
         try:
+            car.align_time(current_time)
             car.advance(self._x0, step_size)
         except InputError as exc:
             self._discard(str(exc))
@@ -229,13 +232,13 @@ class SAFOIBSuspension(Fmi2Slave):
 
     def _set_fmu_state(self, state: bytes):
         try:
-            parameters, car, x0, start_time, phase = restore_state(state)
+            parameters, car, x0, start_time, phase, _ = restore_state(state)
             if phase not in (INSTANTIATED, INITIALIZED, TERMINATED) or (car is None) != (phase == INSTANTIATED):
                 raise StateError(f"its phase {phase} does not match its model ({'none' if car is None else 'present'})")
         except (StateError, MemoryError, TypeError) as exc:
             self._error(f"FMU state refused: {exc}")
             raise ValueError("invalid FMU state") from exc
-        self._values = {name: getattr(parameters, name) for name in NAMES}
+        self._values = parameters
         self._car, self._x0, self._start_time, self._cache = car, x0, start_time, None
         self._initialized, self._terminated = phase != INSTANTIATED, phase == TERMINATED
 

@@ -80,11 +80,12 @@ def test_bad_input_or_step_is_refused_and_leaves_the_state_unchanged(first):
         assert car.get_state() == before
 
 
-@pytest.mark.parametrize("control", [0, 1])
-def test_cutting_a_held_input_differently_gives_the_same_state(control):
-    """10 ms held values advanced as one call or as 1 ms calls give the same substeps, the same valve
-    decisions (the valve senses the road rebuilt from the input's changes, not from the calls) and the
-    same numbers (1e-12 relative: the memory blocks differ, so sums are ordered differently)."""
+def test_cutting_a_held_input_differently_gives_the_same_state():
+    """10 ms held values advanced as one call or as 1 ms calls give the same substeps and the same numbers
+    (1e-12 relative: the memory blocks differ, so sums are ordered differently) for the passive valve.  The
+    switching valve senses the road rebuilt over the last communication step, which depends on the steps
+    (continuously: tests/test_master_independence.py)."""
+    control = 0
     rng = np.random.default_rng(3)
     held = 0.01 * rng.standard_normal(100)
     params = SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05, control=control)

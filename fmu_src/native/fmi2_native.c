@@ -57,6 +57,7 @@ typedef struct {
     int n_parameters, n_outputs, n_real_outputs;
     double *parameters;               /* as set, table order (Integer ones as whole doubles) */
     double x0;
+    double slope;                     /* the input's derivative for the next step (NaN: none set; held) */
     double start_time;
     FosuspModel *model;               /* NULL until fmi2ExitInitializationMode */
     int outputs_current;              /* reals/integers hold the outputs of the present state and input */
@@ -279,7 +280,12 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
             if (fosusp_check_parameter(i, value, inst->message, sizeof inst->message) != FOSUSP_OK)
                 return fail(inst, "parameter refused: %s", inst->message);
             break;
-        case KIND_INPUT: /* any value is held; fmi2DoStep refuses a non-finite or out-of-range one */
+        case KIND_INPUT: /* a non-finite value is refused where it enters (every saved state restores); a finite
+                            one is held, and fmi2DoStep refuses one out of range */
+            if (!isfinite(value)) {
+                fosusp_check_input(value, inst->message, sizeof inst->message);
+                return fail(inst, "fmi2SetReal refused: %s", inst->message);
+            }
             break;
         default:
             log_message(inst, fmi2Error, "%s: %s is an output; only parameters and the input x0 can be set",
@@ -354,6 +360,7 @@ static void set_defaults(Instance *inst)
     for (i = 0; i < inst->n_parameters; i++)
         inst->parameters[i] = fosusp_parameter(i)->start;
     inst->x0 = 0.0;
+    inst->slope = NAN;
     inst->start_time = 0.0;
     inst->outputs_current = 0;
 }
@@ -597,25 +604,24 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
-    double now;
     int status;
     INSTANCE(c, "fmi2DoStep")
     (void)noSetFMUStatePriorToCurrentPoint;
     if (!allowed(inst, IN(STEPPING), "fmi2DoStep"))
         return fmi2Error;
-    now = fosusp_model_time(inst->model);
-    if (!(fabs(currentCommunicationPoint - now) <= 1e-9 * (fabs(now) > 1.0 ? fabs(now) : 1.0))) {
-        log_message(inst, fmi2Discard, "fmi2DoStep at current time %.17g s, but the FMU is at %.17g s",
-                    currentCommunicationPoint, now);
-        return fmi2Discard;
-    }
-    status = fosusp_model_step(inst->model, inst->x0, communicationStepSize, inst->message, sizeof inst->message);
+    status = fosusp_model_align_time(inst->model, currentCommunicationPoint, inst->message, sizeof inst->message);
+    if (status == FOSUSP_OK && isnan(inst->slope))
+        status = fosusp_model_step(inst->model, inst->x0, communicationStepSize, inst->message, sizeof inst->message);
+    else if (status == FOSUSP_OK)
+        status = fosusp_model_step_linear(inst->model, inst->x0, inst->slope, communicationStepSize, inst->message,
+                                          sizeof inst->message);
     if (status == FOSUSP_REFUSED || status == FOSUSP_DIVERGED) {
         log_message(inst, fmi2Discard, "fmi2DoStep refused (the state is kept): %s", inst->message);
         return fmi2Discard;
     }
     if (status != FOSUSP_OK)
         return fail(inst, "fmi2DoStep failed: %s", inst->message);
+    inst->slope = NAN;   /* a derivative is given for one step */
     inst->outputs_current = 0;
     return fmi2OK;
 }
@@ -629,10 +635,32 @@ fmi2Status fmi2CancelStep(fmi2Component c)
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])
 {
+    size_t k;
     INSTANCE(c, "fmi2SetRealInputDerivatives")
-    (void)vr, (void)nvr, (void)order, (void)value;
-    return fail(inst, "%s: the FMU does not interpolate inputs (canInterpolateInputs = false)",
-                "fmi2SetRealInputDerivatives");
+    if (!allowed(inst, IN(INITIALISATION) | IN(STEPPING), "fmi2SetRealInputDerivatives"))
+        return fmi2Error;
+    if (nvr > 0 && (vr == NULL || order == NULL || value == NULL))
+        return fail(inst, "%s called with a NULL array", "fmi2SetRealInputDerivatives");
+    for (k = 0; k < nvr; k++) {
+        int i;
+        if (kind_of(inst, vr[k], &i) != KIND_INPUT) {
+            log_message(inst, fmi2Error, "fmi2SetRealInputDerivatives: value reference %u is not the input x0 "
+                        "(value reference %d)", vr[k], inst->n_parameters);
+            inst->mode = ERROR;
+            return fmi2Error;
+        }
+        if (order[k] != 1) {
+            log_message(inst, fmi2Error, "fmi2SetRealInputDerivatives: derivative order %d of x0 is not allowed; "
+                        "allowed: 1 (the road is linear over a step)", (int)order[k]);
+            inst->mode = ERROR;
+            return fmi2Error;
+        }
+        if (fosusp_check_slope(value[k], inst->message, sizeof inst->message) != FOSUSP_OK)
+            return fail(inst, "fmi2SetRealInputDerivatives refused: %s", inst->message);
+    }
+    for (k = 0; k < nvr; k++)
+        inst->slope = value[k];
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
@@ -720,7 +748,7 @@ static int save_state(Instance *inst, SavedState *saved)
     unsigned char *bytes = malloc(size);
     if (bytes == NULL)
         return 0;
-    if (fosusp_state_save(inst->parameters, inst->model, inst->x0, inst->start_time, phase_of(inst),
+    if (fosusp_state_save(inst->parameters, inst->model, inst->x0, inst->slope, inst->start_time, phase_of(inst),
                           bytes, size) != FOSUSP_OK) {
         free(bytes);
         return 0;
@@ -752,12 +780,12 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 /* Restores a serialised state into inst (apply = 1) or only checks it (apply = 0). */
 static fmi2Status restore(Instance *inst, const char *function, const unsigned char *bytes, size_t size, int apply)
 {
-    double *parameters = malloc((size_t)inst->n_parameters * sizeof *parameters), x0, start_time;
+    double *parameters = malloc((size_t)inst->n_parameters * sizeof *parameters), x0, slope, start_time;
     FosuspModel *model = NULL;
     int phase;
     if (parameters == NULL)
         return fail(inst, "%s: out of memory", function);
-    if (fosusp_state_restore(bytes, size, parameters, &model, &x0, &start_time, &phase, inst->message,
+    if (fosusp_state_restore(bytes, size, parameters, &model, &x0, &slope, &start_time, &phase, inst->message,
                              sizeof inst->message)
         != FOSUSP_OK) {
         free(parameters);
@@ -779,6 +807,7 @@ static fmi2Status restore(Instance *inst, const char *function, const unsigned c
     fosusp_model_free(inst->model);
     inst->model = model;
     inst->x0 = x0;
+    inst->slope = slope;
     inst->start_time = start_time;
     inst->outputs_current = 0;
     if (phase == PHASE_INITIALISED)

@@ -42,9 +42,13 @@ FOSUSP_API void fosusp_interval_moments(double alpha, double gamma1, double near
             rk *= r * r;
         }
         i1 = series * pow(mid, -alpha) * (0.25 * length * length) / gamma1;
+    } else if (near == 0.0) {
+        /* far^(2-alpha) (1/(2 a1) - 1/(2 - alpha)) written without its cancellation as alpha -> 0 */
+        i1 = pow(far, 2.0 - alpha) * alpha / (2.0 * a1 * (2.0 - alpha) * gamma1);
     } else {
-        i1 = (mid * (pow(far, a1) - pow(near, a1)) / a1
-              - (pow(far, 2.0 - alpha) - pow(near, 2.0 - alpha)) / (2.0 - alpha)) / gamma1;
+        /* far^a1 - near^a1 as a product with expm1: a1 -> 0 (mu -> 2) would cancel every digit */
+        double rise = near > 0.0 ? pow(near, a1) * expm1(a1 * log1p(length / near)) : pow(far, a1);
+        i1 = (mid * rise / a1 - (pow(far, 2.0 - alpha) - pow(near, 2.0 - alpha)) / (2.0 - alpha)) / gamma1;
     }
     out[0] = i0;
     out[1] = i1;
@@ -230,20 +234,31 @@ void fosusp_right_limit(const Car *car, double x0, double b, double weight, doub
     out[2] = force;
 }
 
-/* The road the valve senses, since_change seconds after the input last changed: the held staircase
-   rebuilt through the middle of each jump with the slope of the last stair, for as long as that stair
-   lasted, then back to the held value over as long again (see QuarterCar.sensed_road). */
-static double sensed_road(const Car *car, double since_change)
+/* The road the valve senses, `since` seconds after the start of the communication step.  Where the master
+   gave the road's slope, the road itself: input_x0 + input_slope since.  A held input is a staircase; the
+   valve senses its piecewise-linear reconstruction through the middle of the last change, with the slope
+   of that change over the last step, for as long as that step lasted, then back to the held value over as
+   long again (a held constant stays a constant).  Linear in the input values and continuous in the step
+   lengths: an input changed by d changes the sensed road by at most d, however the master cuts its steps. */
+static double sensed_road(const Car *car, double since)
 {
-    double length = car->stair_length;
-    if (length <= 0.0)
-        return car->stair;
-    double jump = car->stair - car->stair_before;
-    double ratio = since_change / length;
+    double held = car->input_x0, length = car->previous_duration;
+    if (car->slope_given)
+        return held + car->input_slope * since;
+    if (!(length > 0.0))
+        return held;
+    double jump = held - car->x0_previous;
+    double ratio = since / length;
     if (ratio <= 1.0)
-        return car->stair + jump * (ratio - 0.5);
+        return held + jump * (ratio - 0.5);
     double rest = 2.0 - ratio;
-    return car->stair + 0.5 * jump * (rest > 0.0 ? rest : 0.0);
+    return held + 0.5 * jump * (rest > 0.0 ? rest : 0.0);
+}
+
+/* x y >= 0, without forming the product (which underflows for tiny amplitudes) */
+static int same_sign(double x, double y)
+{
+    return !((x < 0.0 && y > 0.0) || (x > 0.0 && y < 0.0));
 }
 
 static void change_mode(Car *car, int mode)
@@ -261,18 +276,25 @@ static double admissible(const Car *car, double b)
     return fmin(fmax(b, car->b_min), car->b_max);   /* fmax/fmin also turn a NaN into a bound */
 }
 
-/* Decide the valve at a substep start on the sensed road x0s: the inertance at the start (*b); in the
-   sliding regime *b is the equivalent inertance there (see sliding_end for the end of the substep). */
+/* The node equation at a substep start on the road x0s, solved for the sign of the relative acceleration: with
+   inertance b just after the start, ar(b) has the sign of numerator - b base (its denominator is positive). */
+static void valve_balance(const Car *car, double x0s, double *numerator, double *base)
+{
+    double tyre = car->kt * car->m1 / (car->m1 + car->m2);
+    *numerator = tyre * (car->x2 - x0s) - car->c * (car->v1 - car->v2) - car->k1 * (car->x1 - car->x2);
+    *base = car->frac - car->w_end * (car->a1 - car->a2);
+}
+
+/* Decide the valve at a substep start on the sensed road x0s: the inertance at the start (*b) and at the end
+   of the substep (*b_end; in the sliding regime sliding_end gives the end). */
 static void select_valve(Car *car, double x0s, double *b, double *b_end)
 {
-    double vr = car->v1 - car->v2;
+    double vr = car->v1 - car->v2, numerator, base;
+    valve_balance(car, x0s, &numerator, &base);
     if (car->valve == VALVE_IDEAL) {
-        /* Filippov reading: the sign of ar(b) is that of numerator - b base, for each candidate */
-        double tyre = car->kt * car->m1 / (car->m1 + car->m2);
-        double numerator = tyre * (car->x2 - x0s) - car->c * vr - car->k1 * (car->x1 - car->x2);
-        double base = car->frac - car->w_end * (car->a1 - car->a2);
-        int max_ok = (numerator - car->b_max * base) * vr >= 0.0;
-        int min_ok = (numerator - car->b_min * base) * vr < 0.0;
+        /* Filippov reading: each candidate is consistent if the sign of ar(b) agrees with the law */
+        int max_ok = same_sign(numerator - car->b_max * base, vr);
+        int min_ok = !same_sign(numerator - car->b_min * base, vr);
         int mode;
         if (max_ok && min_ok)
             mode = car->mode != MODE_SLIDING ? car->mode : MODE_MAX;
@@ -288,19 +310,22 @@ static void select_valve(Car *car, double x0s, double *b, double *b_end)
         *b = *b_end = car->command;
         return;
     }
-    /* lagged valve: the command from the accelerations at the start, b relaxes towards it */
-    double ar;
-    if (x0s == car->x0) {
-        ar = car->a1 - car->a2;
-    } else {
-        double limit[3];
-        fosusp_right_limit(car, x0s, car->b, car->w_end, limit);
-        ar = limit[0] - limit[1];
-    }
-    change_mode(car, ar * vr >= 0.0 ? MODE_MAX : MODE_MIN);
-    car->command = car->mode == MODE_MAX ? car->b_max : car->b_min;
+    /* lagged valve: the command from the sign of ar with the inertance as it is; b relaxes towards it over
+       the substep.  The command reverses where b passes the equivalent inertance numerator / base (ar = 0):
+       a relaxation that would pass it stops there, and the valve slides with b at the equivalent inertance
+       (a continuous inertance; as the time constant goes to 0 this is the ideal valve's sliding regime). */
+    double target = same_sign(numerator - car->b * base, vr) ? car->b_max : car->b_min;
+    double relaxed = target + (car->b - target) * car->valve_decay;
+    double equivalent = base != 0.0 ? numerator / base : NAN;
     *b = car->b;
-    *b_end = car->command + (car->b - car->command) * car->valve_decay;
+    if (equivalent >= fmin(car->b, relaxed) && equivalent <= fmax(car->b, relaxed)) {
+        change_mode(car, MODE_SLIDING);
+        car->command = *b_end = equivalent;
+        return;
+    }
+    change_mode(car, target == car->b_max ? MODE_MAX : MODE_MIN);
+    car->command = target;
+    *b_end = relaxed;
 }
 
 /* Sliding regime: the equivalent inertance at the end of a substep of length dt that keeps the relative
@@ -324,14 +349,20 @@ static int finite_state(const Car *car)
     return isfinite(car->x1 + car->x2 + car->v1 + car->v2 + car->a1 + car->a2 + car->frac);
 }
 
-/* One substep of length dt with the input held at x0; since_change: time from the input's last change
-   to the substep start. */
-static void substep(Car *car, double x0, double dt, double since_change)
+/* The road at the start of substep j of the step (the same expression wherever a node's road is needed). */
+static double road_at(const Car *car, long long j)
 {
+    return car->slope_given ? car->input_x0 + car->input_slope * ((double)j * car->substep) : car->input_x0;
+}
+
+/* Substep j of the communication step: the road goes linearly from road_at(j) to road_at(j + 1). */
+static void substep(Car *car, long long j)
+{
+    double dt = car->substep, since = (double)j * dt, x0 = road_at(car, j), x0_end = road_at(car, j + 1);
     double b = car->b, b_end = car->b;
     double start[3];
     if (car->valve != VALVE_PASSIVE)
-        select_valve(car, sensed_road(car, since_change), &b, &b_end);
+        select_valve(car, sensed_road(car, since), &b, &b_end);
     if (x0 != car->x0 || b != car->b)
         fosusp_right_limit(car, x0, b, car->w_end, start);
     else {
@@ -342,7 +373,7 @@ static void substep(Car *car, double x0, double dt, double since_change)
     double ar_start = a1 - a2;
     double known = car->w_start * ar_start;
     if (car->memory)
-        known += memory_history(car->memory, dt);
+        known += memory_history(car->memory, car->coefficient_dt);
     else if (car->exact)
         known += exact_history(car->exact, dt);
     double m1 = car->m1, m2 = car->m2, c = car->c, k1 = car->k1, kt = car->kt;
@@ -353,13 +384,18 @@ static void substep(Car *car, double x0, double dt, double since_change)
     double xs1 = car->x1 + dt * v1 + quarter * a1;
     double xs2 = car->x2 + dt * v2 + quarter * a2;
     if (car->mode == MODE_SLIDING) {
-        /* the valve goes linearly from the equivalent inertance at the start to the one at the end */
-        b_end = sliding_end(car, sensed_road(car, since_change + dt), dt, xs1, xs2, vs1, vs2,
-                            known);
+        /* the valve goes linearly from the equivalent inertance at the start to the one at the end; a lagged
+           valve only as far as its time constant lets it move in dt */
+        b_end = sliding_end(car, sensed_road(car, since + dt), dt, xs1, xs2, vs1, vs2, known);
+        if (car->valve == VALVE_LAGGED) {
+            double low = car->b_min + (b - car->b_min) * car->valve_decay;
+            double high = car->b_max + (b - car->b_max) * car->valve_decay;
+            b_end = fmin(fmax(b_end, low), high);
+        }
         car->command = b_end;
     }
     double fs = c * (vs1 - vs2) + k1 * (xs1 - xs2) + b_end * known;
-    double r2 = fs - kt * (xs2 - x0);
+    double r2 = fs - kt * (xs2 - x0_end);
     double sigma = half * c + quarter * k1 + b_end * car->w_end;
     double s11 = m1 + sigma, s22 = m2 + sigma + quarter * kt;
     double det = s11 * s22 - sigma * sigma;
@@ -372,22 +408,22 @@ static void substep(Car *car, double x0, double dt, double since_change)
     car->a1 = n1;
     car->a2 = n2;
     car->frac = car->w_end * (n1 - n2) + known;
-    car->x0 = x0;
+    car->x0 = x0_end;
     car->b = b_end;
     /* commit the interval to the memory */
     double ar_end = n1 - n2;
     if (car->memory)
-        memory_push(car->memory, dt, ar_start, ar_end);
+        memory_push(car->memory, car->coefficient_dt, ar_start, ar_end);
     else if (car->exact)
         exact_push(car->exact, dt, ar_start, ar_end);
 }
 
-/* Advance by car->duration = car->substeps substeps of car->substep with the road input held at
-   car->input_x0 (the substep length's coefficients in use, an exact memory with room for the substeps).
-   Returns STEP_OK, or STEP_DIVERGED with the state (memories included) as it was before the call. */
+/* Advance by car->duration = car->substeps substeps of car->substep from the road input car->input_x0 (with
+   car->input_slope where car->slope_given), the substep length's coefficients in use, an exact memory with
+   room for the substeps.  Returns STEP_OK, or STEP_DIVERGED with the state (memories included) as it was
+   before the call. */
 int car_advance(Car *car)
 {
-    double x0 = car->input_x0, dt = car->substep, duration = car->duration;
     long long n = car->substeps;
     Car before = *car;
     Memory *memory = car->memory, memory_before;
@@ -396,18 +432,11 @@ int car_advance(Car *car)
         memory_before = *memory;
         memcpy(memory->backup, memory->u, (size_t)memory->size * sizeof(double));
     }
-    if (x0 != car->stair) {
-        car->stair_length = car->time - car->stair_start;
-        car->stair_before = car->stair;
-        car->stair = x0;
-        car->stair_start = car->time;
-    }
-    double since = car->time - car->stair_start;
     for (long long j = 0; j < n; j++)
-        substep(car, x0, dt, since + (double)j * dt);
-    car->time += duration;
-    car->dt = dt;
-    car->w_node = car->w_end;
+        substep(car, j);
+    car->x0_previous = car->input_x0;
+    car->previous_duration = car->duration;
+    car->time += car->duration;
     int status = finite_state(car) ? STEP_OK : STEP_DIVERGED;
     if (status != STEP_OK) {
         double time = car->time, x1 = car->x1, x2 = car->x2;
@@ -433,9 +462,11 @@ void car_outputs(const Car *car, double x0, double *out, int *counts)
     if (x0 == car->x0) {
         limit[0] = car->a1;
         limit[1] = car->a2;
-        limit[2] = -car->m1 * car->a1 - car->c * (car->v1 - car->v2) - car->k1 * (car->x1 - car->x2);
+        limit[2] = car->b * car->frac;
     } else {
-        fosusp_right_limit(car, x0, car->b, car->w_node, limit);
+        /* the jump a new input causes, with the weight of a substep of internal_step (the coming substep's
+           length is not known yet): a function of the state and the input only */
+        fosusp_right_limit(car, x0, car->b, car->w_output, limit);
     }
     out[0] = limit[0];
     out[1] = car->x1 - car->x2;

@@ -9,6 +9,10 @@ enum { MODE_MIN = 0, MODE_MAX = 1, MODE_SLIDING = 2 };
 enum { VALVE_PASSIVE = 0, VALVE_IDEAL = 1, VALVE_LAGGED = 2 };
 enum { STEP_OK = 0, STEP_DIVERGED = 1 };
 
+/* substep lengths within this relative distance share their coefficients: the memory takes them as equal
+   (a master's (k+1) h - k h), an error far below the integrator's own */
+#define FOSUSP_SAME_STEP 1e-8
+
 /* most recent intervals the fast memory integrates exactly (see Memory) */
 #define RECENT_CAPACITY 64
 /* substep lengths whose coefficients a fast memory keeps (a master uses one or two) */
@@ -61,20 +65,25 @@ typedef struct {
     int valve;               /* VALVE_* */
     /* coefficients of the current substep length */
     double w_start, w_end;   /* exact weights of the newest interval's start and end values */
-    double w_node;           /* w_end of the substep that ended at the current node (for outputs) */
+    double w_output;         /* w_end of a substep of internal_step: the weight the outputs give a new input */
     double valve_decay;      /* exp(-dt / valve_time_constant) (lagged valve) */
+    double coefficient_dt;   /* the substep length the coefficients in use were computed for (the memory's
+                                interval length; equal to the substep within FOSUSP_SAME_STEP) */
     Memory *memory;          /* fast memory (NULL: exact memory or none) */
     ExactMemory *exact;      /* exact memory (NULL: fast memory or none), room reserved for the step */
     /* state */
-    double time, x1, x2, v1, v2, a1, a2, frac, x0, dt;
-    double stair, stair_before, stair_start, stair_length;   /* the held input's last change */
+    double time, x1, x2, v1, v2, a1, a2, frac, x0;
+    double x0_previous;      /* the road input at the start of the last communication step (sensed road) */
+    double previous_duration;   /* that step's length (0 before the first step) */
     int mode;
     double b, command;
     long long switch_count, transitions;
     /* where a diverged step went (for the error message) */
     double failed_time, failed_x1, failed_x2;
     /* the step's arguments */
-    double input_x0;         /* road input held over the step */
+    double input_x0;         /* road input at the step's start */
+    double input_slope;      /* its rate over the step [m/s], where the master gave it */
+    int slope_given;         /* 1: the road is input_x0 + input_slope (t - t_step); 0: held (and sensed) */
     long long substeps;      /* number of substeps */
     double substep;          /* their length */
     double duration;         /* the communication step (substeps * substep up to rounding) */

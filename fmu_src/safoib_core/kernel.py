@@ -43,15 +43,15 @@ class Car(ctypes.Structure):
     """The kernel's record (``Car`` in kernel.h), read and written by the tests of the internals."""
 
     _fields_ = [(name, ctypes.c_double) for name in ("m1", "m2", "c", "k1", "kt", "b_max", "b_min")] + [
-        ("valve", ctypes.c_int),
-        ("w_start", ctypes.c_double), ("w_end", ctypes.c_double), ("w_node", ctypes.c_double),
-        ("valve_decay", ctypes.c_double), ("memory", ctypes.c_void_p), ("exact", ctypes.c_void_p)] + [
-        (name, ctypes.c_double) for name in ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt",
-                                             "stair", "stair_before", "stair_start", "stair_length")] + [
+        ("valve", ctypes.c_int)] + [
+        (name, ctypes.c_double) for name in ("w_start", "w_end", "w_output", "valve_decay", "coefficient_dt")] + [
+        ("memory", ctypes.c_void_p), ("exact", ctypes.c_void_p)] + [
+        (name, ctypes.c_double) for name in ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "x0_previous",
+                                             "previous_duration")] + [
         ("mode", ctypes.c_int), ("b", ctypes.c_double), ("command", ctypes.c_double),
         ("switch_count", ctypes.c_longlong), ("transitions", ctypes.c_longlong)] + [
-        (name, ctypes.c_double) for name in ("failed_time", "failed_x1", "failed_x2")] + [
-        ("input_x0", ctypes.c_double), ("substeps", ctypes.c_longlong), ("substep", ctypes.c_double),
+        (name, ctypes.c_double) for name in ("failed_time", "failed_x1", "failed_x2", "input_x0", "input_slope")] + [
+        ("slope_given", ctypes.c_int), ("substeps", ctypes.c_longlong), ("substep", ctypes.c_double),
         ("duration", ctypes.c_double)]
 
 
@@ -102,9 +102,11 @@ def _load() -> ctypes.CDLL:
         "fosusp_model_copy": ([p], p), "fosusp_model_time": ([p], d),
         "fosusp_model_car": ([p], ctypes.POINTER(Car)),
         "fosusp_state_size": ([p], size),
-        "fosusp_state_save": ([_double_p, p, d, d, i, p, size], i),
-        "fosusp_state_restore": ([p, size, _double_p, ctypes.POINTER(p), _double_p, _double_p,
+        "fosusp_state_save": ([_double_p, p, d, d, d, i, p, size], i),
+        "fosusp_state_restore": ([p, size, _double_p, ctypes.POINTER(p), _double_p, _double_p, _double_p,
                                   ctypes.POINTER(i), p, size], i),
+        "fosusp_check_input": ([d, p, size], i), "fosusp_check_slope": ([d, p, size], i),
+        "fosusp_model_align_time": ([p, d, p, size], i),
         "fosusp_fast_memory_new": ([d, d, d, d], p), "fosusp_fast_memory_free": ([p], None),
         "fosusp_fast_memory_copy": ([p], p),
         "fosusp_fast_memory_history": ([p, d], d), "fosusp_fast_memory_push": ([p, d, d, d], None),
@@ -121,10 +123,12 @@ def _load() -> ctypes.CDLL:
     for name, (arguments, result) in signatures.items():
         function = getattr(lib, name)
         function.argtypes, function.restype = arguments, result
-    # fosusp_model_step(model, x0, duration, message, size) and fosusp_model_outputs(model, x0, reals, integers)
+    # fosusp_model_step(model, x0, duration, message, size), fosusp_model_step_linear(model, x0, slope, duration,
+    # message, size) and fosusp_model_outputs(model, x0, reals, integers)
     # run at every communication step: called with ready ctypes objects and no declared argument types
     # (declared types convert every argument: measured 1.1 us a call against 0.25 us)
     lib.fosusp_model_step.restype = ctypes.c_int
+    lib.fosusp_model_step_linear.restype = ctypes.c_int
     lib.fosusp_model_outputs.restype = None
     return lib
 

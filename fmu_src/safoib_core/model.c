@@ -18,7 +18,7 @@
 #endif
 
 #define MODEL_VERSION "0.3.0"
-#define STATE_FORMAT 1u
+#define STATE_FORMAT 2u
 
 /* digest of the sources this library was compiled from (safoib_core.kernel refuses any other) */
 FOSUSP_API const char *fosusp_source_digest(void) { return FOSUSP_SOURCE_DIGEST; }
@@ -318,12 +318,17 @@ FOSUSP_API Memory *fosusp_fast_memory_copy(const Memory *m)
 
 /* Point the memory at the coefficients of substeps of length dt (computed once per length into one of
    the slots, which are reused in turn). */
+static int same_step(double dt, double reference)
+{
+    return fabs(dt - reference) <= FOSUSP_SAME_STEP * reference;
+}
+
 FOSUSP_API const Coefficients *fosusp_memory_use(Memory *m, double dt)
 {
-    if (m->use && m->use->dt == dt)
+    if (m->use && same_step(dt, m->use->dt))
         return m->use;
     for (int k = 0; k < m->slots; k++)
-        if (m->slot[k].dt == dt)
+        if (same_step(dt, m->slot[k].dt))
             return m->use = &m->slot[k];
     Coefficients *c = &m->slot[m->next_slot];
     m->next_slot = (m->next_slot + 1) % COEFFICIENT_SLOTS;
@@ -464,30 +469,47 @@ FOSUSP_API void fosusp_model_free(FosuspModel *model)
     }
 }
 
-/* w_end of the newest interval of length dt (1 for the ordinary inerter, which has no memory) */
-static void newest_weights(const FosuspModel *model, double dt, double *w_start, double *w_end)
-{
-    if (model->memory) {
-        const Coefficients *c = fosusp_memory_use(model->memory, dt);
-        *w_start = c->w_start;
-        *w_end = c->w_end;
-    } else if (model->exact) {
-        interval_weights(model->exact->alpha, model->exact->gamma1, 0.0, dt, w_start, w_end);
-    } else {
-        *w_start = 0.0;
-        *w_end = 1.0;
-    }
-}
-
-/* Give the record the coefficients of substeps of length dt. */
+/* Give the record the coefficients of substeps of length dt: the newest interval's weights and the memory's
+   interval length (those of a cached length within FOSUSP_SAME_STEP of dt for the fast memory; 1 and 0 for
+   the ordinary inerter, which has no memory), and the lagged valve's decay. */
 static void use_substep(FosuspModel *model, double dt)
 {
     Car *car = &model->car;
-    newest_weights(model, dt, &car->w_start, &car->w_end);
+    if (model->memory) {
+        const Coefficients *c = fosusp_memory_use(model->memory, dt);
+        car->w_start = c->w_start;
+        car->w_end = c->w_end;
+        car->coefficient_dt = c->dt;
+    } else if (model->exact) {
+        interval_weights(model->exact->alpha, model->exact->gamma1, 0.0, dt, &car->w_start, &car->w_end);
+        car->coefficient_dt = dt;
+    } else {
+        car->w_start = 0.0;
+        car->w_end = 1.0;
+        car->coefficient_dt = dt;
+    }
     double tau = model->parameters[P_VALVE_TIME_CONSTANT];
     if (tau > 0.0)
         car->valve_decay = exp(-dt / tau);
     car->substep = dt;
+}
+
+/* w_end of a substep of internal_step (the outputs' weight of a new input; 1 for the ordinary inerter) */
+static double output_weight(const FosuspModel *model)
+{
+    double h = model->parameters[P_INTERNAL_STEP], w_start, w_end = 1.0;
+    if (model->memory)
+        interval_weights(model->memory->alpha, model->memory->gamma1, 0.0, h, &w_start, &w_end);
+    else if (model->exact)
+        interval_weights(model->exact->alpha, model->exact->gamma1, 0.0, h, &w_start, &w_end);
+    return w_end;
+}
+
+/* Forget the step plan (the next step plans its substeps and takes their coefficients afresh). */
+static void forget_plan(Car *car)
+{
+    car->duration = NAN;
+    car->substep = NAN;
 }
 
 FOSUSP_API FosuspModel *fosusp_model_new(const double *v, double start_time, char *message, size_t size)
@@ -526,11 +548,10 @@ FOSUSP_API FosuspModel *fosusp_model_new(const double *v, double start_time, cha
     car->b = car->command = car->b_max;
     car->memory = model->memory;
     car->exact = model->exact;
-    car->time = car->stair_start = start_time;
-    car->dt = h;
+    car->time = start_time;
     use_substep(model, h);
-    car->w_node = car->w_end;
-    car->duration = NAN;   /* no step planned yet */
+    car->w_output = output_weight(model);
+    forget_plan(car);   /* no step planned yet */
     return model;
 }
 
@@ -557,55 +578,177 @@ FOSUSP_API double fosusp_model_time(const FosuspModel *model) { return model->ca
 FOSUSP_API Car *fosusp_model_car(FosuspModel *model) { return &model->car; }
 FOSUSP_API Memory *fosusp_model_memory(FosuspModel *model) { return model->memory; }
 
-FOSUSP_API int fosusp_model_step(FosuspModel *model, double x0, double duration, char *message, size_t size)
+FOSUSP_API int fosusp_check_input(double x0, char *message, size_t size)
+{
+    if (fabs(x0) <= MAX_ROAD_INPUT)   /* NaN-safe */
+        return FOSUSP_OK;
+    char shown[40];
+    repr(x0, shown, sizeof shown);
+    if (!isfinite(x0))
+        say(message, size, "road input x0 = %s is not allowed; it must be a finite number [m]", shown);
+    else
+        say(message, size, "road input x0 = %s is not allowed; allowed: |x0| <= %g m", shown, MAX_ROAD_INPUT);
+    return FOSUSP_REFUSED;
+}
+
+FOSUSP_API int fosusp_check_slope(double slope, char *message, size_t size)
+{
+    if (isfinite(slope))
+        return FOSUSP_OK;
+    char shown[40];
+    repr(slope, shown, sizeof shown);
+    say(message, size, "the derivative of the road input x0 = %s m/s is not allowed; it must be a finite number",
+        shown);
+    return FOSUSP_REFUSED;
+}
+
+/* the tolerance of the current-time check: a millionth of the last step, and a few units in the last place of
+   the time (a master's t0 + k h and its accumulated sum both lie within it) */
+static double time_tolerance(const Car *car, double current)
+{
+    double scale = fmax(fabs(car->time), fabs(current));
+    double ulp = nextafter(scale, INFINITY) - scale;
+    return 1e-6 * car->previous_duration + 4.0 * ulp;
+}
+
+FOSUSP_API int fosusp_model_align_time(FosuspModel *model, double current, char *message, size_t size)
+{
+    Car *car = &model->car;
+    double tolerance = time_tolerance(car, current);
+    if (fabs(current - car->time) <= tolerance) {   /* NaN-safe */
+        car->time = current;   /* the master's clock: no drift between its sum of steps and ours */
+        return FOSUSP_OK;
+    }
+    char shown[40], now[40];
+    repr(current, shown, sizeof shown);
+    repr(car->time, now, sizeof now);
+    say(message, size, "the step starts at current time %s s, but the FMU is at %s s (allowed: within %.3g s, a "
+        "millionth of the last step plus 4 units in the last place)", shown, now, tolerance);
+    return FOSUSP_REFUSED;
+}
+
+/* Plan (and check) substeps for a communication step of duration seconds. */
+static int plan_step(FosuspModel *model, double duration, char *message, size_t size)
 {
     Car *car = &model->car;
     char shown[40];
-    if (!(fabs(x0) <= MAX_ROAD_INPUT)) {   /* NaN-safe */
-        repr(x0, shown, sizeof shown);
-        if (!isfinite(x0))
-            say(message, size, "road input x0 = %s is not allowed; it must be a finite number [m]", shown);
-        else
-            say(message, size, "road input x0 = %s is not allowed; allowed: |x0| <= %g m", shown, MAX_ROAD_INPUT);
+    if (!(isfinite(duration) && duration > 0.0)) {
+        repr(duration, shown, sizeof shown);
+        say(message, size, "communication step size = %s s is not allowed; it must be finite and > 0", shown);
         return FOSUSP_REFUSED;
     }
-    if (duration != car->duration) {   /* plan (and check) a length not planned last time */
-        if (!(isfinite(duration) && duration > 0.0)) {
-            repr(duration, shown, sizeof shown);
-            say(message, size, "communication step size = %s s is not allowed; it must be finite and > 0", shown);
-            return FOSUSP_REFUSED;
-        }
-        double h = model->parameters[P_INTERNAL_STEP];
-        double count = ceil(duration / h - 1e-9);
-        long long n = count < 1.0 ? 1 : (count > (double)MAX_SUBSTEPS ? MAX_SUBSTEPS + 1 : (long long)count);
-        if (n > MAX_SUBSTEPS) {
-            repr(duration, shown, sizeof shown);
-            say(message, size, "communication step size = %s s is not allowed; it would take %.0f internal steps "
-                "(more than 1e7 per call)", shown, count);
-            return FOSUSP_REFUSED;
-        }
-        double dt = duration / (double)n;
-        if (dt != car->substep)
-            use_substep(model, dt);
-        car->substeps = n;
-        car->duration = duration;
+    if (duration < DBL_MIN) {
+        repr(duration, shown, sizeof shown);
+        say(message, size, "communication step size = %s s is not allowed; it is too short to carry (below the "
+            "smallest normal number, 2.2250738585072014e-308 s)", shown);
+        return FOSUSP_REFUSED;
     }
+    double h = model->parameters[P_INTERNAL_STEP];
+    double count = ceil(duration / h - 1e-9);
+    long long n = count < 1.0 ? 1 : (count > (double)MAX_SUBSTEPS ? MAX_SUBSTEPS + 1 : (long long)count);
+    if (n > MAX_SUBSTEPS) {
+        repr(duration, shown, sizeof shown);
+        say(message, size, "communication step size = %s s is not allowed; it would take %.0f internal steps "
+            "(more than 1e7 per call)", shown, count);
+        return FOSUSP_REFUSED;
+    }
+    double dt = duration / (double)n;
+    if (dt != car->substep)
+        use_substep(model, dt);
+    car->substeps = n;
+    car->duration = duration;
+    return FOSUSP_OK;
+}
+
+/* Undo a step's planning (the record's coefficients and the fast memory's cache as they were before it), so that a
+   refused or diverged step leaves the state, cache included, exactly as it was. */
+static void undo_plan(FosuspModel *model, const Car *car_before, const Memory *memory_before)
+{
+    Car *car = &model->car;
+    double time = car->failed_time, x1 = car->failed_x1, x2 = car->failed_x2;
+    *car = *car_before;
+    car->failed_time = time;
+    car->failed_x1 = x1;
+    car->failed_x2 = x2;
+    Memory *m = model->memory;
+    if (m == NULL)
+        return;
+    for (int k = 0; k < COEFFICIENT_SLOTS; k++)   /* a slot the planning overwrote: its coefficients again */
+        if (memcmp(&m->slot[k].dt, &memory_before->slot[k].dt, sizeof(double)) != 0 && k < memory_before->slots)
+            soe_coefficients(m, memory_before->slot[k].dt, &m->slot[k]);
+    m->slots = memory_before->slots;
+    m->next_slot = memory_before->next_slot;
+    m->use = memory_before->use;
+}
+
+static int step(FosuspModel *model, double x0, double slope, int slope_given, double duration, char *message,
+                size_t size)
+{
+    Car *car = &model->car;
+    char shown[40];
+    if (fosusp_check_input(x0, message, size) != FOSUSP_OK)
+        return FOSUSP_REFUSED;
+    if (slope_given && fosusp_check_slope(slope, message, size) != FOSUSP_OK)
+        return FOSUSP_REFUSED;
+    if (slope_given && fosusp_check_input(x0 + slope * duration, message, size) != FOSUSP_OK) {
+        char end[40];
+        repr(x0 + slope * duration, end, sizeof end);
+        say(message, size, "the road input x0 with its derivative reaches %s m at the step's end; allowed: |x0| <= %g m",
+            end, MAX_ROAD_INPUT);
+        return FOSUSP_REFUSED;
+    }
+    if (car->time + duration == car->time && duration > 0.0) {
+        char now[40];
+        repr(duration, shown, sizeof shown);
+        repr(car->time, now, sizeof now);
+        say(message, size, "communication step size = %s s is not allowed at t = %s s; it is too short to advance "
+            "the time (below half a unit in its last place)", shown, now);
+        return FOSUSP_REFUSED;
+    }
+    int planned = duration != car->duration;
+    Car car_before;
+    Memory memory_before;
+    if (planned) {
+        car_before = *car;
+        if (model->memory)
+            memory_before = *model->memory;
+        if (plan_step(model, duration, message, size) != FOSUSP_OK)
+            return FOSUSP_REFUSED;
+    }
+    int status = FOSUSP_OK;
     if (model->exact && fosusp_exact_memory_reserve(model->exact, car->substeps) != FOSUSP_OK) {
         say(message, size, "the exact fractional memory could not grow to %lld intervals (out of memory); the step "
             "was not taken", model->exact->steps + car->substeps);
-        return FOSUSP_NO_MEMORY;
+        status = FOSUSP_NO_MEMORY;
+    } else {
+        car->input_x0 = x0;
+        car->input_slope = slope_given ? slope : 0.0;
+        car->slope_given = slope_given;
+        if (car_advance(car) != STEP_OK) {
+            char time[40], x1[40], x2[40];
+            repr(car->failed_time, time, sizeof time);
+            repr(car->failed_x1, x1, sizeof x1);
+            repr(car->failed_x2, x2, sizeof x2);
+            repr(x0, shown, sizeof shown);
+            say(message, size, "the state became non-finite in the step to t = %s s (x1 = %s, x2 = %s, road input x0 = "
+                "%s); the step was undone", time, x1, x2, shown);
+            status = FOSUSP_DIVERGED;
+        }
     }
-    car->input_x0 = x0;
-    if (car_advance(car) == STEP_OK)
-        return FOSUSP_OK;
-    char time[40], x1[40], x2[40];
-    repr(car->failed_time, time, sizeof time);
-    repr(car->failed_x1, x1, sizeof x1);
-    repr(car->failed_x2, x2, sizeof x2);
-    repr(x0, shown, sizeof shown);
-    say(message, size, "the state became non-finite in the step to t = %s s (x1 = %s, x2 = %s, road input x0 = %s); "
-        "the step was undone", time, x1, x2, shown);
-    return FOSUSP_DIVERGED;
+    if (status != FOSUSP_OK && planned)
+        undo_plan(model, &car_before, model->memory ? &memory_before : NULL);
+    return status;
+}
+
+FOSUSP_API int fosusp_model_step(FosuspModel *model, double x0, double duration, char *message, size_t size)
+{
+    return step(model, x0, 0.0, 0, duration, message, size);
+}
+
+FOSUSP_API int fosusp_model_step_linear(FosuspModel *model, double x0, double slope, double duration, char *message,
+                                        size_t size)
+{
+    return step(model, x0, slope, 1, duration, message, size);
 }
 
 FOSUSP_API void fosusp_model_outputs(const FosuspModel *model, double x0, double *reals, int *integers)
@@ -621,8 +764,9 @@ static const char STATE_MAGIC[8] = {'F', 'O', 'S', 'U', 'S', 'P', 'S', 'T'};
 enum { MEMORY_NONE = 0, MEMORY_FAST = 1, MEMORY_EXACT = 2 };
 
 /* the record's dynamic state, in the order it is written */
-#define CAR_DOUBLES(X) X(time) X(x1) X(x2) X(v1) X(v2) X(a1) X(a2) X(frac) X(x0) X(dt) X(stair) X(stair_before) \
-    X(stair_start) X(stair_length) X(b) X(command)
+#define CAR_DOUBLES(X) X(time) X(x1) X(x2) X(v1) X(v2) X(a1) X(a2) X(frac) X(x0) X(x0_previous) \
+    X(previous_duration) X(b) X(command)
+#define CAR_DOUBLE_COUNT 13
 
 typedef struct {
     unsigned char *at;
@@ -633,6 +777,8 @@ typedef struct {
 
 static void put(Cursor *c, const void *value, size_t bytes)
 {
+    if (bytes == 0)
+        return;
     if (c->failed || bytes > c->left) {
         c->failed = 1;
         return;
@@ -644,6 +790,8 @@ static void put(Cursor *c, const void *value, size_t bytes)
 
 static void get(Cursor *c, void *value, size_t bytes)
 {
+    if (bytes == 0)
+        return;
     if (c->failed || bytes > c->left) {
         c->failed = 1;
         memset(value, 0, bytes);
@@ -665,9 +813,10 @@ static uint64_t checksum(const unsigned char *data, size_t size)
 
 static size_t model_bytes(const FosuspModel *model)
 {
-    size_t bytes = 16 * sizeof(double) + sizeof(int32_t) + 2 * sizeof(int64_t) + sizeof(int32_t);
+    size_t bytes = CAR_DOUBLE_COUNT * sizeof(double) + sizeof(int32_t) + 2 * sizeof(int64_t) + sizeof(int32_t);
     if (model->memory)
-        bytes += 2 * sizeof(int32_t) + ((size_t)model->memory->size + 4 * (size_t)model->memory->recent) * sizeof(double);
+        bytes += 5 * sizeof(int32_t) + ((size_t)model->memory->size + 4 * (size_t)model->memory->recent
+                                        + (size_t)model->memory->slots) * sizeof(double);
     else if (model->exact)
         bytes += sizeof(int64_t) + 3 * (size_t)model->exact->steps * sizeof(double);
     return bytes;
@@ -676,12 +825,12 @@ static size_t model_bytes(const FosuspModel *model)
 FOSUSP_API size_t fosusp_state_size(const FosuspModel *model)
 {
     size_t header = sizeof STATE_MAGIC + 3 * sizeof(uint32_t) + 16 + PARAMETER_COUNT * sizeof(double)
-                    + 2 * sizeof(double) + 2 * sizeof(int32_t);
+                    + 3 * sizeof(double) + 2 * sizeof(int32_t);
     return header + (model ? model_bytes(model) : 0) + sizeof(uint64_t);
 }
 
-FOSUSP_API int fosusp_state_save(const double *v, const FosuspModel *model, double x0, double start_time, int phase,
-                                 unsigned char *buffer, size_t size)
+FOSUSP_API int fosusp_state_save(const double *v, const FosuspModel *model, double x0, double slope,
+                                 double start_time, int phase, unsigned char *buffer, size_t size)
 {
     size_t total = fosusp_state_size(model);
     if (size < total)
@@ -697,6 +846,7 @@ FOSUSP_API int fosusp_state_save(const double *v, const FosuspModel *model, doub
     put(&c, &count, sizeof count);
     put(&c, model ? model->parameters : v, PARAMETER_COUNT * sizeof(double));
     put(&c, &x0, sizeof x0);
+    put(&c, &slope, sizeof slope);
     put(&c, &start_time, sizeof start_time);
     int32_t phase32 = phase, has_model = model != NULL;
     put(&c, &phase32, sizeof phase32);
@@ -722,6 +872,13 @@ FOSUSP_API int fosusp_state_save(const double *v, const FosuspModel *model, doub
             put(&c, m->start, (size_t)recent * sizeof(double));
             put(&c, m->end, (size_t)recent * sizeof(double));
             put(&c, m->age, (size_t)recent * sizeof(double));
+            /* the cached substep lengths (the coefficients are recomputed from them on restore) */
+            int32_t slots = m->slots, next = m->next_slot, use = m->use ? (int32_t)(m->use - m->slot) : -1;
+            put(&c, &slots, sizeof slots);
+            put(&c, &next, sizeof next);
+            put(&c, &use, sizeof use);
+            for (int k = 0; k < slots; k++)
+                put(&c, &m->slot[k].dt, sizeof(double));
         } else if (model->exact) {
             const ExactMemory *e = model->exact;
             int64_t steps = e->steps;
@@ -747,11 +904,130 @@ static int all_finite(const double *values, size_t n)
     return 1;
 }
 
+/* Read the fast memory's record (history vector, recent intervals, cached substep lengths). */
+static int restore_fast_memory(Cursor *c, Memory *m, double longest, char *message, size_t size)
+{
+    int32_t n, recent, slots, next, use;
+    get(c, &n, sizeof n);
+    if (n != m->size) {
+        say(message, size, "the state's fast memory has %d exponentials, its parameters give %d", (int)n, m->size);
+        return FOSUSP_REFUSED;
+    }
+    get(c, m->u, (size_t)n * sizeof(double));
+    get(c, &recent, sizeof recent);
+    if (c->failed || recent < 0 || recent > RECENT_CAPACITY) {
+        say(message, size, "the state's fast memory is truncated or holds %d recent intervals (0..%d)", (int)recent,
+            RECENT_CAPACITY);
+        return FOSUSP_REFUSED;
+    }
+    m->recent = recent;
+    get(c, m->length, (size_t)recent * sizeof(double));
+    get(c, m->start, (size_t)recent * sizeof(double));
+    get(c, m->end, (size_t)recent * sizeof(double));
+    get(c, m->age, (size_t)recent * sizeof(double));
+    int ok = !c->failed && all_finite(m->u, (size_t)n) && all_finite(m->length, (size_t)recent) &&
+             all_finite(m->start, (size_t)recent) && all_finite(m->end, (size_t)recent) &&
+             all_finite(m->age, (size_t)recent) && (recent == 0 || m->age[recent - 1] == 0.0);
+    for (int j = 0; ok && j < recent; j++)   /* ages may be equal: a step too short to change a sum */
+        ok = m->length[j] > 0.0 && m->length[j] <= longest && (j == 0 || m->age[j] <= m->age[j - 1]);
+    if (!ok) {
+        say(message, size, "the state's fast memory holds non-finite values or recent intervals that are not of "
+            "positive length up to internal_step, oldest first, aged down to 0");
+        return FOSUSP_REFUSED;
+    }
+    get(c, &slots, sizeof slots);
+    get(c, &next, sizeof next);
+    get(c, &use, sizeof use);
+    if (c->failed || slots < 0 || slots > COEFFICIENT_SLOTS || next < 0 || next >= COEFFICIENT_SLOTS ||
+        use < -1 || use >= slots) {
+        say(message, size, "the state's fast memory has %d cached substep lengths (0..%d), next %d, in use %d",
+            (int)slots, COEFFICIENT_SLOTS, (int)next, (int)use);
+        return FOSUSP_REFUSED;
+    }
+    for (int k = 0; k < slots; k++) {
+        double dt;
+        get(c, &dt, sizeof dt);
+        if (c->failed || !(dt >= DBL_MIN && dt <= longest)) {
+            say(message, size, "the state's fast memory caches a substep length %.17g s outside (0, internal_step]",
+                dt);
+            return FOSUSP_REFUSED;
+        }
+        soe_coefficients(m, dt, &m->slot[k]);
+    }
+    m->slots = slots;
+    m->next_slot = next;
+    m->use = use >= 0 ? &m->slot[use] : NULL;
+    return FOSUSP_OK;
+}
+
+/* Read the exact memory's record (every interval). */
+static int restore_exact_memory(Cursor *c, ExactMemory *e, double longest, char *message, size_t size)
+{
+    int64_t steps;
+    get(c, &steps, sizeof steps);
+    if (c->failed || steps < 0 || (uint64_t)steps > c->left / (3 * sizeof(double))) {
+        say(message, size, "the state's exact memory is truncated");
+        return FOSUSP_REFUSED;
+    }
+    if (fosusp_exact_memory_reserve(e, steps) != FOSUSP_OK) {
+        say(message, size, "the state's exact memory of %lld intervals does not fit in memory", (long long)steps);
+        return FOSUSP_NO_MEMORY;
+    }
+    size_t bytes = (size_t)steps * sizeof(double);
+    get(c, e->lengths, bytes);
+    get(c, e->sigma, bytes);
+    get(c, e->kappa, bytes);
+    e->steps = steps;
+    int ok = !c->failed && all_finite(e->lengths, (size_t)steps) && all_finite(e->sigma, (size_t)steps) &&
+             all_finite(e->kappa, (size_t)steps);
+    for (int64_t j = 0; ok && j < steps; j++)
+        ok = e->lengths[j] > 0.0 && e->lengths[j] <= longest;
+    if (!ok) {
+        say(message, size, "the state's exact memory holds non-finite values or intervals not of positive length up "
+            "to internal_step");
+        return FOSUSP_REFUSED;
+    }
+    return FOSUSP_OK;
+}
+
+/* A restored record as a whole against what the model can reach: the valve's inertance and command within
+   [b_min, b_max] in a mode its kind has, inputs within range, finite outputs. */
+static int check_reachable(const FosuspModel *model, char *message, size_t size)
+{
+    const Car *car = &model->car;
+    double low = car->b_min, high = car->b_max;
+    int valve_ok = car->b >= low && car->b <= high && car->command >= low && car->command <= high;
+    if (car->valve == VALVE_PASSIVE)
+        valve_ok = car->mode == MODE_MAX && car->b == high && car->command == high;
+    else if (car->valve == VALVE_IDEAL)
+        valve_ok = valve_ok && car->b == car->command;
+    if (!valve_ok) {
+        say(message, size, "the state's valve (mode %d, inertance %.17g kg, command %.17g kg) is not one its parameters "
+            "allow (inertances in [%.17g, %.17g] kg)", car->mode, car->b, car->command, low, high);
+        return FOSUSP_REFUSED;
+    }
+    if (!(fabs(car->x0) <= MAX_ROAD_INPUT && fabs(car->x0_previous) <= MAX_ROAD_INPUT &&
+          car->previous_duration >= 0.0 && car->transitions >= car->switch_count)) {
+        say(message, size, "the state's road inputs (%.17g, %.17g m; allowed |x0| <= %g m), last step %.17g s (>= 0) or "
+            "valve counters %lld events, %lld transitions (events <= transitions) are out of range", car->x0,
+            car->x0_previous, MAX_ROAD_INPUT, car->previous_duration, car->switch_count, car->transitions);
+        return FOSUSP_REFUSED;
+    }
+    double reals[REAL_OUTPUT_COUNT];
+    int integers[OUTPUT_COUNT - REAL_OUTPUT_COUNT];
+    car_outputs(car, car->x0, reals, integers);
+    if (!all_finite(reals, REAL_OUTPUT_COUNT)) {
+        say(message, size, "the state's values give non-finite outputs");
+        return FOSUSP_REFUSED;
+    }
+    return FOSUSP_OK;
+}
+
 /* Read the model's dynamic state into model (built from the state's parameters); a message on refusal. */
 static int restore_model(Cursor *c, FosuspModel *model, char *message, size_t size)
 {
     Car *car = &model->car;
-    double values[16];
+    double values[CAR_DOUBLE_COUNT];
     get(c, values, sizeof values);
     int32_t mode, kind;
     int64_t switches, transitions;
@@ -763,13 +1039,8 @@ static int restore_model(Cursor *c, FosuspModel *model, char *message, size_t si
         say(message, size, "the state ends inside the model's record");
         return FOSUSP_REFUSED;
     }
-    if (!all_finite(values, 16)) {
+    if (!all_finite(values, CAR_DOUBLE_COUNT)) {
         say(message, size, "the state's model record holds non-finite values");
-        return FOSUSP_REFUSED;
-    }
-    if (!(values[9] > 0.0 && values[13] >= 0.0)) {
-        say(message, size, "the state's step lengths dt = %.17g (> 0), stair_length = %.17g (>= 0) are out of range",
-            values[9], values[13]);
         return FOSUSP_REFUSED;
     }
     if (mode < MODE_MIN || mode > MODE_SLIDING || switches < 0 || transitions < 0) {
@@ -783,62 +1054,15 @@ static int restore_model(Cursor *c, FosuspModel *model, char *message, size_t si
             (int)kind, expected);
         return FOSUSP_REFUSED;
     }
-    if (model->memory) {
-        Memory *m = model->memory;
-        int32_t n, recent;
-        get(c, &n, sizeof n);
-        if (n != m->size) {
-            say(message, size, "the state's fast memory has %d exponentials, its parameters give %d", (int)n, m->size);
-            return FOSUSP_REFUSED;
-        }
-        get(c, m->u, (size_t)n * sizeof(double));
-        get(c, &recent, sizeof recent);
-        if (c->failed || recent < 0 || recent > RECENT_CAPACITY) {
-            say(message, size, "the state's fast memory is truncated or holds %d recent intervals (0..%d)",
-                (int)recent, RECENT_CAPACITY);
-            return FOSUSP_REFUSED;
-        }
-        m->recent = recent;
-        get(c, m->length, (size_t)recent * sizeof(double));
-        get(c, m->start, (size_t)recent * sizeof(double));
-        get(c, m->end, (size_t)recent * sizeof(double));
-        get(c, m->age, (size_t)recent * sizeof(double));
-        int ok = !c->failed && all_finite(m->u, (size_t)n) && all_finite(m->length, (size_t)recent) &&
-                 all_finite(m->start, (size_t)recent) && all_finite(m->end, (size_t)recent) &&
-                 all_finite(m->age, (size_t)recent) && (recent == 0 || m->age[recent - 1] == 0.0);
-        for (int j = 0; ok && j < recent; j++)
-            ok = m->length[j] > 0.0 && (j == 0 || m->age[j] < m->age[j - 1]);
-        if (!ok) {
-            say(message, size, "the state's fast memory holds non-finite values or recent intervals that are not of "
-                "positive length, oldest first, aged down to 0");
-            return FOSUSP_REFUSED;
-        }
-    } else if (model->exact) {
-        ExactMemory *e = model->exact;
-        int64_t steps;
-        get(c, &steps, sizeof steps);
-        if (c->failed || steps < 0 || (uint64_t)steps > c->left / (3 * sizeof(double))) {
-            say(message, size, "the state's exact memory is truncated");
-            return FOSUSP_REFUSED;
-        }
-        if (fosusp_exact_memory_reserve(e, steps) != FOSUSP_OK) {
-            say(message, size, "the state's exact memory of %lld intervals does not fit in memory", (long long)steps);
-            return FOSUSP_NO_MEMORY;
-        }
-        size_t bytes = (size_t)steps * sizeof(double);
-        get(c, e->lengths, bytes);
-        get(c, e->sigma, bytes);
-        get(c, e->kappa, bytes);
-        e->steps = steps;
-        int ok = !c->failed && all_finite(e->lengths, (size_t)steps) && all_finite(e->sigma, (size_t)steps) &&
-                 all_finite(e->kappa, (size_t)steps);
-        for (int64_t j = 0; ok && j < steps; j++)
-            ok = e->lengths[j] > 0.0;
-        if (!ok) {
-            say(message, size, "the state's exact memory holds non-finite values or intervals of no length");
-            return FOSUSP_REFUSED;
-        }
-    }
+    /* the longest substep the planning makes (ceil(duration / h - 1e-9) substeps) */
+    double longest = model->parameters[P_INTERNAL_STEP] * (1.0 + 1e-6);
+    int status = FOSUSP_OK;
+    if (model->memory)
+        status = restore_fast_memory(c, model->memory, longest, message, size);
+    else if (model->exact)
+        status = restore_exact_memory(c, model->exact, longest, message, size);
+    if (status != FOSUSP_OK)
+        return status;
     int k = 0;
 #define GET_DOUBLE(name) car->name = values[k++];
     CAR_DOUBLES(GET_DOUBLE)
@@ -846,13 +1070,13 @@ static int restore_model(Cursor *c, FosuspModel *model, char *message, size_t si
     car->mode = mode;
     car->switch_count = switches;
     car->transitions = transitions;
-    double w_start;
-    newest_weights(model, car->dt, &w_start, &car->w_node);
-    return FOSUSP_OK;
+    forget_plan(car);
+    return check_reachable(model, message, size);
 }
 
 FOSUSP_API int fosusp_state_restore(const unsigned char *buffer, size_t size, double *v, FosuspModel **model_out,
-                                    double *x0, double *start_time, int *phase, char *message, size_t msize)
+                                    double *x0, double *slope, double *start_time, int *phase, char *message,
+                                    size_t msize)
 {
     *model_out = NULL;
     if (buffer != NULL && size >= sizeof STATE_MAGIC && size < sizeof STATE_MAGIC + sizeof(uint64_t) + 16 &&
@@ -889,7 +1113,7 @@ FOSUSP_API int fosusp_state_restore(const unsigned char *buffer, size_t size, do
             (unsigned long)size);
         return FOSUSP_REFUSED;
     }
-    double values[PARAMETER_COUNT], input, start;
+    double values[PARAMETER_COUNT], input, rate, start;
     int32_t phase32, has_model;
     if (count != PARAMETER_COUNT) {
         say(message, msize, "the serialised state has %u parameters, this model %d", (unsigned)count, PARAMETER_COUNT);
@@ -897,6 +1121,7 @@ FOSUSP_API int fosusp_state_restore(const unsigned char *buffer, size_t size, do
     }
     get(&c, values, sizeof values);
     get(&c, &input, sizeof input);
+    get(&c, &rate, sizeof rate);
     get(&c, &start, sizeof start);
     get(&c, &phase32, sizeof phase32);
     get(&c, &has_model, sizeof has_model);
@@ -904,13 +1129,18 @@ FOSUSP_API int fosusp_state_restore(const unsigned char *buffer, size_t size, do
         say(message, msize, "the serialised state is truncated");
         return FOSUSP_REFUSED;
     }
+    /* before initialisation the parameters are being set one by one: each must be allowed, the set as a whole
+       only once the model is built from it */
     char reason[FOSUSP_MESSAGE_SIZE];
-    if (fosusp_check_parameters(values, reason, sizeof reason) != FOSUSP_OK) {
+    int refused = has_model ? fosusp_check_parameters(values, reason, sizeof reason) != FOSUSP_OK : 0;
+    for (int i = 0; !has_model && !refused && i < PARAMETER_COUNT; i++)
+        refused = fosusp_check_parameter(i, values[i], reason, sizeof reason) != FOSUSP_OK;
+    if (refused) {
         say(message, msize, "the serialised state's parameters are refused: %s", reason);
         return FOSUSP_REFUSED;
     }
-    if (!isfinite(input) || !isfinite(start)) {
-        say(message, msize, "the serialised state's input or start time is not finite");
+    if (!isfinite(input) || isinf(rate) || !isfinite(start)) {
+        say(message, msize, "the serialised state's input, its derivative or the start time is not finite");
         return FOSUSP_REFUSED;
     }
     FosuspModel *model = NULL;
@@ -938,6 +1168,7 @@ FOSUSP_API int fosusp_state_restore(const unsigned char *buffer, size_t size, do
     memcpy(v, values, sizeof values);
     *model_out = model;
     *x0 = input;
+    *slope = rate;
     *start_time = start;
     *phase = phase32;
     return FOSUSP_OK;

@@ -64,6 +64,7 @@ links the same core.
 from __future__ import annotations
 
 import ctypes
+import math
 from dataclasses import dataclass
 from typing import Optional
 
@@ -170,15 +171,27 @@ class QuarterCar:
         return out[0], out[1], out[2]
 
     # --- time stepping -----------------------------------------------------------------------------
-    def advance(self, x0: float, duration: float) -> None:
-        """Advance by ``duration`` seconds with the road input held at ``x0``.
+    def align_time(self, current: float) -> None:
+        """Check a master's current time against the model's (within a millionth of the last step plus 4 units in
+        the last place) and take it as the model's; :class:`InputError` with the core's message otherwise."""
+        if LIB.fosusp_model_align_time(self._handle, current, self._message, self._size) != OK:
+            raise InputError(self._message.value.decode())
+
+    def advance(self, x0: float, duration: float, slope: Optional[float] = None) -> None:
+        """Advance by ``duration`` seconds with the road input held at ``x0`` (or, with ``slope``, going
+        linearly from ``x0`` at ``slope`` m/s over the step).
 
         The interval is cut into the fewest equal substeps no longer than ``internal_step``.
         Raises :class:`InputError` for a non-finite input or an unusable duration, and
         :class:`DivergenceError` if the state would become non-finite; the state is unchanged in both cases.
         """
         self._output_cache = None
-        status = self._step(self._reference, ctypes.c_double(x0), ctypes.c_double(duration), self._message, self._size)
+        if slope is None:
+            status = self._step(self._reference, ctypes.c_double(x0), ctypes.c_double(duration), self._message,
+                                self._size)
+        else:
+            status = LIB.fosusp_model_step_linear(self._reference, ctypes.c_double(x0), ctypes.c_double(slope),
+                                                  ctypes.c_double(duration), self._message, self._size)
         if status != OK:
             text = self._message.value.decode()
             raise (InputError if status == REFUSED else DivergenceError if status == DIVERGED else MemoryError)(text)
@@ -190,9 +203,10 @@ class QuarterCar:
 
     def set_state(self, state: bytes) -> None:
         """Restore a state from :meth:`get_state` taken with the same parameters (StateError otherwise)."""
-        parameters, car, _, _, _ = restore_state(state)
-        if car is None or parameters != self.p:
-            raise StateError(f"the state is of other parameters ({parameters}), this model has {self.p}")
+        _, car, _, _, _, _ = restore_state(state)
+        if car is None or car.p != self.p:
+            raise StateError(f"the state is of other parameters ({None if car is None else car.p}), this model has "
+                             f"{self.p}")
         LIB.fosusp_model_free(self._handle)
         self._handle = car._handle
         car._handle = None
@@ -218,28 +232,39 @@ for _name, _ in Car._fields_:
 del _name
 
 
-def save_state(values: ctypes.Array, car: Optional[QuarterCar], x0: float, start_time: float, phase: int) -> bytes:
+def input_refusal(x0: float) -> Optional[str]:
+    """The core's message refusing the road input ``x0`` (non-finite, or beyond 1000 m), None if it is allowed."""
+    message = message_buffer()
+    return None if LIB.fosusp_check_input(x0, message, len(message)) == OK else message.value.decode()
+
+
+def save_state(values: ctypes.Array, car: Optional[QuarterCar], x0: float, start_time: float, phase: int,
+               slope: float = math.nan) -> bytes:
     """The core's serialised FMU state: parameter values (table order), the model (or None before
-    initialisation), the input as set, the start time and the FMI glue's phase."""
+    initialisation), the input and its derivative as set (NaN: none), the start time and the FMI glue's phase."""
     handle = car._handle if car is not None else None
     size = LIB.fosusp_state_size(handle)
     buffer = ctypes.create_string_buffer(size)
-    if LIB.fosusp_state_save(values, handle, x0, start_time, phase, buffer, size) != OK:
+    if LIB.fosusp_state_save(values, handle, x0, slope, start_time, phase, buffer, size) != OK:
         raise StateError("the state could not be written")
     return buffer.raw
 
 
 def restore_state(state: bytes):
-    """``(parameters, car or None, x0, start_time, phase)`` from :func:`save_state`'s bytes; StateError
-    with the core's message for a state it refuses (truncated, altered, of another version, bad values)."""
+    """``(values, car or None, x0, start_time, phase, slope)`` from :func:`save_state`'s bytes, ``values`` the
+    parameter values by name (before initialisation each is allowed, the set as a whole not yet: the car's
+    ``p`` is the validated set); StateError with the core's message for a state it refuses (truncated, altered,
+    of another version, bad values)."""
     data = bytes(state)
     values = (ctypes.c_double * PARAMETER_COUNT)()
     handle, x0, start, phase = ctypes.c_void_p(), ctypes.c_double(), ctypes.c_double(), ctypes.c_int()
+    slope = ctypes.c_double()
     message = message_buffer()
     status = LIB.fosusp_state_restore(data, len(data), values, ctypes.byref(handle), ctypes.byref(x0),
-                                      ctypes.byref(start), ctypes.byref(phase), message, len(message))
+                                      ctypes.byref(slope), ctypes.byref(start), ctypes.byref(phase), message,
+                                      len(message))
     if status != OK:
         raise StateError(message.value.decode())
-    parameters = SuspensionParameters(**{name: int(v) if SPECS[name].integer else v for name, v in zip(NAMES, values)})
-    car = QuarterCar(parameters, handle=handle.value) if handle.value else None
-    return parameters, car, x0.value, start.value, phase.value
+    parameters = {name: int(v) if SPECS[name].integer else v for name, v in zip(NAMES, values)}
+    car = QuarterCar(SuspensionParameters(**parameters), handle=handle.value) if handle.value else None
+    return parameters, car, x0.value, start.value, phase.value, slope.value

@@ -36,11 +36,18 @@ static double log_abs_gamma(double x, double y)
     return (x - 0.5) * 0.5 * log(r2) - y * atan2(y, x) - x + 0.5 * log(2.0 * PI) + series - shift;
 }
 
+/* ln Gamma(x) for 0 < x <= 1, where Gamma is positive and at most 1/x: log of tgamma, which (unlike lgamma)
+   writes no global state (lgamma sets signgam: a data race between two instances built on two threads) */
+static double log_gamma(double x)
+{
+    return log(tgamma(x));
+}
+
 /* The largest rate S with (S tau_min)^(alpha-1) exp(-S tau_min) / Gamma(alpha) <= eps, at least 1/tau_min. */
 static double top_rate(double alpha, double eps, double tau_min)
 {
     /* f(X) = -X + (alpha - 1) log X - lgamma(alpha) - log eps decreases from +inf to -inf: bisect in log X */
-    double lo = -40.0, hi = 10.0, target = lgamma(alpha) + log(eps);
+    double lo = -40.0, hi = 10.0, target = log_gamma(alpha) + log(eps);
     for (int k = 0; k < 200; k++) {
         double mid = 0.5 * (lo + hi), X = exp(mid);
         if (-X + (alpha - 1.0) * mid > target)
@@ -55,7 +62,7 @@ static double top_rate(double alpha, double eps, double tau_min)
 int soe_build(double alpha, double tau_min, double tau_max, double tolerance, double *rates, double *weights,
               int capacity)
 {
-    double eps = tolerance / 3.0, lg_alpha = lgamma(alpha);
+    double eps = tolerance / 3.0, lg_alpha = log_gamma(alpha);
     double lo = 1e-3, hi = 5.0;
     for (int k = 0; k < 60; k++) {
         double h = 0.5 * (lo + hi);
@@ -71,7 +78,9 @@ int soe_build(double alpha, double tau_min, double tau_max, double tolerance, do
     int n = (int)ceil((x_hi - x_lo) / h) + 1;
     if (n + 1 > capacity)
         return n + 1;
-    double scale = sin(PI * alpha) / PI;
+    /* sin(pi alpha) = sin(pi (1 - alpha)): near alpha = 1 (mu = 2) the product with the rounded pi would keep
+       only the digits of its rounding error; 1 - alpha is exact for alpha >= 1/2 */
+    double scale = (alpha > 0.5 ? sin(PI * (1.0 - alpha)) : sin(PI * alpha)) / PI;
     for (int k = 0; k < n; k++) {
         double x = x_lo + h * k;
         rates[k + 1] = exp(x);
@@ -79,7 +88,7 @@ int soe_build(double alpha, double tau_min, double tau_max, double tolerance, do
     }
     /* lumped tail: the nodes x_lo - j h, j >= 1 (geometric sums of their weight and first moment) */
     double q0 = exp(-alpha * h), q1 = exp(-(alpha + 1.0) * h);
-    double w_tail = scale * h * exp(alpha * x_lo) * q0 / (1.0 - q0);
+    double w_tail = scale * h * exp(alpha * x_lo) * q0 / -expm1(-alpha * h);   /* 1 - q0 without cancellation */
     double m_tail = scale * h * exp((alpha + 1.0) * x_lo) * q1 / (1.0 - q1);
     rates[0] = m_tail / w_tail;
     weights[0] = w_tail;

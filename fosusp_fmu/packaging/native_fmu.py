@@ -65,6 +65,7 @@ def native_description(pythonfmu_description: bytes, guid: str) -> bytes:
     cosimulation.set("modelIdentifier", NATIVE_NAME)
     cosimulation.set("needsExecutionTool", "false")
     cosimulation.set("canHandleVariableCommunicationStepSize", "true")
+    cosimulation.set("canInterpolateInputs", "true")   # fmi2SetRealInputDerivatives of order 1: a linear road
     cosimulation.set("canGetAndSetFMUstate", "true")
     cosimulation.set("canSerializeFMUstate", "true")
     cosimulation.set("canBeInstantiatedOnlyOncePerProcess", "false")
