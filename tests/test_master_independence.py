@@ -235,6 +235,44 @@ def test_the_reported_restore_case_continues_exactly_in_both_fmus(both, packagin
     assert continue_run() == first
 
 
+@pytest.mark.parametrize("packaging", ["pythonfmu", "native"])
+@pytest.mark.parametrize("params", [dict(mu=1.6, lambda_max=0.3, lambda_min=0.05),
+                                    dict(mu=1.9, lambda_max=0.5, lambda_min=0.2, valve_time_constant=0.002),
+                                    dict(mu=1.5, lambda_max=0.2, fractional_memory=1)],
+                         ids=["fast", "lagged", "exact"])
+def test_both_fmus_continue_a_restored_state_bit_for_bit_over_random_steps(both, packaging, params):
+    """Through fmpy: random step sequences (3 seeds), the state got and serialised midway; the run continued, then
+    set back (get/set) and continued again, then deserialised and continued again: all three continuations
+    equal bit for bit, every Real output compared."""
+    session = both[packaging]
+    real_vrs = [session.vr[name] for name in REAL_OUTPUTS]
+    for seed in range(3):
+        rng = np.random.default_rng(100 + seed)
+        durations = random_durations(rng, 80)
+        times = np.concatenate([[0.0], np.cumsum(durations)])
+        fmu = session.instantiate(params)
+        for k in range(40):
+            fmu.setReal([session.vr["x0"]], [0.01 * math.sin(20 * times[k])])
+            fmu.doStep(times[k], durations[k])
+        state = fmu.getFMUstate()
+        serialised = fmu.serializeFMUstate(state)
+
+        def continue_run():
+            out = []
+            for k in range(40, 80):
+                fmu.setReal([session.vr["x0"]], [0.01 * math.sin(20 * times[k])])
+                fmu.doStep(times[k], durations[k])
+                out.append(fmu.getReal(real_vrs))
+            return out
+
+        first = continue_run()
+        fmu.setFMUstate(state)
+        assert continue_run() == first, seed
+        restored = fmu.deSerializeFMUstate(serialised)
+        fmu.setFMUstate(restored)
+        assert continue_run() == first, seed
+
+
 def test_a_state_saved_between_parameter_sets_restores():
     """Parameters set one at a time (lambda_min = 0.5 before lambda_max): the state saved in between holds a set
     that is not yet valid as a whole; it restores (each value is allowed), and the whole set is checked once the
@@ -385,3 +423,55 @@ def test_the_kernel_meets_its_tolerance_near_mu_1_and_mu_2(mu):
             # I1 weighs the slope: an interval's contribution is I0 sigma + I1 kappa, kappa ~ sigma / length, so
             # its error counts against I0 length (near mu = 1 I1 itself is O(mu - 1) and keeps fewer digits)
             assert abs(got[1] - float(i1)) <= 1e-13 * float(i0) * length, (a, near, length)
+
+
+# --- forged states ------------------------------------------------------------------------------------------------
+def _seal(body: bytes) -> bytes:
+    """``body`` with the state's FNV-1a 64-bit checksum appended (what a forger recomputes)."""
+    value = 1469598103934665603
+    for byte in body:
+        value = ((value ^ byte) * 1099511628211) % 2 ** 64
+    return body + value.to_bytes(8, "little")
+
+
+@pytest.mark.parametrize("params", [dict(mu=1.6, lambda_max=0.3, lambda_min=0.05),
+                                    dict(mu=1.9, lambda_max=0.5, lambda_min=0.2, valve_time_constant=0.002),
+                                    dict(mu=2.0, lambda_max=0.3), dict(control=0, mu=1.3, lambda_max=0.2),
+                                    dict(mu=1.4, lambda_max=0.2, fractional_memory=1)],
+                         ids=["fast", "lagged", "mu 2", "passive", "exact"])
+def test_a_forged_state_is_refused_or_gives_finite_outputs(params):
+    """1000 states forged from a real one (each with 1-3 of its doubles after the header replaced by extreme,
+    tiny, negative, subnormal or random values, the checksum recomputed): each is refused with a message, or
+    restores to finite outputs, and its next step is taken with finite outputs or refused as divergent; nothing
+    non-finite is ever reported as a good state (before, 1506 of 9052 such states were)."""
+    from safoib_core.quarter_car import DivergenceError, StateError
+
+    rng = np.random.default_rng(7)
+    car = QuarterCar(SuspensionParameters(**params))
+    for k in range(30):
+        car.advance(0.01 * math.sin(0.4 * k), STEP if k % 7 else 1e-6)
+    blob = car.get_state()
+    header = 36 + 8 * 14 + 8 * 3 + 8   # magic .. parameters, x0, slope, start, phase and has-model
+    positions = np.arange(header, len(blob) - 8 - 7, 4)
+    choices = [0.0, -0.0, 1e300, -1e300, 1e-300, 5e-324, -1.0, 1e10, math.nan, math.inf]
+    refused = accepted = 0
+    for _ in range(1000):
+        forged = bytearray(blob[:-8])
+        for offset in rng.choice(positions, rng.integers(1, 4), replace=False):
+            value = choices[rng.integers(len(choices))] if rng.random() < 0.7 else rng.standard_normal() * 10.0 ** rng.integers(-20, 20)
+            forged[offset:offset + 8] = np.float64(value).tobytes()
+        other = QuarterCar(SuspensionParameters(**params))
+        try:
+            other.set_state(_seal(bytes(forged)))
+        except StateError as exc:
+            assert str(exc), "a refusal says why"
+            refused += 1
+            continue
+        accepted += 1
+        assert all(math.isfinite(v) for v in other.output_values(other.x0)), "finite outputs after a restore"
+        try:
+            other.advance(0.0, STEP)
+        except (DivergenceError, InputError):
+            continue
+        assert all(math.isfinite(v) for v in other.output_values(0.0)), "finite outputs after a step"
+    assert refused > 100 and accepted > 10, (refused, accepted)

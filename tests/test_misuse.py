@@ -247,19 +247,19 @@ class Layout:
     """An independent reader of the serialised state's documented layout (little-endian on this machine):
     the offsets of its fields, so that a test can change one and reseal the checksum (what a buggy writer
     could produce).  Header: "FOSUSPST", format, byte-order mark, version (16 bytes), parameter count,
-    the parameters, x0, start time, phase, has-model; the model: 16 doubles (time, x1, x2, v1, v2, a1, a2,
-    frac, x0, dt, the stair's four values, b, command), mode, switch and transition counts, memory kind,
-    then the fast memory (size, vector, recent count, their lengths, starts, ends, ages); last an FNV-1a
-    checksum of everything before it."""
+    the parameters, x0, its derivative, start time, phase, has-model; the model: 13 doubles (time, x1, x2,
+    v1, v2, a1, a2, frac, x0, the previous step's input and length, b, command), mode, switch and transition
+    counts, memory kind, then the fast memory (size, vector, recent count, their lengths, starts, ends, ages,
+    the cached substep lengths); last an FNV-1a checksum of everything before it."""
 
-    DOUBLES = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "dt", "stair", "stair_before",
-               "stair_start", "stair_length", "b", "command")
+    DOUBLES = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "x0_previous", "previous_duration", "b",
+               "command")
 
     def __init__(self, blob: bytes):
         self.blob = bytearray(blob)
         self.count = struct.unpack_from("<I", blob, 32)[0]
         self.parameters = 36
-        self.model = self.parameters + 8 * self.count + 8 + 8 + 4 + 4
+        self.model = self.parameters + 8 * self.count + 8 + 8 + 8 + 4 + 4
         self.mode = self.model + 8 * len(self.DOUBLES)
         self.memory = self.mode + 4 + 8 + 8 + 4
 
@@ -308,9 +308,12 @@ CORRUPTIONS = {
     "refused parameter inside": (lambda b: _edit(b, lambda s: s.parameter("mu", 2.5)), "mu = 2.5 is not allowed"),
     "memory of another order (mu = 2)": (lambda b: _edit(b, lambda s: s.parameter("mu", 2.0)),
                                          "does not match its parameters"),
-    "NaN input": (lambda b: _edit(b, lambda s: s.put(s.model - 24, "d", math.nan)), "input or start time"),
+    "NaN input": (lambda b: _edit(b, lambda s: s.put(s.model - 32, "d", math.nan)), "input, its derivative"),
     "NaN displacement": (lambda b: _edit(b, lambda s: s.double("x1", math.nan)), "non-finite values"),
-    "zero substep": (lambda b: _edit(b, lambda s: s.double("dt", 0.0)), "step lengths dt = 0"),
+    "negative last step": (lambda b: _edit(b, lambda s: s.double("previous_duration", -1e-3)), "last step"),
+    "inertance beyond b_max": (lambda b: _edit(b, lambda s: s.double("b", 1e4)), "is not one its parameters allow"),
+    "a displacement whose outputs overflow": (lambda b: _edit(b, lambda s: s.double("x2", 1e305)),
+                                              "non-finite outputs"),
     "invalid valve mode": (lambda b: _edit(b, lambda s: s.put(s.mode, "i", 7)), "valve mode 7"),
     "negative valve count": (lambda b: _edit(b, lambda s: s.put(s.mode + 4, "q", -1)), "counters -1"),
     "memory of the wrong size": (lambda b: _edit(b, lambda s: s.put(s.memory, "i", 3)), "has 3 exponentials"),

@@ -52,10 +52,11 @@ would slide, the command alternates and ``b`` follows its mean.
 The road the valve senses.  A master holds each input value over its communication step, so the held
 road is a staircase whose jumps would make the sensed accelerations zigzag around zero and the valve
 chatter however small the internal step.  The valve therefore senses the staircase's piecewise-linear
-reconstruction: through the middle of each jump, with the slope of the last stair, for as long as that
-stair lasted (so that a regularly sampled road is rebuilt to second order whatever the master's sampling
-phase), then back to the held value over as long again (a held constant stays a constant).  It depends on
-when the input changes, not on how a held value is cut into steps.
+reconstruction: through the middle of the last change, with its slope over the last communication step,
+for as long as that step lasted, then back to the held value over as long again (a held constant stays a
+constant; a regularly sampled road is rebuilt to second order).  It is linear in the input values, so an
+input changed by d changes the sensed road by at most d.  Where the master gives the road's derivative
+(``advance(x0, duration, slope)``), the road is linear over the step and the valve senses it itself.
 
 The model is the core in C (``model.h``: ``model.c`` validates, plans, owns the records and serialises the
 state; ``kernel.c`` steps); this class is its binding, the one the pythonfmu FMU uses, and the native FMU
