@@ -129,8 +129,8 @@ def test_class_c_body_acceleration_rms_is_the_trajectory_s(session, design):
 @pytest.mark.parametrize("mu", [1.5, 1.9])
 def test_real_valve_approaches_the_ideal_one_as_its_time_constant_shrinks(session, mu):
     """valve_time_constant 20, 5, 1 ms against 0 (ideal), 3 Hz: the first harmonic of body_acceleration
-    approaches the ideal valve's (measured gaps at mu 1.9: 7.7 %, 0.56 %, 0.025 %); at 1 ms within 0.5 %.
-    The valve never slides, and its actual inertance stays within [b_min, b_max] and lags the command."""
+    approaches the ideal valve's; at 1 ms within 0.5 %.  The actual inertance stays within [b_min, b_max];
+    the command is b_max or b_min, or while the valve slides at the equivalent inertance the inertance itself."""
     base = Suspension(mu=mu, lambda_max=0.5, lambda_min=0.2, control=1)
     ideal, _, _ = harmonic_run(session, base, 3.0, 2, outputs=INDICES)
     gaps = []
@@ -139,9 +139,11 @@ def test_real_valve_approaches_the_ideal_one_as_its_time_constant_shrinks(sessio
         h, r, _ = harmonic_run(session, s, 3.0, 2, outputs=INDICES + ("inertance", "inertance_command",
                                                                        "valve_sliding"))
         gaps.append(abs(abs(h["body_acceleration"]) / abs(ideal["body_acceleration"]) - 1.0))
-        assert not np.any(r["valve_sliding"])
         assert np.all((r["inertance"] >= s.b_min - 1e-9) & (r["inertance"] <= s.b_max + 1e-9))
-        assert set(np.unique(r["inertance_command"])) <= {s.b_min, s.b_max}
+        sliding = r["valve_sliding"] == 1
+        assert set(np.unique(r["inertance_command"][~sliding])) <= {s.b_min, s.b_max}
+        assert np.array_equal(r["inertance_command"][sliding], r["inertance"][sliding])
+    print(f"mu {mu}: body-acceleration gain gaps to the ideal valve at 20, 5, 1 ms: {gaps}")
     assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 5e-3, gaps
 
 
