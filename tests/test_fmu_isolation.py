@@ -26,7 +26,7 @@ from fosusp_fmu.packaging.road_fmu import ensure_road_fmu
 
 ORIGINAL = "is not allowed; allowed:"
 REWORDED = "is not allowed in the second build; allowed:"
-REFUSAL_FORMAT = '"%s = %s is not allowed; allowed: %s"'   # the core's parameter refusal (model.c)
+REFUSAL_FORMAT = '"%s = %s is not allowed; allowed: %s"'   # the core's parameter refusal (parameters.c)
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +34,7 @@ def second_build(tmp_path_factory) -> Path:
     """The suspension FMU built from a copy of fmu_src/ whose parameter refusal (in the C core) is reworded."""
     source = tmp_path_factory.mktemp("second") / "fmu_src"
     shutil.copytree(SOURCE, source, ignore=shutil.ignore_patterns("__pycache__", "reference", "*.so", "*.so.sha256"))
-    model = source / "safoib_core" / "model.c"
+    model = source / "safoib_core" / "parameters.c"
     text = model.read_text()
     assert text.count(REFUSAL_FORMAT) == 1
     model.write_text(text.replace(REFUSAL_FORMAT, REFUSAL_FORMAT.replace(ORIGINAL, REWORDED)))

@@ -1,5 +1,5 @@
 /* Time stepping of the SA-FOIB quarter car and its fractional memories: the compiled kernel of the model
-   core (model.c owns the records, validates and plans; this file steps).
+   core (model.c owns the records and plans, parameters.c validates, state.c serialises; this file steps).
 
    The physics, the scheme and the valve are documented in quarter_car.py and fractional_memory.py;
    this file is their one implementation.
@@ -454,7 +454,7 @@ int car_advance(Car *car)
     return status;
 }
 
-/* Outputs at the current node with the input x0 as set, in the order of the output table (model.c):
+/* Outputs at the current node with the input x0 as set, in the order of the output table (parameters.c):
    the Real ones into out, the Integer ones into counts. */
 void car_outputs(const Car *car, double x0, double *out, int *counts)
 {

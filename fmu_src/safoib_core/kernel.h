@@ -1,5 +1,5 @@
 /* The compiled kernel's records: the quarter car's state and the two fractional memories.
-   Internal to the model core (model.c, kernel.c, soe.c); the packagings use model.h only. */
+   Internal to the model core (its .c files); the packagings use model.h only. */
 #ifndef FOSUSP_KERNEL_H
 #define FOSUSP_KERNEL_H
 
@@ -101,9 +101,9 @@ FOSUSP_API void fosusp_right_limit(const Car *car, double x0, double b, double w
 int car_advance(Car *car);
 void car_outputs(const Car *car, double x0, double *out, int *counts);
 
-/* soe.c: the sum-of-exponentials kernel for order alpha, accurate to tolerance on [tau_min, tau_max];
-   returns the number of exponentials written into rates and weights (at most capacity), or 0 if
-   capacity is too small; soe_size gives the number without writing. */
+/* soe.c: the sum-of-exponentials kernel for order alpha, accurate to tolerance on [tau_min, tau_max]:
+   returns the number of exponentials it needs, and writes them into rates and weights only if that number
+   fits in capacity (a call with capacity 0 asks for the number). */
 int soe_build(double alpha, double tau_min, double tau_max, double tolerance, double *rates, double *weights,
               int capacity);
 

@@ -1,4 +1,4 @@
-"""The model core in C (``model.h``, ``model.c``, ``kernel.c``, ``soe.c``): its library and functions, through ctypes.
+"""The model core in C (``model.h`` and the sources :mod:`sources` lists): its library and functions, through ctypes.
 
 The core is compiled when the FMU is built (``fosusp build``, or ``build_scripts/build_fmu.py``) into
 ``_kernel.so`` (Linux x86-64) and ``_kernel.dll`` (Windows x64) beside its sources, and the FMU carries the

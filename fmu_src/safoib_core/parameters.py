@@ -1,6 +1,6 @@
 """Suspension and numerics parameters of the SA-FOIB quarter car, with their allowed ranges.
 
-The table is the model core's (``model.c``): every parameter's default, unit, allowed range and
+The table is the model core's (``parameters.c``): every parameter's default, unit, allowed range and
 meaning, and the validation with its messages, live there once; the FMUs' variable declarations and
 documentation are generated from it, so none of them can disagree.  This module reads it.
 """

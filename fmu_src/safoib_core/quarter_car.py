@@ -58,8 +58,8 @@ constant; a regularly sampled road is rebuilt to second order).  It is linear in
 input changed by d changes the sensed road by at most d.  Where the master gives the road's derivative
 (``advance(x0, duration, slope)``), the road is linear over the step and the valve senses it itself.
 
-The model is the core in C (``model.h``: ``model.c`` validates, plans, owns the records and serialises the
-state; ``kernel.c`` steps); this class is its binding, the one the pythonfmu FMU uses, and the native FMU
+The model is the core in C (``model.h``: ``parameters.c`` holds the tables and checks, ``model.c`` plans and
+owns the records, ``state.c`` serialises the state, ``memory.c`` manages the memories; ``kernel.c`` steps); this class is its binding, the one the pythonfmu FMU uses, and the native FMU
 links the same core.
 """
 from __future__ import annotations

@@ -12,9 +12,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 #: compiled together into the core's shared library
-SOURCES = tuple(HERE / name for name in ("model.c", "kernel.c", "soe.c"))
+SOURCES = tuple(HERE / name for name in ("parameters.c", "memory.c", "model.c", "state.c", "kernel.c", "soe.c"))
 #: included by them
-HEADERS = tuple(HERE / name for name in ("model.h", "kernel.h"))
+HEADERS = tuple(HERE / name for name in ("model.h", "core.h", "kernel.h"))
 #: the core's library for each platform the pythonfmu FMU's ``binaries/`` declares (pythonfmu 0.7.0 ships
 #: linux64 and win64), all built by ``fosusp build`` and carried by the FMU
 LIBRARIES = {"linux64": HERE / "_kernel.so", "win64": HERE / "_kernel.dll"}
