@@ -204,18 +204,18 @@ def test_c_host_runs_the_fmu_and_agrees_with_fmpy(host, unzip_dir, session, host
 
 def test_c_host_logger_gets_escaped_messages_and_the_instance_survives_a_discard(host, unzip_dir, session,
                                                                                  host_environment):
-    """A NaN road input is refused with fmi2Discard; the message, formatted by the host's vsnprintf,
+    """A road input beyond 1000 m is refused with fmi2Discard; the message, formatted by the host's vsnprintf,
     shows the instance name (which holds printf directives and '#') literally; the run then carries
     on exactly as an undisturbed run (the refused step left the state unchanged)."""
     instance = "car%d%x%s%%#7"
     params = Suspension().as_dict()
     proc, data, logs, discards = run_host(host, unzip_dir, session, params, host_environment, instance=instance,
-                                          extra=["--nan-at", "3", "--nan-at", "250"], n_steps=300)
+                                          extra=["--refuse-at", "3", "--refuse-at", "250"], n_steps=300)
     assert proc.returncode == 0 and "DONE" in proc.stdout, describe(proc)
     assert discards == [3, 250]
     assert len(logs) == 2, logs
     for message in logs:
-        assert message.startswith(f"[{instance}] road input x0 = nan is not allowed"), message
+        assert message.startswith(f"[{instance}] road input x0 = 10000.0 is not allowed"), message
     _, undisturbed, _, _ = run_host(host, unzip_dir, session, params, host_environment, n_steps=300)
     for name in OUTPUTS:
         np.testing.assert_array_equal(data[name], undisturbed[name], err_msg=name)
@@ -236,7 +236,7 @@ def test_c_host_sees_a_refused_parameter_with_its_message(host, unzip_dir, sessi
 
 def test_c_host_without_logging_gets_no_messages(host, unzip_dir, session, host_environment):
     proc, _, logs, discards = run_host(host, unzip_dir, session, Suspension().as_dict(), host_environment,
-                                       extra=["--nan-at", "2", "--no-logging"], n_steps=5)
+                                       extra=["--refuse-at", "2", "--no-logging"], n_steps=5)
     assert proc.returncode == 0, describe(proc)
     assert discards == [2] and logs == []
 

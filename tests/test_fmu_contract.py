@@ -124,9 +124,10 @@ def test_results_do_not_depend_on_how_a_held_input_is_cut_into_steps(session):
     """One held value per 10 ms, stepped as 10 ms, as 10 x 1 ms and as 2 + 3 + 5 ms: same states at 10 ms.
 
     Substeps are equal in all three (0.5 ms); only floating-point rounding of the cut may differ
-    (tolerance 1e-12 of the signal scale).
+    (tolerance 1e-12 of the signal scale).  Passive: the switching valve senses the held road rebuilt over
+    the last communication step, which depends on the cut (continuously; docs/model.md says why).
     """
-    s = Suspension(mu=1.7, lambda_max=0.2, lambda_min=0.0)
+    s = Suspension(mu=1.7, lambda_max=0.2, lambda_min=0.0, control=0)
     n = 200
     held = road(np.arange(n) * 0.01 + 0.005)
     cuts = {"10ms": [0.01], "1ms": [0.001] * 10, "uneven": [0.002, 0.003, 0.005]}
@@ -192,8 +193,7 @@ def test_bad_inputs_and_steps_are_refused_and_the_instance_survives(session):
     fmu.setReal([x0], [0.01])
     fmu.doStep(0.0, 1e-3)
     before = fmu.getReal([session.vr["x1"], session.vr["x2"]])
-    cases = [(math.nan, 1e-3, "x0 = nan"), (math.inf, 1e-3, "x0 = inf"), (0.01, 0.0, "step size = 0.0"),
-             (0.01, -1e-3, "step size = -0.001")]
+    cases = [(1e4, 1e-3, "x0 = 10000.0"), (0.01, 0.0, "step size = 0.0"), (0.01, -1e-3, "step size = -0.001")]
     for value, step, words in cases:
         session.log.clear()
         fmu.setReal([x0], [value])
@@ -209,6 +209,17 @@ def test_bad_inputs_and_steps_are_refused_and_the_instance_survives(session):
         fmu.setReal([session.vr["mu"]], [1.5])
     assert any("parameter mu is fixed" in m for m in session.log)
     # fmi2Fatal: FMI forbids further calls on this instance, fmi2FreeInstance included
+
+
+@pytest.mark.parametrize("value, words", [(math.nan, "x0 = nan"), (math.inf, "x0 = inf"), (-math.inf, "x0 = -inf")])
+def test_a_non_finite_input_is_refused_when_it_is_set(session, value, words):
+    """A non-finite road input is refused by fmi2SetReal with the core's message (pythonfmu 0.7.0 reports it as
+    fmi2Fatal), so no saved state can hold it."""
+    fmu = session.instantiate(Suspension().as_dict())
+    session.log.clear()
+    with pytest.raises(Exception, match="fatal"):
+        fmu.setReal([session.vr["x0"]], [value])
+    assert any(f"road input {words} is not allowed; it must be a finite number [m]" in m for m in session.log)
 
 
 def test_corrupted_serialised_state_is_refused_with_a_message(session):

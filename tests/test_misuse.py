@@ -407,17 +407,14 @@ def test_bad_step_or_current_time_is_discarded_and_the_state_kept(host, current,
     host.free(fmu)
 
 
-def test_negative_infinite_input_is_discarded(host):
+def test_negative_infinite_input_is_refused_when_set(host):
+    """-inf is refused where it enters (fmi2SetReal; pythonfmu 0.7.0 reports it as fmi2Fatal: abandoned), with
+    the core's message."""
     fmu = host.ready()
     host.run(fmu, 5)
-    state = [host.vr[n] for n in ("x1", "x2", "v1", "v2")]
-    before = fmu.getReal(state)
     host.messages()
-    fmu.setReal([host.vr["x0"]], [-math.inf])
-    expect_discard(fmu.doStep, 5e-3, 1e-3)
+    expect_fatal(fmu.setReal, [host.vr["x0"]], [-math.inf])
     assert any("road input x0 = -inf is not allowed; it must be a finite number [m]" in m for m in host.messages())
-    assert fmu.getReal(state) == before
-    host.free(fmu)
 
 
 @pytest.mark.parametrize("x0", [1e308, -1e4, math.nextafter(MAX_ROAD_INPUT, math.inf)])
@@ -694,7 +691,7 @@ def test_reset_restores_start_values_and_logging_goes_on(host):
 
     fmu = host.ready(PARAMS_B, name=NASTY_NAME)
     host.run(fmu, 50)
-    fmu.setReal([host.vr["x0"]], [math.nan])
+    fmu.setReal([host.vr["x0"]], [1e4])
     expect_discard(fmu.doStep, 50e-3, 1e-3)            # reset also from after a refused step
     fmu.reset()
     assert fmu.getReal([host.vr["mu"], host.vr["c"], host.vr["x1"]]) == [1.7, 1500.0, 0.0]
@@ -711,7 +708,7 @@ def test_reset_restores_start_values_and_logging_goes_on(host):
 # --- log messages for printf-style hosts -------------------------------------------------------------------
 
 def _discard_paths(host, fmu):
-    fmu.setReal([host.vr["x0"]], [math.nan])
+    fmu.setReal([host.vr["x0"]], [1e4])
     expect_discard(fmu.doStep, 0.0, 1e-3)
     fmu.setReal([host.vr["x0"]], [0.0])
     expect_discard(fmu.doStep, 0.0, 1e9)

@@ -94,15 +94,15 @@ def test_native_fmu_runs_in_a_c_host_without_python_from_a_non_ascii_folder(host
 
 
 def test_native_fmu_in_the_c_host_survives_a_refused_step(host, awkward_folder, native):
-    """A NaN road input is refused at the step (fmi2Discard, message escaped for printf-style loggers:
+    """A road input beyond 1000 m is refused at the step (fmi2Discard, message escaped for printf-style loggers:
     the instance name with printf directives and '#' reaches the host as it is); the run carries on as an
     undisturbed one."""
     instance = "car%d%x%s%%#7"
     proc, data, logs, discards = run_native(host, awkward_folder, native, instance=instance, n_steps=300,
-                                            extra=["--nan-at", "3", "--no-logging"])
+                                            extra=["--refuse-at", "3", "--no-logging"])
     assert proc.returncode == 0, describe(proc)
     assert discards == [3]
-    assert len(logs) == 1 and "fmi2DoStep refused (the state is kept): " in logs[0] and "x0 = nan" in logs[0], logs
+    assert len(logs) == 1 and "fmi2DoStep refused (the state is kept): " in logs[0] and "x0 = 10000.0" in logs[0], logs
     assert f"instance={instance}:" in proc.stderr
     _, undisturbed, _, _ = run_native(host, awkward_folder, native, n_steps=300, extra=["--no-logging"])
     for name in OUTPUTS:
@@ -111,7 +111,7 @@ def test_native_fmu_in_the_c_host_survives_a_refused_step(host, awkward_folder, 
 
 def test_native_fmu_in_the_c_host_is_clean_under_valgrind(host, awkward_folder, native):
     proc, data, _, discards = run_native(host, awkward_folder, native, n_steps=300, prefix=valgrind_prefix(),
-                                         extra=["--nan-at", "5"])
+                                         extra=["--refuse-at", "5"])
     assert proc.returncode == 0 and "DONE" in proc.stdout and discards == [5], describe(proc)
     assert "==" not in proc.stderr, proc.stderr   # valgrind -q writes nothing unless it found something
 

@@ -306,7 +306,7 @@ def test_crossed_inertance_ratios_are_refused_at_initialisation(native):
     fmu.freeInstance()
 
 
-@pytest.mark.parametrize("bad", ["nan_input", "inf_input", "zero_step", "negative_step", "nan_step", "wrong_time"])
+@pytest.mark.parametrize("bad", ["input_beyond_range", "zero_step", "negative_step", "nan_step", "wrong_time"])
 def test_refused_steps_are_discards_that_keep_the_state(native, bad):
     """A refused step answers fmi2Discard with a logStatusDiscard message and changes nothing: the run
     continued after it equals an undisturbed run bit for bit."""
@@ -318,10 +318,8 @@ def test_refused_steps_are_discards_that_keep_the_state(native, bad):
     before = steps(native, fmu, 20)
     t = 20 * STEP
     x0, size, now = 0.0, STEP, t
-    if bad == "nan_input":
-        x0 = float("nan")
-    elif bad == "inf_input":
-        x0 = float("inf")
+    if bad == "input_beyond_range":
+        x0 = 1e4
     elif bad == "wrong_time":
         now = t + STEP
     else:
@@ -333,6 +331,22 @@ def test_refused_steps_are_discards_that_keep_the_state(native, bad):
     assert message.startswith("fmi2DoStep")
     after = steps(native, fmu, 20, start=t)
     assert before + after == reference
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_a_non_finite_input_is_refused_when_set(native, value):
+    """fmi2SetReal of a non-finite x0 is an fmi2Error with the core's message (logStatusError), the value not
+    taken: no saved state can hold it; fmi2SetFMUstate of a good state recovers the instance."""
+    fmu = initialised(native)
+    steps(native, fmu, 5)
+    good = fmu.getFMUstate()
+    refused(lambda: fmu.setReal([native.vr["x0"]], [value]))
+    status, category, message = fmu.recorder.last()
+    assert (status, category) == (ERROR, "logStatusError")
+    assert message.startswith("fmi2SetReal refused: road input x0 = ") and "must be a finite number" in message
+    fmu.setFMUstate(good)
+    steps(native, fmu, 5, start=5 * STEP)
     fmu.freeInstance()
 
 
@@ -385,8 +399,8 @@ def test_a_state_of_another_version_is_refused_with_a_message(native):
     assert re.fullmatch(r"\d+\.\d+\.\d+", version), version
     serialised[16:32] = b"0.0.1".ljust(16, b"\0")
     refused(lambda: fmu.deSerializeFMUstate(bytes(serialised)))
-    assert fmu.recorder.last()[2] == (f"FMU state refused: the serialised state is of model version 0.0.1 (format 1); "
-                                      f"this FMU is version {version} (format 1) and reads only its own")
+    assert fmu.recorder.last()[2] == (f"FMU state refused: the serialised state is of model version 0.0.1 (format 2); "
+                                      f"this FMU is version {version} (format 2) and reads only its own")
     fmu.freeInstance()
 
 

@@ -151,7 +151,7 @@ FOSUSP_API int fosusp_model_align_time(FosuspModel *model, double current, char 
     char shown[40], now[40];
     core_repr(current, shown, sizeof shown);
     core_repr(car->time, now, sizeof now);
-    core_say(message, size, "the step starts at current time %s s, but the FMU is at %s s (allowed: within %.3g s, a "
+    core_say(message, size, "doStep at current time %s s, but the FMU is at %s s (allowed: within %.3g s, a "
         "millionth of the last step plus 4 units in the last place)", shown, now, tolerance);
     return FOSUSP_REFUSED;
 }

@@ -16,8 +16,9 @@
  *   options:
  *     --real VR=VALUE   set a Real in initialisation mode (repeatable)
  *     --int VR=VALUE    set an Integer in initialisation mode (repeatable)
- *     --nan-at K        at step K first try to hold x0 = NaN: the FMU must answer fmi2Discard, after
- *                       which the host holds the proper value and steps again (repeatable)
+ *     --refuse-at K     at step K first try to hold x0 = 1e4 m (beyond the allowed 1000 m): the FMU must
+ *                       answer fmi2Discard, after which the host holds the proper value and steps again
+ *                       (repeatable)
  *     --no-logging      instantiate with loggingOn = fmi2False
  *     --resources-uri U fmuResourceLocation to pass (default file://UNZIP_DIR/resources)
  *     --libpython PATH  dlopen PATH with RTLD_GLOBAL before the FMU: the in-program alternative to
@@ -42,7 +43,7 @@
  *
  * Output, on stdout:  "DATA t x0_point x0_held out..." per communication point (the last point has
  *                     x0_held = nan: no step follows), all as %.17g so every double reads back exactly;
- *                     "DISCARD k" when a --nan-at step was refused; for --state-at: "STATE k size" when
+ *                     "DISCARD k" when a --refuse-at step was refused; for --state-at: "STATE k size" when
  *                     the state was saved, "REPLAY ..." lines as the DATA ones for the steps run again,
  *                     "CORRUPT index function status" for the altered state (the function that refused
  *                     it, and how); "DONE" after fmi2FreeInstance (which follows fmi2Terminate unless the
@@ -151,7 +152,7 @@ typedef fmi2Status (*fmi2DeSerializeFMUstateTYPE)(fmi2Component, const fmi2Byte[
 
 #define MAX_OUT 64
 #define MAX_SET 64
-#define MAX_NAN 16
+#define MAX_REFUSED 16
 
 static const char *status_name(fmi2Status s)
 {
@@ -225,8 +226,8 @@ typedef struct {
     fmi2GetRealTYPE get_real;
     fmi2DoStepTYPE do_step;
     fmi2ValueReference x0_vr, out_vr[MAX_OUT];
-    int n_out, n_nan, timing;
-    long nan_at[MAX_NAN], n_steps;
+    int n_out, n_refused, timing;
+    long refuse_at[MAX_REFUSED], n_steps;
     double step, amplitude, frequency;
 } Run;
 
@@ -296,7 +297,7 @@ static fmi2Status offer_altered_state(fmi2Component c, States *s, int have_index
 }
 
 /* Communication points first..n_steps, printed as tag lines.  The first pass (states given, NULL for a
-   replay) tries the --nan-at steps and saves states at states->at when that is set (>= 0). */
+   replay) tries the --refuse-at steps and saves states at states->at when that is set (>= 0). */
 static void run_steps(const Run *r, long first, const char *tag, States *states)
 {
     const double pi = 3.14159265358979323846;
@@ -319,14 +320,14 @@ static void run_steps(const Run *r, long first, const char *tag, States *states)
             save_state(r->c, states, k);
         if (k == r->n_steps)
             break;
-        for (i = 0; states != NULL && i < r->n_nan; i++) {
-            if (r->nan_at[i] == k) {
-                double bad = NAN;
+        for (i = 0; states != NULL && i < r->n_refused; i++) {
+            if (r->refuse_at[i] == k) {
+                double bad = 1e4;
                 fmi2Status s;
                 check(r->set_real(r->c, &r->x0_vr, 1, &bad), "fmi2SetReal");
                 s = r->do_step(r->c, t, r->step, fmi2True);
                 if (s != fmi2Discard) {
-                    printf("STATUS fmi2DoStep(NaN input) %s\n", status_name(s));
+                    printf("STATUS fmi2DoStep(out-of-range input) %s\n", status_name(s));
                     exit(4);
                 }
                 printf("DISCARD %ld\n", k);
@@ -355,7 +356,7 @@ int main(int argc, char **argv)
     states.at = -1;
     if (argc < 10) {
         fprintf(stderr, "usage: %s UNZIP_DIR GUID INSTANCE_NAME STEP N_STEPS AMPLITUDE FREQUENCY X0_VR OUT_VRS "
-                        "[--real VR=V] [--int VR=V] [--nan-at K] [--no-logging] [--resources-uri URI] "
+                        "[--real VR=V] [--int VR=V] [--refuse-at K] [--no-logging] [--resources-uri URI] "
                         "[--libpython PATH] [--model-identifier ID] [--timing] [--state-at K [--corrupt-byte I]]\n",
                 argv[0]);
         return 2;
@@ -381,8 +382,8 @@ int main(int argc, char **argv)
                 return 2;
             }
             n_int++;
-        } else if (strcmp(argv[i], "--nan-at") == 0 && i + 1 < argc && run.n_nan < MAX_NAN) {
-            run.nan_at[run.n_nan++] = strtol(argv[++i], NULL, 10);
+        } else if (strcmp(argv[i], "--refuse-at") == 0 && i + 1 < argc && run.n_refused < MAX_REFUSED) {
+            run.refuse_at[run.n_refused++] = strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--no-logging") == 0) {
             logging_on = fmi2False;
         } else if (strcmp(argv[i], "--resources-uri") == 0 && i + 1 < argc) {
