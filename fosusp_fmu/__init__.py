@@ -14,8 +14,9 @@ Grouped by what a user does; each group's ``__init__`` says what it holds and wh
 * :mod:`.reproduce`: the reproduction report of the reference paper, claim by claim;
 * :mod:`.cli`: the ``fosusp`` command line, one module per subcommand.
 
-Shared by every group: :mod:`.suspension` (the suspension's parameters) and :mod:`.performance` (the three
-indices' names and their RMS record).  :data:`FLOORS` stacks the groups: a module imports its own group
+Shared by every group: :mod:`.suspension` (the suspension's parameters), :mod:`.performance` (the three
+indices' names and their RMS record) and :mod:`.files` (numbers in plain notation, bounded reads, atomic
+writes).  :data:`FLOORS` stacks the groups: a module imports its own group
 and groups on lower floors only, never one beside or above it (tests/test_package_floors.py checks this,
 and that no import circle and no import of another module's private name exists).  The flat module paths
 the harness had before still import, with a DeprecationWarning (:mod:`.moved_modules`).
@@ -24,7 +25,7 @@ import sys as _sys
 
 #: the groups bottom up; each floor's groups import only from the floors below (and themselves)
 FLOORS = (
-    ("suspension", "performance", "moved_modules"),
+    ("suspension", "performance", "moved_modules", "files"),
     ("roads",),
     ("packaging", "analytical"),
     ("fmi",),

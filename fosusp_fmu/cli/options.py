@@ -19,7 +19,7 @@ from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .errors import UsageError
 from .refusals import refuse_chosen, refuse_valve_options
-from .values import count, finite, flag, positive
+from .values import WORKERS_PER_CPU, count, finite, flag, positive, workers
 
 def add_suspension_arguments(p: argparse.ArgumentParser, chosen: Sequence[str] = ()) -> None:
     """The suspension and numerics options; those in ``chosen`` (the command sets them) are not listed
@@ -51,7 +51,8 @@ def add_out(p, default: str) -> None:
 
 
 def add_workers(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--workers", type=count(1), help="worker processes for the FMU runs (default: CPUs)")
+    p.add_argument("--workers", type=workers, help=f"worker processes for the FMU runs, 1 to {WORKERS_PER_CPU} per CPU "
+                                                  f"(default: CPUs)")
 
 
 def parameters_from(args, refuse: Sequence[str] = ()) -> Tuple[Suspension, Dict[str, float]]:

@@ -1,11 +1,19 @@
 """Value checks of the command line's options, as argparse types: each refuses a bad value with a message
 naming it and what is allowed (argparse reports it as ``argument --x: ...``, exit status 2).
+
+Numbers are read by :mod:`fosusp_fmu.files.numbers`: plain ASCII decimal notation only, no value that
+overflows to infinity or underflows to 0.
 """
 from __future__ import annotations
 
 import argparse
-import math
-from typing import Callable
+import os
+from typing import Callable, Optional
+
+from ..files.numbers import decimal_integer, decimal_number
+
+WORKERS_PER_CPU = 4
+"""More worker processes than this per CPU only compete for the CPUs (and each holds an FMU): refused."""
 
 
 def flag(name: str) -> str:
@@ -15,12 +23,11 @@ def flag(name: str) -> str:
 
 def _number(text: str, positive: bool) -> float:
     try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(value) or (positive and value <= 0.0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be a finite number"
-                                         f"{' > 0' if positive else ''}")
+        value = decimal_number(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    if positive and value <= 0.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be a finite number > 0")
     return value
 
 
@@ -42,14 +49,23 @@ def finite(text: str) -> float:
     return _number(text, positive=False)
 
 
-def count(minimum: int) -> Callable[[str], int]:
-    """An integer >= ``minimum``."""
+def count(minimum: int, maximum: Optional[int] = None, why: str = "") -> Callable[[str], int]:
+    """An integer >= ``minimum`` (and <= ``maximum``, if given, for the reason ``why``)."""
     def parse(text: str) -> int:
         try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+            value = decimal_integer(text)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be an integer >= {minimum}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be an integer between {minimum} "
+                                             f"and {maximum}{why}")
         return value
     return parse
+
+
+def workers(text: str) -> int:
+    """A number of worker processes: 1 to :data:`WORKERS_PER_CPU` per CPU of this machine."""
+    cpus = os.cpu_count() or 1
+    return count(1, WORKERS_PER_CPU * cpus, f" ({WORKERS_PER_CPU} per CPU; this machine has {cpus})")(text)
