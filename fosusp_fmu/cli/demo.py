@@ -6,12 +6,12 @@ import argparse
 import time
 
 from ..suspension import Suspension
-from .errors import UsageError
 from .index_text import parameter_text, rms_change, rms_lines, rms_of
 from .options import add_json
 from .progress import run_fmu
 from .results import finish
 from .roads import ROAD_CLASSES, road_samples
+from .run_size import check_run, check_transient
 from .values import count, nonnegative, positive
 
 HELP = "class-C random-road run of the default SA-FOIB; prints RMS indices"
@@ -33,15 +33,15 @@ def run(args) -> int:
     from ..indices.valve_duty import VALVE_OUTPUTS
     from ..roads import RandomRoad
 
-    if args.transient >= args.duration:
-        raise UsageError(f"argument --transient: {args.transient} s must be shorter than the run "
-                         f"(--duration {args.duration} s)")
+    recorded = list(dict.fromkeys([*INDICES, *VALVE_OUTPUTS]))
+    check_run("--step/--duration", args.duration, args.step, len(recorded), runs=2)
+    check_transient(args.transient, args.duration, args.step)
     road = RandomRoad(road_class=args.road_class, speed=args.speed, seed=args.seed)
     samples = road_samples(road, args.step, args.duration)
     suspension = Suspension()
     start = time.perf_counter()
     results = run_fmu({"SA-FOIB": suspension, "traditional": suspension.traditional()}, samples, {},
-                      list(dict.fromkeys([*INDICES, *VALVE_OUTPUTS])), progress=not args.json)
+                      recorded, progress=not args.json)
     wall = time.perf_counter() - start
     rms = rms_of(results, args.transient)
     sa_foib = results["SA-FOIB"]

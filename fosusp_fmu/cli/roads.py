@@ -12,6 +12,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..files.reading import read_text
 from .errors import UsageError
 from .refusals import refuse_options
 from .values import count, flag, positive
@@ -27,6 +28,9 @@ ROAD_DEFAULTS = {"amplitude": 0.01, "frequency": 1.5, "road_class": "C", "speed"
                  "convention": "unit"}
 MILLIMETRE_HINT = 1.0
 """A measured profile whose elevations span more than this [m] is probably in millimetres: warned."""
+PROFILE_LIMIT = 64 << 20
+"""Largest ``--profile`` file read [bytes] (a point every centimetre of 2000 km of road, about)."""
+PROFILE_FORMAT = "a CSV of distance,elevation lines in m"
 
 
 def add_road_arguments(p: argparse.ArgumentParser) -> None:
@@ -48,6 +52,7 @@ def road_from(args):
     import numpy as np
 
     from ..roads import HarmonicRoad, MeasuredRoad, RandomRoad
+    from ..roads.road_profile import parse_profile_csv
 
     others = sorted({o for opts in ROAD_OPTIONS.values() for o in opts} - set(ROAD_OPTIONS[args.road]))
     refuse_options(args, others, f"to --road {args.road} (it takes "
@@ -60,21 +65,27 @@ def road_from(args):
         return RandomRoad(value["road_class"], value["speed"], value["convention"], value["seed"]), \
             args.duration or 20.0
     if args.profile is None:
-        raise UsageError("argument --profile: required with --road profile (a CSV of distance,elevation in m)")
+        raise UsageError(f"argument --profile: required with --road profile ({PROFILE_FORMAT})")
     try:
-        road = MeasuredRoad.from_csv(args.profile, value["speed"])
+        distance, elevation = parse_profile_csv(read_text(args.profile, PROFILE_LIMIT, PROFILE_FORMAT), args.profile)
     except OSError as exc:
         raise UsageError(f"argument --profile: cannot read {args.profile}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise UsageError(f"argument --profile: {args.profile} is not a text file (not UTF-8); give a CSV of "
-                         f"distance,elevation lines in m") from None
-    except ValueError as exc:
+    except ValueError as exc:  # InputFileError among them
         raise UsageError(f"argument --profile: {exc}") from None
+    road = MeasuredRoad(distance, elevation, value["speed"])
+    if not math.isfinite(road.duration):
+        raise UsageError(f"argument --speed: {value['speed']:g} m/s takes longer than a number can hold to drive "
+                         f"{args.profile}; give a larger speed")
     span = float(np.ptp(road.elevation))
     if span > MILLIMETRE_HINT:
         print(f"fosusp: warning: the elevations of {args.profile} span {span:g} m; the profile must be in "
               f"metres (divide millimetres by 1000)", file=sys.stderr)
-    duration = args.duration if args.duration is not None else args.step * math.floor(road.duration / args.step)
+    steps = road.duration / args.step
+    if steps < 1.0:
+        raise UsageError(f"argument --profile: {args.profile} takes {road.duration:g} s to drive at {value['speed']:g} "
+                         f"m/s, less than one step of {args.step:g} s")
+    duration = args.duration if args.duration is not None else \
+        args.step * math.floor(steps) if math.isfinite(steps) else road.duration  # too many steps: refused later
     if duration > road.duration * (1 + 1e-12):
         raise UsageError(f"argument --duration: {duration} s is longer than the profile ({road.duration:.6g} s "
                          f"at {value['speed']} m/s)")

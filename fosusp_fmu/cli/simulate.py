@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 import time
-from typing import List
+from typing import Dict, List
 
 from ..fmi.fmu_choice import process_fmu
 from .errors import UsageError
@@ -14,6 +14,7 @@ from .options import add_json, add_out, add_suspension_arguments, parameters_fro
 from .progress import run_fmu
 from .results import finish, result_folder, write_csv
 from .roads import add_road_arguments, road_from, road_samples, road_text
+from .run_size import check_run, check_transient
 from .values import nonnegative, positive
 
 HELP = "one FMU run; writes timeseries.csv/png (+ psd for random roads)"
@@ -50,13 +51,9 @@ def run(args) -> int:
 
     suspension, numerics = parameters_from(args)
     road, duration = road_from(args)
-    if args.transient >= duration:
-        raise UsageError(f"argument --transient: {args.transient} s must be shorter than the run ({duration} s)")
-    stride, columns = _output_stride(args, duration), _chosen_outputs(args)
+    columns = _chosen_outputs(args)
     outputs = [c for c in columns if c != ROAD_COLUMN]
     panels = list(INDICES) if args.outputs is None else columns  # the plot shows what was chosen
-    samples = road_samples(road, args.step, duration)
-    fmu = process_fmu()
     main = describe(suspension)
     runs = {main: suspension}
     base = None
@@ -64,6 +61,13 @@ def run(args) -> int:
         base = "traditional"
         runs[base] = suspension.traditional()
     recorded = list(dict.fromkeys([*INDICES, *VALVE_OUTPUTS, *outputs]))
+    check_run("--step/--duration", duration, args.step, len(recorded), len(runs))
+    check_transient(args.transient, duration, args.step)
+    stride = _output_stride(args, duration)
+    if args.road == "harmonic":
+        _check_resolved(road.frequency, args.step, numerics)
+    samples = road_samples(road, args.step, duration)
+    fmu = process_fmu()
     with result_folder(args) as folder:
         start = time.perf_counter()
         results = run_fmu(runs, samples, numerics, recorded, progress=not args.json)
@@ -152,11 +156,26 @@ def _chosen_outputs(args) -> List[str]:
     available = [ROAD_COLUMN, *(v.name for v in outputs(process_fmu()))]
     if args.outputs is None:
         return available
-    chosen = [name.strip() for name in args.outputs.split(",") if name.strip()]
+    chosen = args.outputs.split(",")
     unknown = [name for name in chosen if name not in available]
-    if unknown or not chosen:
-        raise UsageError(f"argument --outputs: {unknown or args.outputs!r} is not allowed; choose from {available}")
-    return list(dict.fromkeys(chosen))
+    if unknown:
+        raise UsageError(f"argument --outputs: {unknown} {'is' if len(unknown) == 1 else 'are'} not allowed; give "
+                         f"comma-separated names without spaces, from {available}")
+    repeated = sorted({name for name in chosen if chosen.count(name) > 1})
+    if repeated:
+        raise UsageError(f"argument --outputs: {repeated} given more than once; name each column once")
+    return chosen
+
+
+def _check_resolved(frequency: float, step: float, numerics: Dict[str, float]) -> None:
+    """Exit 2 for a harmonic road above the frequency the steps resolve (the bound ``sweep`` refuses above)."""
+    from ..studies.sweeps import DEFAULT_INTERNAL_STEP, UnresolvedFrequencyError, check_resolved
+
+    try:
+        check_resolved([frequency], step, float(numerics.get("internal_step", DEFAULT_INTERNAL_STEP)))
+    except UnresolvedFrequencyError as exc:
+        raise UsageError(f"argument --frequency: {exc}; lower --frequency, or shorten --step or --internal-step") \
+            from None
 
 
 def _psd_unit(index: str) -> str:

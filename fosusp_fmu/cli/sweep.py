@@ -4,6 +4,7 @@ share their options and their body, so they share this module."""
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from typing import TYPE_CHECKING, Callable, Dict, Tuple
@@ -12,6 +13,7 @@ from .errors import UsageError
 from .index_text import GAIN_UNITS, INDEX_SHORT, describe, parameter_text
 from .options import add_json, add_out, add_suspension_arguments, add_workers, parameters_from
 from .results import finish, result_folder, write_csv
+from .run_size import check_run
 from .values import count, positive
 
 if TYPE_CHECKING:
@@ -21,6 +23,8 @@ SWEEP_HELP = "steady-state gains over a frequency range, with resonance peaks"
 COMPARE_HELP = "averaging solution beside the FMU steady state over a frequency range"
 DENSE_POINTS = 400
 """Frequencies of the closed-form curves (traditional FRF, averaging method) drawn over a sweep."""
+MAX_POINTS = 10_000
+"""Most frequencies a sweep takes (each is an FMU run of at least 6 s simulated time)."""
 
 
 def arguments(name: str) -> Callable[[argparse.ArgumentParser], None]:
@@ -29,7 +33,8 @@ def arguments(name: str) -> Callable[[argparse.ArgumentParser], None]:
         add_suspension_arguments(p)
         p.add_argument("--fmin", type=positive, default=0.5, help="lowest frequency [Hz] (default 0.5)")
         p.add_argument("--fmax", type=positive, default=20.0, help="highest frequency [Hz] (default 20)")
-        p.add_argument("--points", type=count(2), default=40, help="log-spaced frequencies (default 40)")
+        p.add_argument("--points", type=count(2, MAX_POINTS, " (each is an FMU run)"), default=40,
+                       help=f"log-spaced frequencies, 2 to {MAX_POINTS} (default 40)")
         p.add_argument("--amplitude", type=positive, default=0.01, help="road amplitude [m] (default 0.01)")
         p.add_argument("--step", type=positive, default=5e-4, help="communication step [s] (default 5e-4)")
         p.add_argument("--skip-unresolved", action="store_true",
@@ -56,7 +61,9 @@ def run(args, compare: bool = False) -> int:
     from ..studies.sweeps import compare_averaging, frequency_sweep
 
     suspension, numerics = parameters_from(args)
-    frequencies = _resolved(args, _frequencies(args), numerics)
+    frequencies = _frequencies(args)
+    _check_size(args, frequencies)
+    frequencies = _resolved(args, frequencies, numerics)
     name = "compare" if compare else "sweep"
     main = describe(suspension)
     traditional = linear_gains(suspension.traditional(), frequencies)
@@ -134,6 +141,17 @@ def _frequencies(args) -> "np.ndarray":
     if not args.fmin < args.fmax:
         raise UsageError(f"argument --fmax: {args.fmax} Hz must exceed --fmin {args.fmin} Hz")
     return np.geomspace(args.fmin, args.fmax, args.points)
+
+
+def _check_size(args, frequencies: "np.ndarray") -> None:
+    """Exit 2 if the longest run (at the lowest frequency), held by every worker at once, would not fit in
+    memory (see :mod:`.run_size`)."""
+    from ..indices import INDICES
+    from ..studies.sweeps import harmonic_duration
+
+    workers = min(args.workers or os.cpu_count() or 1, len(frequencies))
+    check_run("--fmin/--step", harmonic_duration(args.fmin, args.step), args.step, len(INDICES), workers,
+              what=f"the run at --fmin {args.fmin:g} Hz")
 
 
 def _resolved(args, frequencies: "np.ndarray", numerics: Dict[str, float]) -> "np.ndarray":

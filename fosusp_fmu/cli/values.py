@@ -1,7 +1,7 @@
 """Value checks of the command line's options, as argparse types: each refuses a bad value with a message
 naming it and what is allowed (argparse reports it as ``argument --x: ...``, exit status 2).
 
-Numbers are read by :mod:`fosusp_fmu.files.numbers`: plain ASCII decimal notation only, no value that
+Numbers are read by :mod:`fosusp_fmu.files.plain_numbers`: plain ASCII decimal notation only, no value that
 overflows to infinity or underflows to 0.
 """
 from __future__ import annotations
@@ -10,7 +10,7 @@ import argparse
 import os
 from typing import Callable, Optional
 
-from ..files.numbers import decimal_integer, decimal_number
+from ..files.plain_numbers import decimal_integer, decimal_number
 
 WORKERS_PER_CPU = 4
 """More worker processes than this per CPU only compete for the CPUs (and each holds an FMU): refused."""

@@ -1,8 +1,8 @@
 """Build, validate and locate the road FMU ``ISO8608Road.fmu``.
 
 The FMU's script is ``fmu_src/road/iso8608_road.py``; the road code it runs is the harness's
-:mod:`fosusp_fmu.roads.iso8608_ou` (random road) and :mod:`fosusp_fmu.roads.road_profile` (measured profile), copied byte for byte into
-the FMU's resources, so the FMU and the harness share one implementation (``fmu_src/fmi_description.py``,
+:mod:`fosusp_fmu.roads.iso8608_ou` (random road) and :mod:`fosusp_fmu.roads.road_profile` (measured profile, with the number
+parser it uses, :mod:`fosusp_fmu.files.plain_numbers`), copied byte for byte into the FMU's resources, so the FMU and the harness share one implementation (``fmu_src/fmi_description.py``,
 its model-description helpers, is packed too).  Optionally a measured profile CSV is packed as
 ``resources/profile.csv`` (the FMU's parameter ``road = "profile"`` then drives it).  A digest of the
 packed files is written beside the FMU, so :func:`ensure_road_fmu` rebuilds exactly when the FMU is
@@ -21,7 +21,7 @@ from ..roads.road_profile import read_profile_csv
 ROAD_SCRIPT = ROOT / "fmu_src" / "road" / "iso8608_road.py"
 ROADS = Path(__file__).resolve().parents[1] / "roads"
 PACKED_MODULES = (ROADS / "iso8608_ou.py", ROADS / "road_profile.py",
-                  ROOT / "fmu_src" / "fmi_description.py")
+                  ROADS.parent / "files" / "plain_numbers.py", ROOT / "fmu_src" / "fmi_description.py")
 """The modules the FMU's script imports, packed beside it."""
 PROFILE_FILE = "profile.csv"
 ROAD_FMU_NAME = "ISO8608Road.fmu"

@@ -2,7 +2,7 @@
 
 Imported by the harness (:class:`fosusp_fmu.roads.MeasuredRoad`) and packed unchanged into a road FMU
 built with a profile, so both read and interpolate a profile with the same code; it imports only the
-standard library and numpy for that reason.
+standard library, numpy and :mod:`fosusp_fmu.files.plain_numbers` (packed beside it) for that reason.
 
 The car starts at the first point d0 and is at distance d0 + u t at time t; between profile points
 the elevation is interpolated linearly.  Elevations are used as given.
@@ -10,47 +10,60 @@ the elevation is interpolated linearly.  Elevations are used as given.
 from __future__ import annotations
 
 import csv
-import math
+import io
 from pathlib import Path
-from typing import Tuple
+from typing import Iterable, Tuple
 
 import numpy as np
 
+try:
+    from ..files.plain_numbers import NOTATION, decimal_number
+except ImportError:  # packed in the road FMU, beside this module
+    from plain_numbers import NOTATION, decimal_number
+
 
 def read_profile_csv(path: str | Path) -> Tuple[np.ndarray, np.ndarray]:
-    """(distance, elevation) [m] of a profile CSV file, checked.
-
-    Format: one point per line, ``distance,elevation`` in metres, comma separated, distance strictly
-    increasing; an optional header line (any non-numeric first line, e.g. ``distance_m,elevation_m``)
-    and blank lines are allowed; at least 2 points.  Anything else raises ValueError naming the file,
-    the line number and what is allowed.
-    """
+    """(distance, elevation) [m] of a profile CSV file, checked (format: :func:`parse_profile_csv`)."""
     path = Path(path)
-    allowed = "each line must be 'distance,elevation' with two finite numbers in metres"
-    points: list[tuple[float, ...]] = []
     with path.open(newline="") as handle:
-        for number, row in enumerate(csv.reader(handle), start=1):
-            if not row or all(not cell.strip() for cell in row):
-                continue
-            try:
-                point = tuple(float(cell) for cell in row)
-            except ValueError:
-                if number == 1:
-                    continue  # header
-                raise ValueError(f"{path}, line {number}: non-numeric value in {','.join(row)!r}; "
-                                 f"{allowed} (only line 1 may be a header)") from None
-            if len(point) != 2:
-                raise ValueError(f"{path}, line {number}: {len(point)} field(s) in {','.join(row)!r}; {allowed}")
-            if not all(math.isfinite(v) for v in point):
-                raise ValueError(f"{path}, line {number}: non-finite value in {','.join(row)!r}; {allowed}")
-            if points and point[0] <= points[-1][0]:
-                raise ValueError(f"{path}, line {number}: distance {point[0]!r} does not exceed the previous "
-                                 f"{points[-1][0]!r}; distances must be strictly increasing")
-            points.append(point)
+        return parse_profile_csv(handle, path)
+
+
+def parse_profile_csv(lines: Iterable[str] | str, source: str | Path) -> Tuple[np.ndarray, np.ndarray]:
+    """(distance, elevation) [m] of the profile CSV ``lines`` (a text, or its lines) read from ``source``.
+
+    Format: one point per line, ``distance,elevation`` in metres, comma separated, each a number in plain
+    ASCII decimal notation, distance strictly increasing; an optional header line (any non-numeric first
+    line, e.g. ``distance_m,elevation_m``) and blank lines are allowed; at least 2 points.  Anything else
+    raises ValueError naming ``source``, the line number and what is allowed.
+    """
+    if isinstance(lines, str):
+        lines = io.StringIO(lines, newline="")
+    allowed = f"each line must be 'distance,elevation' with two numbers in metres in {NOTATION}"
+    points: list[tuple[float, ...]] = []
+    for number, row in enumerate(csv.reader(lines), start=1):
+        if not row or all(not cell.strip() for cell in row):
+            continue
+        try:
+            point = tuple(decimal_number(cell.strip()) for cell in row)
+        except ValueError as exc:
+            if number == 1:
+                continue  # header
+            raise ValueError(f"{source}, line {number}: {exc} in {','.join(row)!r}; {allowed} (only line 1 "
+                             f"may be a header)") from None
+        if len(point) != 2:
+            raise ValueError(f"{source}, line {number}: {len(point)} field(s) in {','.join(row)!r}; {allowed}")
+        if points and point[0] <= points[-1][0]:
+            raise ValueError(f"{source}, line {number}: distance {point[0]!r} does not exceed the previous "
+                             f"{points[-1][0]!r}; distances must be strictly increasing")
+        points.append(point)
     if len(points) < 2:
-        raise ValueError(f"{path}: {len(points)} data point(s); a profile needs at least 2 lines of "
+        raise ValueError(f"{source}: {len(points)} data point(s); a profile needs at least 2 lines of "
                          f"'distance,elevation'")
     data = np.array(points)
+    if not np.isfinite(data[-1, 0] - data[0, 0]):
+        raise ValueError(f"{source}: the distances span {data[0, 0]!r} to {data[-1, 0]!r} m, more than a "
+                         f"number can hold; {allowed}")
     return data[:, 0], data[:, 1]
 
 

@@ -64,7 +64,7 @@ def resolved_frequency(step: float, internal_step: float = DEFAULT_INTERNAL_STEP
     the bound is min(:data:`SUBSTEP_RESOLUTION` / h, :data:`HOLD_RESOLUTION` / ``step``): 70 Hz at the
     defaults (0.5 ms both).  Both constants were measured (README, "What a sweep resolves").
     """
-    substep = step / math.ceil(step / internal_step - 1e-9)
+    substep = step / max(1, math.ceil(step / internal_step - 1e-9))
     return min(SUBSTEP_RESOLUTION / substep, HOLD_RESOLUTION / step)
 
 
@@ -99,12 +99,17 @@ def _steady_state(result: Result, frequency: float, amplitude: float, periods: i
     return SteadyState(frequency, first, peak)
 
 
+def harmonic_duration(frequency: float, step: float = HARMONIC_STEP) -> float:
+    """Simulated time [s] of the run at ``frequency``: the start-up time and the measured periods, in whole steps."""
+    steps = (settle_time(frequency) + measured_periods(frequency) / frequency) / step
+    return step * math.ceil(steps - 1e-9) if math.isfinite(steps) else math.inf  # a size the caller refuses
+
+
 def harmonic_task(suspension: Suspension, frequency: float, amplitude: float = 0.01,
                   step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None) -> Task:
     """The FMU run that measures the steady state at ``frequency`` (reduced to a :class:`SteadyState`)."""
     periods = measured_periods(frequency)
-    duration = settle_time(frequency) + periods / frequency
-    duration = step * math.ceil(duration / step - 1e-9)
+    duration = harmonic_duration(frequency, step)
     return Task(suspension, HarmonicRoad(amplitude, frequency), step, duration, dict(numerics or {}),
                 outputs=INDICES, reduce=partial(_steady_state, frequency=frequency, amplitude=amplitude,
                                                 periods=periods))
