@@ -8,7 +8,6 @@ kept); 1 for an unexpected error, a bug (one line; ``fosusp --debug`` shows the 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import signal
 import sys
@@ -16,6 +15,7 @@ import traceback
 from pathlib import Path
 from typing import Callable
 
+from ..files.reading import load_json, read_text
 from ..fmi.interrupts import GUARD, Interrupted
 
 
@@ -74,8 +74,11 @@ def _interrupted_message(args, exc: KeyboardInterrupt) -> str:
     kept = "nothing written"
     checkpoint = getattr(args, "checkpoint", None)
     if checkpoint is not None and Path(checkpoint).is_file():
+        from ..design.optimisation import CHECKPOINT_LIMIT  # imported already by a run that has a checkpoint
+
         try:
-            finished = f"{int(json.loads(Path(checkpoint).read_text())['generations'])} finished generation(s)"
+            state = load_json(read_text(checkpoint, CHECKPOINT_LIMIT, "a checkpoint"), checkpoint)
+            finished = f"{int(state['generations'])} finished generation(s)"
         except (OSError, ValueError, KeyError, TypeError):
             finished = "what it held before"
         kept = f"no results written; the checkpoint {checkpoint} keeps {finished} (run again to resume)"

@@ -4,6 +4,7 @@ from; writes the optimum, the population, Table 4 (``--method ga``) and every in
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -13,6 +14,7 @@ from .options import add_json, add_out, add_suspension_arguments, add_workers, p
 from .refusals import refuse_options
 from .results import check_out, finish, result_folder, writable
 from .roads import CONVENTIONS, ROAD_CLASSES
+from .run_size import check_run, check_transient
 from .values import count, nonnegative, positive
 
 HELP = "GA on J or NSGA-II (Pareto) design of c, lambda_max, lambda_min, mu"
@@ -53,18 +55,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     _check_engine_options(args)
+    _check_checkpoint_place(args)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.algorithms.soo.nonconvex.ga import GA
 
     from ..studies.batch import Task, run_task
     from ..design.problem import PaperDesignProblem, ParetoDesignProblem, Scenario
-    from ..indices import run_indices
+    from ..indices import INDICES, run_indices
     from ..design.optimisation import CheckpointError, check_checkpoint, load_checkpoint, optimise, recorded_reference
     from ..design.report import rms_table, rms_table_markdown, save_result, table4_suspensions
+    from ..fmi.session import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES
     from ..roads import RandomRoad
 
-    if not 0.0 <= args.transient < args.duration:
-        raise UsageError(f"argument --transient: {args.transient} s must lie in [0, --duration = {args.duration} s)")
+    workers = 1 if args.scheduler is not None else args.workers or os.cpu_count() or 1  # a cluster's: unknown here
+    check_run("--step/--duration", args.duration, args.step, len(INDICES), workers, what="each design's run")
+    check_run("--step/--duration", args.duration, args.step, len(OUTPUT_NAMES + INTEGER_OUTPUT_NAMES), 1,
+              what="the first design's full run")
+    check_transient(args.transient, args.duration, args.step)
     baseline, numerics = parameters_from(args, refuse=DESIGN_OPTIONS)
     scenario = Scenario(RandomRoad(args.road_class, args.speed, args.convention, args.road_seed), args.step,
                         args.duration, args.transient, numerics, objective=args.objective)
@@ -136,6 +143,17 @@ def run(args) -> int:
     lines += ["every index of the first design above (one full run):", *best_indices.lines()]
     lines.append(f"wrote {', '.join(summary['files'])} to {folder.final}")
     return finish(args, summary, "\n".join(lines))
+
+
+def _check_checkpoint_place(args) -> None:
+    """Exit 2, before anything runs, for a checkpoint the result would replace or could not be moved over:
+    the ``--out`` folder itself or a file inside it (the result replaces that folder as a whole)."""
+    if args.checkpoint is None:
+        return
+    checkpoint, out = Path(os.path.realpath(args.checkpoint)), Path(os.path.realpath(args.out))
+    if checkpoint == out or out in checkpoint.parents:
+        raise UsageError(f"argument --checkpoint: {args.checkpoint} lies inside --out {args.out}, which the result "
+                         f"replaces as a whole; keep the checkpoint outside it (beside it, say)")
 
 
 def _check_engine_options(args) -> None:

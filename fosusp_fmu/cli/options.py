@@ -15,11 +15,16 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any, Dict, Sequence, Tuple
 
+from ..files.reading import InputFileError, load_json, read_text
 from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .errors import UsageError
 from .refusals import refuse_chosen, refuse_valve_options
 from .values import WORKERS_PER_CPU, count, finite, flag, positive, workers
+
+PARAMS_LIMIT = 1 << 20
+"""Largest ``--params`` file read [bytes] (a template of every parameter is about 3 KiB)."""
+
 
 def add_suspension_arguments(p: argparse.ArgumentParser, chosen: Sequence[str] = ()) -> None:
     """The suspension and numerics options; those in ``chosen`` (the command sets them) are not listed
@@ -86,16 +91,16 @@ def _load_parameter_file(path: Path) -> Dict[str, Any]:
 
     kind = "TOML" if path.suffix.lower() == ".toml" else "JSON"
     try:
-        text = path.read_text()
+        text = read_text(path, PARAMS_LIMIT, "a TOML or JSON file of parameter = value")
+        data = tomllib.loads(text) if kind == "TOML" else load_json(text, path)
     except OSError as exc:
         raise UsageError(f"argument --params: cannot read {path}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise UsageError(f"argument --params: {path} is not a text file (not UTF-8); give a TOML or JSON "
-                         f"file of parameter = value") from None
-    try:
-        data = tomllib.loads(text) if kind == "TOML" else json.loads(text)
+    except InputFileError as exc:
+        raise UsageError(f"argument --params: {exc}") from None
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise UsageError(f"argument --params: {path} is not valid {kind}: {exc}") from None
+    except RecursionError:  # TOML arrays nested thousands deep
+        raise UsageError(f"argument --params: {path} nests arrays or tables too deep for a parameter file") from None
     if not isinstance(data, dict):
         raise UsageError(f"argument --params: {path} must hold a table/object of parameter = value")
     declared = {v.name: v for v in parameters(process_fmu())}

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 from typing import Dict, List
 
+from ..files.writing import write_atomic
 from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .errors import UsageError
@@ -32,7 +33,7 @@ def run(args) -> int:
         for v in table:
             lines += [f"# {v.meaning} [{v.unit or '-'}]; allowed: {v.allowed}", f"{v.name} = {_toml_value(v)}", ""]
         try:
-            args.toml.write_text("\n".join(lines))
+            write_atomic(args.toml, "\n".join(lines))
         except OSError as exc:
             raise UsageError(f"argument --toml: cannot write {args.toml}: {exc.strerror}") from None
     rows = [{"name": v.name, "unit": v.unit, "default": v.start, "allowed": v.allowed, "meaning": v.meaning}

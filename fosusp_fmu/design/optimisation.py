@@ -39,7 +39,6 @@ import copy
 import json
 import logging
 import math
-import os
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -57,6 +56,8 @@ from tqdm import tqdm
 
 from .problem import DESIGN_VARIABLES, SuspensionDesignProblem
 from .evaluation import Engine, LocalEngine, evaluate
+from ..files.reading import InputFileError, load_json, read_bytes
+from ..files.writing import write_atomic
 from ..indices import INDICES, IndexRMS
 from ..suspension import Suspension
 
@@ -65,6 +66,9 @@ logger = logging.getLogger(__name__)
 CHECKPOINT_SCHEMA = "fosusp-optimisation-checkpoint"
 CHECKPOINT_VERSION = 2
 """Version of the checkpoint layout; 1 was a pickle, which is no longer read."""
+CHECKPOINT_LIMIT = 256 << 20
+"""Largest checkpoint file read [bytes] (measured: about 0.6 KiB per member of the population and 0.2 KiB
+per generation)."""
 
 
 @dataclass(frozen=True)
@@ -240,24 +244,23 @@ def checkpoint_state(algorithm: Algorithm, settings: Dict[str, Any], history: Li
 
 
 def save_checkpoint(path: Union[str, Path], state: Dict[str, Any]) -> None:
-    """Write ``state`` as JSON to ``path`` atomically (a crash mid-write leaves the previous checkpoint)."""
+    """Write ``state`` as JSON to ``path`` atomically (a crash mid-write leaves the previous checkpoint; a
+    symbolic link is kept and its target written: :func:`fosusp_fmu.files.writing.write_atomic`)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    try:
-        tmp.write_text(json.dumps(state, allow_nan=True) + "\n")  # NaN/inf objectives round-trip exactly
-        os.replace(tmp, path)
-    except BaseException:  # Ctrl-C or a full disk mid-write: the previous checkpoint stays, no stray file
-        tmp.unlink(missing_ok=True)
-        raise
+    write_atomic(path, json.dumps(state, allow_nan=True) + "\n")  # NaN/inf objectives round-trip exactly
 
 
 def load_checkpoint(path: Union[str, Path]) -> Dict[str, Any]:
-    """The state saved by :func:`save_checkpoint`; :class:`CheckpointError` unless it is one of this version."""
+    """The state saved by :func:`save_checkpoint`; :class:`CheckpointError` unless it is one of this version
+    (read with the limits of :mod:`fosusp_fmu.files.reading`: a regular file of at most
+    :data:`CHECKPOINT_LIMIT` bytes, nested at most :data:`~fosusp_fmu.files.reading.MAX_JSON_DEPTH` deep)."""
     try:
-        state = json.loads(Path(path).read_text())
+        state = load_json(read_bytes(path, CHECKPOINT_LIMIT, "a checkpoint").decode("utf-8"), path)
     except OSError as exc:
         raise CheckpointError(f"cannot read {path}: {exc.strerror}") from None
+    except InputFileError as exc:
+        raise CheckpointError(str(exc)) from None
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise CheckpointError(f"{path} is not a fosusp checkpoint (not JSON: {exc})") from None
     if not isinstance(state, dict) or state.get("schema") != CHECKPOINT_SCHEMA:
@@ -269,6 +272,22 @@ def load_checkpoint(path: Union[str, Path]) -> Dict[str, Any]:
     if missing:
         raise CheckpointError(f"{path} is a corrupt checkpoint: missing {missing}")
     return state
+
+
+def check_failures(state: Dict[str, Any], path: Union[str, Path]) -> None:
+    """Refuse (:class:`CheckpointError`) a checkpoint whose ``failures`` is not a list of failed evaluations
+    as many as its history counts (``{}`` or ``[]`` where generations failed is a corrupt or edited file)."""
+    history, failures = state["history"], state["failures"]
+    if not (isinstance(history, list) and all(isinstance(r, dict) for r in history)):
+        raise CheckpointError(f"{path} is a corrupt checkpoint (its history is not a list of generations)")
+    if not (isinstance(failures, list) and all(isinstance(f, dict) for f in failures)):
+        raise CheckpointError(f"{path} is a corrupt checkpoint (its failures, {failures!r:.40}, are not a list of "
+                              f"failed evaluations)")
+    counted = [r.get("failed") for r in history]
+    if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 0 for n in counted) \
+            or sum(counted) != len(failures):
+        raise CheckpointError(f"{path} is a corrupt checkpoint (its history counts {counted!r:.60} failed "
+                              f"evaluation(s) per generation, its list of failures holds {len(failures)})")
 
 
 def check_designs(state: Dict[str, Any], path: Union[str, Path], bounds: Mapping[str, Tuple[float, float]]) -> None:
@@ -333,6 +352,7 @@ def check_checkpoint(state: Dict[str, Any], path: Union[str, Path], problem: Sus
         shown = "; ".join(differences[:6]) + (f"; and {len(differences) - 6} more" if len(differences) > 6 else "")
         raise CheckpointError(f"{path} was written for another run ({shown}); use another checkpoint file or "
                               f"the settings it was written with")
+    check_failures(state, path)
     check_designs(state, path, dict(zip(DESIGN_VARIABLES, zip(problem.xl, problem.xu))))
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, Union
 
 MAX_JSON_DEPTH = 64
-"""Deepest nesting of arrays and objects a JSON input may have (a checkpoint nests 6 deep)."""
+"""Deepest nesting of arrays and objects a JSON input may have (a checkpoint nests 7 deep)."""
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
 _STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)

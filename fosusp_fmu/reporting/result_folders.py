@@ -14,6 +14,9 @@ anything else never, so a mistyped ``--out`` cannot delete someone's folder and 
 """
 from __future__ import annotations
 
+import errno
+import glob
+import hashlib
 import json
 import os
 import re
@@ -24,9 +27,17 @@ import time
 from pathlib import Path
 from typing import Any, Dict, List, Optional
 
+from ..files.reading import load_json, read_text
 from ..fmi.interrupts import GUARD, STOP_SIGNALS
 
 SUMMARY = "summary.json"
+FULL = (errno.ENOSPC, errno.EFBIG, errno.EDQUOT)
+"""Errors of a file system that cannot take more: reported naming the result's file, not the hidden one."""
+SUMMARY_LIMIT = 16 << 20
+"""Largest ``summary.json`` read to learn which command wrote a folder [bytes]."""
+LONG_NAME = 64
+"""A destination whose name is longer than this [bytes] gets hidden folders named by a digest of it (a
+hidden folder's name adds about 30 bytes, and a name may have 255 at most)."""
 
 
 class OutputFolderError(ValueError):
@@ -39,7 +50,13 @@ def check_destination(final: Path, command: Optional[str] = None, force: bool = 
     With ``command``, a previous result of another command (or one whose summary cannot be read) is
     refused too, unless ``force``.
     """
-    if final.resolve() == Path.cwd().resolve() or final.resolve() == Path(final.resolve().anchor):
+    try:
+        os.stat(final)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise OutputFolderError(f"{final} cannot be reached: {exc.strerror} (a loop of symbolic links)") from None
+    where = Path(os.path.realpath(final))  # never raises, not even inside a loop of symbolic links
+    if where == Path(os.path.realpath(Path.cwd())) or where == Path(where.anchor):
         raise OutputFolderError(f"{final} is the current or the root folder; name a folder of its own for the result")
     if final.is_symlink() or (final.exists() and not final.is_dir()):
         raise OutputFolderError(f"{final} exists and is not a folder")
@@ -51,8 +68,8 @@ def check_destination(final: Path, command: Optional[str] = None, force: bool = 
     if command is None or force:
         return
     try:
-        previous = json.loads((final / SUMMARY).read_text()).get("command")
-    except (OSError, UnicodeDecodeError, ValueError, AttributeError):
+        previous = load_json(read_text(final / SUMMARY, SUMMARY_LIMIT, "a result summary"), final / SUMMARY)["command"]
+    except (OSError, ValueError, KeyError, TypeError):  # unreadable, too large, not JSON, not an object
         previous = None
     if previous != command:
         held = f"the result of 'fosusp {previous}'" if isinstance(previous, str) else "a result of unknown origin"
@@ -61,6 +78,15 @@ def check_destination(final: Path, command: Optional[str] = None, force: bool = 
 
 
 _HIDDEN = re.compile(r"\.(?P<name>.+)\.(?:partial|old)-(?:(?P<pid>\d+)-)?[^/]*")
+
+
+def hidden_stem(final: Path) -> str:
+    """The name of ``final`` as its hidden folders carry it: the name itself, or for a name longer than
+    :data:`LONG_NAME` bytes ``fosusp-`` and 16 hex digits of its SHA-256 (so any valid name works)."""
+    name = final.name
+    if len(os.fsencode(name)) <= LONG_NAME:
+        return name
+    return "fosusp-" + hashlib.sha256(os.fsencode(name)).hexdigest()[:16]
 
 
 def _alive(pid: int) -> bool:
@@ -80,9 +106,10 @@ def remove_leftovers(final: Path, started: float) -> List[Path]:
     older than ``started`` (a time stamp).  Returns what was removed.
     """
     removed = []
-    for path in final.parent.glob(f".{final.name}.*-*"):
+    stem = hidden_stem(final)
+    for path in final.parent.glob(f".{glob.escape(stem)}.*-*"):
         match = _HIDDEN.fullmatch(path.name)
-        if match is None or match["name"] != final.name or not path.is_dir() or path.is_symlink():
+        if match is None or match["name"] != stem or not path.is_dir() or path.is_symlink():
             continue
         pid = match["pid"]
         stale = not _alive(int(pid)) if pid is not None else path.stat().st_mtime < started
@@ -109,7 +136,7 @@ class ResultFolder:
         try:
             self.final.parent.mkdir(parents=True, exist_ok=True)
             self.removed = remove_leftovers(self.final, started)
-            self.work = Path(tempfile.mkdtemp(prefix=f".{self.final.name}.partial-{os.getpid()}-",
+            self.work = Path(tempfile.mkdtemp(prefix=f".{hidden_stem(self.final)}.partial-{os.getpid()}-",
                                               dir=self.final.parent))
             umask = os.umask(0o022)
             os.umask(umask)
@@ -139,7 +166,8 @@ class ResultFolder:
             check_destination(self.final, self.command, self.force)
             old: Optional[Path] = None
             if self.final.exists():
-                old = Path(tempfile.mkdtemp(prefix=f".{self.final.name}.old-{os.getpid()}-", dir=self.final.parent))
+                old = Path(tempfile.mkdtemp(prefix=f".{hidden_stem(self.final)}.old-{os.getpid()}-",
+                                            dir=self.final.parent))
                 os.replace(self.final, old / "result")
             os.replace(self.work, self.final)
             self.committed = True
@@ -166,5 +194,14 @@ class ResultFolder:
     def __enter__(self) -> "ResultFolder":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, kind, exc, traceback) -> None:
         self.discard()
+        if isinstance(exc, OSError) and exc.errno in FULL:
+            raise OSError(exc.errno, exc.strerror, str(self._shown(exc.filename))) from None
+
+    def _shown(self, filename) -> Path:
+        """The file a user knows for ``filename`` (in the hidden folder, or unnamed): under ``final``."""
+        try:
+            return self.final / Path(filename).relative_to(self.work)
+        except (TypeError, ValueError):  # no file named, or one outside the hidden folder
+            return Path(filename) if filename is not None else self.final

@@ -17,9 +17,9 @@ from typing import Iterable, Tuple
 import numpy as np
 
 try:
-    from ..files.plain_numbers import NOTATION, decimal_number
+    from ..files.plain_numbers import decimal_number
 except ImportError:  # packed in the road FMU, beside this module
-    from plain_numbers import NOTATION, decimal_number
+    from plain_numbers import decimal_number
 
 
 def read_profile_csv(path: str | Path) -> Tuple[np.ndarray, np.ndarray]:
@@ -39,7 +39,7 @@ def parse_profile_csv(lines: Iterable[str] | str, source: str | Path) -> Tuple[n
     """
     if isinstance(lines, str):
         lines = io.StringIO(lines, newline="")
-    allowed = f"each line must be 'distance,elevation' with two numbers in metres in {NOTATION}"
+    allowed = "each line must be 'distance,elevation', two numbers in metres"
     points: list[tuple[float, ...]] = []
     for number, row in enumerate(csv.reader(lines), start=1):
         if not row or all(not cell.strip() for cell in row):
@@ -49,7 +49,7 @@ def parse_profile_csv(lines: Iterable[str] | str, source: str | Path) -> Tuple[n
         except ValueError as exc:
             if number == 1:
                 continue  # header
-            raise ValueError(f"{source}, line {number}: {exc} in {','.join(row)!r}; {allowed} (only line 1 "
+            raise ValueError(f"{source}, line {number}: {exc}, in {','.join(row)!r}; {allowed} (only line 1 "
                              f"may be a header)") from None
         if len(point) != 2:
             raise ValueError(f"{source}, line {number}: {len(point)} field(s) in {','.join(row)!r}; {allowed}")
