@@ -172,7 +172,7 @@ def test_killing_a_parallel_run_leaves_no_worker_behind(tmp_path):
 def test_the_harness_runs_the_native_fmu_unless_told_otherwise(monkeypatch, tmp_path):
     """FOSUSP_FMU: unset or 'native' the native FMU, 'pythonfmu' the pythonfmu FMU, a path that file; anything
     else is refused naming the value and what is allowed."""
-    from fosusp_fmu.fmi.fmu_choice import chosen_fmu
+    from fosusp_fmu.fmi.fmu_choice import FmuChoiceError, chosen_fmu
     from fosusp_fmu.packaging.native_fmu import NATIVE_FMU_NAME
 
     monkeypatch.delenv("FOSUSP_FMU", raising=False)
@@ -185,7 +185,7 @@ def test_the_harness_runs_the_native_fmu_unless_told_otherwise(monkeypatch, tmp_
     monkeypatch.setenv("FOSUSP_FMU", str(pinned))
     assert chosen_fmu() == pinned
     monkeypatch.setenv("FOSUSP_FMU", "pythonfmu2")
-    with pytest.raises(FileNotFoundError, match="FOSUSP_FMU = 'pythonfmu2' is neither 'native', 'pythonfmu' nor"):
+    with pytest.raises(FmuChoiceError, match="FOSUSP_FMU = 'pythonfmu2' is neither 'native', 'pythonfmu' nor"):
         chosen_fmu()
 
 

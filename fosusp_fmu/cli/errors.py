@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..files.reading import load_json, read_text
+from ..fmi.fmu_choice import FmuChoiceError
 from ..fmi.interrupts import GUARD, Interrupted
 
 
@@ -36,7 +37,7 @@ def exit_status(parse: Callable[[], argparse.Namespace]) -> int:
             args = parse()
             try:
                 status = args.func(args)
-            except UsageError as exc:
+            except (UsageError, FmuChoiceError) as exc:
                 return _error(str(exc))
             except _fmu_errors() as exc:
                 return _error(f"the FMU refused the run: {exc}")

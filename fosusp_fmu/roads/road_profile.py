@@ -60,10 +60,11 @@ def parse_profile_csv(lines: Iterable[str] | str, source: str | Path) -> Tuple[n
     if len(points) < 2:
         raise ValueError(f"{source}: {len(points)} data point(s); a profile needs at least 2 lines of "
                          f"'distance,elevation'")
+    first, last = points[0][0], points[-1][0]
+    if last - first == float("inf"):
+        raise ValueError(f"{source}: the distances span {first!r} to {last!r} m, a length larger than a number can "
+                         f"hold; {allowed}")
     data = np.array(points)
-    if not np.isfinite(data[-1, 0] - data[0, 0]):
-        raise ValueError(f"{source}: the distances span {data[0, 0]!r} to {data[-1, 0]!r} m, more than a "
-                         f"number can hold; {allowed}")
     return data[:, 0], data[:, 1]
 
 
