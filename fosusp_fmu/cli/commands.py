@@ -8,6 +8,7 @@ any slow import (numpy, fmpy, pymoo), which happens in the bodies.
 from __future__ import annotations
 
 import argparse
+import sys
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from typing import Callable, List
@@ -48,9 +49,18 @@ def _version() -> str:
         return "unknown (not installed)"
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse's parser, except that help, usage and version text that cannot be written raises OSError
+    (argparse drops the error, so ``fosusp --version > /dev/full`` would exit 0 with the text lost)."""
+
+    def _print_message(self, message, file=None):
+        if message:
+            (file or sys.stderr).write(message)
+
+
 def parser() -> argparse.ArgumentParser:
-    """The argument parser of ``fosusp``."""
-    p = argparse.ArgumentParser(prog="fosusp", description="SA-FOIB suspension FMU and its studies",
+    """The argument parser of ``fosusp`` (its subcommands' parsers are of the same class)."""
+    p = Parser(prog="fosusp", description="SA-FOIB suspension FMU and its studies",
                                 epilog="exit status: 0 done, 2 refused argument, input or output, 130 interrupted "
                                        "(Ctrl-C), 143 terminated (SIGTERM), 1 a bug (see --debug)")
     p.add_argument("--version", action="version", version=f"fosusp {_version()}")

@@ -13,7 +13,7 @@ import signal
 import sys
 import traceback
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Optional
 
 from ..files.reading import load_json, read_text
 from ..fmi.fmu_choice import FmuChoiceError
@@ -22,6 +22,13 @@ from ..fmi.interrupts import GUARD, Interrupted
 
 class UsageError(Exception):
     """A bad argument or input file; reported as ``fosusp: error: ...`` with exit status 2."""
+
+
+class StdoutError(Exception):
+    """The standard output could not be written (a full disk, ``/dev/full``); exit status 2."""
+
+    def __init__(self, error: OSError):
+        super().__init__(error.strerror or str(error))
 
 
 def exit_status(parse: Callable[[], argparse.Namespace]) -> int:
@@ -34,7 +41,17 @@ def exit_status(parse: Callable[[], argparse.Namespace]) -> int:
     args = None
     try:
         try:
-            args = parse()
+            try:
+                args = parse()
+            except SystemExit:  # --help, --version or a refused argument: printed, and it must have reached stdout
+                failed = _flush_stdout()
+                if failed is not None:
+                    return failed
+                raise
+            except BrokenPipeError:  # --help or --version into a closed pipe
+                return _closed_stdout()
+            except OSError as exc:  # --help or --version into a full disk
+                return _stdout_failed(exc.strerror or str(exc))
             try:
                 status = args.func(args)
             except (UsageError, FmuChoiceError) as exc:
@@ -43,11 +60,14 @@ def exit_status(parse: Callable[[], argparse.Namespace]) -> int:
                 return _error(f"the FMU refused the run: {exc}")
             except BrokenPipeError:
                 return _closed_stdout()
+            except StdoutError as exc:
+                return _stdout_failed(str(exc))
             except OSError as exc:  # a file or folder the command could not write or read
                 where = f" {exc.filename}" if exc.filename is not None else ""
                 return _error(f"cannot use{where}: {exc.strerror or exc}")
             GUARD.check()  # an interrupt Python swallowed (raised inside a finaliser, say) still counts
-            return status
+            failed = _flush_stdout()
+            return status if failed is None else failed
         except Exception as exc:
             if not GUARD.requested:
                 raise
@@ -91,14 +111,37 @@ def _error(message: str) -> int:
     return 2
 
 
-def _closed_stdout() -> int:
-    """A reader that stopped reading (``fosusp params --json | head -1``): say so once, exit 2."""
-    try:  # later writes (and the flush at exit) go nowhere instead of failing again
+def _flush_stdout() -> Optional[int]:
+    """None when everything printed reached the standard output, else the exit status of the failure."""
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        return _closed_stdout()
+    except OSError as exc:
+        return _stdout_failed(exc.strerror or str(exc))
+    return None
+
+
+def _silence_stdout() -> None:
+    """Point the standard output at /dev/null: later writes (and the flush at exit) go nowhere instead of
+    failing again."""
+    try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
     except (OSError, ValueError):
         pass
+
+
+def _closed_stdout() -> int:
+    """A reader that stopped reading (``fosusp params --json | head -1``): say so once, exit 2."""
+    _silence_stdout()
     return _error("the output pipe was closed before everything was written (the reader stopped early)")
+
+
+def _stdout_failed(reason: str) -> int:
+    """The standard output refused the text (``fosusp --version > /dev/full``): say so once, exit 2."""
+    _silence_stdout()
+    return _error(f"cannot write to the standard output: {reason}")
 
 
 def _fmu_errors() -> tuple:

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Dict
 
 from ..reporting.result_folders import OutputFolderError, ResultFolder, check_destination
-from .errors import UsageError
+from .errors import StdoutError, UsageError
 
 
 def check_out(args) -> None:
@@ -54,6 +54,11 @@ def write_csv(path: Path, header, rows) -> None:
 
 def finish(args, summary: Dict, text: str) -> int:
     """Print the summary (JSON with ``--json``, else the text) and return exit status 0."""
-    print(json.dumps(summary, indent=2) if args.json else text)
-    sys.stdout.flush()  # a closed pipe shows here, where it is reported, not at exit
+    try:
+        print(json.dumps(summary, indent=2) if args.json else text)
+        sys.stdout.flush()  # a closed pipe or a full disk shows here, where it is reported, not at exit
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        raise StdoutError(exc) from None
     return 0
