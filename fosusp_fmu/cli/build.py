@@ -3,10 +3,13 @@ built from ``fmu_src/`` and validated with fmpy."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
 from ..packaging.pythonfmu_fmu import DIST, build_fmu
+from ..reporting.result_folders import FULL
+from .errors import UsageError
 from .options import add_json
 from .results import finish, writable
 
@@ -24,13 +27,22 @@ def run(args) -> int:
     from ..packaging.native_fmu import build_native_fmu
     from ..packaging.road_fmu import build_road_fmu
 
+    made = not args.dest.exists()
     writable("--dest", args.dest)
     if not args.json:
         print(f"building the FMUs from fmu_src/ into {args.dest} ...", file=sys.stderr)
-    path = build_fmu(args.dest)
-    native = build_native_fmu(args.dest)
-    road = build_road_fmu(args.dest)
-    osp, ssp = build_system(args.dest)
+    try:  # each file is built beside its place and moved into it when complete (atomic)
+        path = build_fmu(args.dest)
+        native = build_native_fmu(args.dest)
+        road = build_road_fmu(args.dest)
+        osp, ssp = build_system(args.dest)
+    except BaseException as exc:
+        if made:  # the folder made for the build goes again, if nothing was built into it
+            with contextlib.suppress(OSError):
+                args.dest.rmdir()
+        if isinstance(exc, OSError) and exc.errno in FULL:
+            raise UsageError(f"argument --dest: cannot write into {args.dest}: {exc.strerror}") from None
+        raise
     return finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "road_fmu": str(road),
                          "osp_system": str(osp), "ssp": str(ssp), "validation_problems": 0},
                   f"built and validated {path}, {native} and {road} (fmpy validator: no problems); "

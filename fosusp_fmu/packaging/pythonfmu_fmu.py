@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Iterable
 
 from .build_packages import isolate_modules
+from .tool_errors import raise_if_disk_full
 
 ROOT = Path(__file__).resolve().parents[2]
 SOURCE = ROOT / "fmu_src"
@@ -96,6 +97,7 @@ def run_builder(script: Path, built: Path, project_files: Iterable[Path], option
                  "options": {k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in options.items()}}
     proc = subprocess.run([sys.executable, "-c", _BUILDER, json.dumps(arguments)], capture_output=True, text=True)
     if proc.returncode != 0 or not built.is_file():
+        raise_if_disk_full(proc.stderr + proc.stdout, built.parent.parent)
         raise RuntimeError(f"pythonfmu could not build the FMU from {script} (exit status {proc.returncode}):\n"
                            f"{proc.stderr.strip() or proc.stdout.strip()}")
 

@@ -16,6 +16,8 @@ import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, NamedTuple
 
+from .tool_errors import raise_if_disk_full
+
 
 class Platform(NamedTuple):
     """An FMI binaries/ folder, the zig target that builds for it and its shared-library suffix."""
@@ -68,6 +70,7 @@ def compile_library(sources: Iterable[Path], output: Path, platform: str, includ
         environment = {**os.environ, "ZIG_LOCAL_CACHE_DIR": str(Path(scratch) / "cache")}
         proc = subprocess.run(command, capture_output=True, text=True, env=environment)
         if proc.returncode != 0 or not built.is_file():
+            raise_if_disk_full(proc.stderr, output.parent)
             hint = " (install the ziglang package: pip install ziglang)" if "No module named" in proc.stderr else ""
             raise RuntimeError(f"compiling {output.name} for {platform} failed{hint} "
                                f"({' '.join(command)}):\n{proc.stderr.strip()}")
