@@ -40,7 +40,7 @@ def refused(*argv, cwd=None) -> str:
     (["demo", "--seed", "-1"], "argument --seed: '-1' is not allowed; it must be an integer >= 0"),
     (["simulate", "--transient", "-1", "--duration", "3"], "argument --transient: '-1' is not allowed; it must be "
                                                            "a finite number >= 0"),
-    (["demo", "--duration", "1"], "argument --transient: 2.0 s must be shorter than the run (--duration 1.0 s)"),
+    (["demo", "--duration", "1"], "argument --transient: 2 s must be shorter than the run (1 s)"),
     (["optimise", "--road-seed", "-1"], "argument --road-seed: '-1' is not allowed; it must be an integer >= 0"),
     (["optimise", "--seed", "-1"], "argument --seed: '-1' is not allowed; it must be an integer >= 0"),
     (["simulate", "--duration", "1", "--transient", "0.2", "--output-interval", "2"],

@@ -230,12 +230,15 @@ def test_measured_profile_with_and_without_header(tmp_path):
 
 
 @pytest.mark.parametrize("text, line, fragment", [
-    ("d,e\n0,0\n1,abc\n", 3, "non-numeric"),
+    ("d,e\n0,0\n1,abc\n", 3, "'abc' is not a number in plain ASCII decimal notation"),
     ("0,0\nd,e\n1,1\n", 2, "only line 1 may be a header"),
     ("0,0\n1,2,3\n", 2, "3 field(s)"),
     ("0,0\n1\n", 2, "1 field(s)"),
-    ("0,0\n1,nan\n", 2, "non-finite"),
-    ("0,0\ninf,1\n", 2, "non-finite"),
+    ("0,0\n1,nan\n", 2, "'nan' is not a number"),
+    ("0,0\ninf,1\n", 2, "'inf' is not a number"),
+    ("0,0\n1e400,1\n", 2, "'1e400' is out of range"),
+    ("0,0\n1_0,1\n", 2, "'1_0' is not a number"),
+    ("0,0\n\u0661\u0660,1\n", 2, "is not a number in plain ASCII decimal notation"),
     ("0,0\n2,1\n2,3\n", 3, "strictly increasing"),
     ("0,0\n2,1\n1,3\n", 3, "strictly increasing"),
 ])

@@ -3,12 +3,16 @@
 :func:`write_atomic` writes into a hidden file beside the target, flushes it to the disk and renames it
 over the target.  A symbolic link is honoured: the file it points to is replaced and the link kept
 (renaming over the link itself would turn it into a regular file and leave its target at the old
-content).  A failure (a full disk, a file too large for the file system) removes the hidden file, keeps
-the old one, and raises OSError naming the file the caller asked for, so the message says which one.
+content).  Only a regular file is replaced: a device, FIFO or folder at ``path`` is refused (renaming over
+``/dev/full`` would replace the device).  A failure (a full disk, a file too large for the file system)
+removes the hidden file, keeps the old one, and raises OSError naming the file the caller asked for, so
+the message says which one.
 """
 from __future__ import annotations
 
+import errno
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Union
@@ -19,7 +23,11 @@ def write_atomic(path: Union[str, Path], data: Union[str, bytes]) -> None:
     target = Path(os.path.realpath(path))
     payload = data.encode("utf-8") if isinstance(data, str) else data
     try:
-        mode = target.stat().st_mode & 0o7777
+        info = target.stat()
+        if not stat.S_ISREG(info.st_mode):
+            raise OSError(errno.EEXIST, "it exists and is not a regular file (a device, FIFO or folder); name a "
+                                        "file to write", str(path))
+        mode = info.st_mode & 0o7777
     except FileNotFoundError:
         umask = os.umask(0)
         os.umask(umask)
