@@ -76,6 +76,15 @@ CASES = {
                              {"p.json": DEEP}),
     "params-toml-deep": Case(["simulate", "--params", "p.toml"], "argument --params: p.toml nests arrays or tables "
                                                                  "too deep", {"p.toml": "m1 = " + DEEP}),
+    "params-json-long-integer": Case(["simulate", "--params", "p.json"], "argument --params: p.json holds an integer "
+                                                                         "of more than 4300 digits",
+                                     {"p.json": '{"m1": ' + "9" * 5000 + "}"}),
+    "params-toml-long-integer": Case(["simulate", "--params", "p.toml"], "argument --params: p.toml holds an integer "
+                                                                         "of more than 4300 digits",
+                                     {"p.toml": "m1 = " + "9" * 5000}),
+    "checkpoint-long-integer": Case([*TINY_OPTIMISE, "--checkpoint", "ga.json"], "argument --checkpoint: ga.json "
+                                                                                 "holds an integer of more than 4300",
+                                    {"ga.json": '{"schema": ' + "9" * 5000 + "}"}),
     "checkpoint-json-deep": Case([*TINY_OPTIMISE, "--checkpoint", "ga.json"],
                                  "argument --checkpoint: ga.json nests arrays or objects 100000 levels deep",
                                  {"ga.json": DEEP}),
@@ -113,6 +122,9 @@ CASES = {
     "profile-span-overflows": Case(["simulate", "--road", "profile", "--profile", "r.csv"],
                                    "argument --profile: r.csv: the distances span -1e+308 to 1e+308 m",
                                    {"r.csv": "-1e308,0\n1e308,0.01\n"}),
+    "profile-field-too-long": Case(["simulate", "--road", "profile", "--profile", "r.csv"],
+                                   "argument --profile: r.csv, line 2: field larger than field limit",
+                                   {"r.csv": "0,0\n1," + "1" * 200_000 + "\n"}),
     "profile-speed-too-slow": Case(["simulate", "--road", "profile", "--profile", "r.csv", "--step", "0.1"],
                                    "argument --profile: r.csv takes 0.05 s to drive at 20 m/s, less than one step",
                                    {"r.csv": "0,0\n1,0\n"}),

@@ -15,7 +15,7 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any, Dict, Sequence, Tuple
 
-from ..files.reading import InputFileError, load_json, read_text
+from ..files.reading import InputFileError, load_json, read_text, too_long_integer
 from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .errors import UsageError
@@ -101,6 +101,8 @@ def _load_parameter_file(path: Path) -> Dict[str, Any]:
         raise UsageError(f"argument --params: {path} is not valid {kind}: {exc}") from None
     except RecursionError:  # TOML arrays nested thousands deep
         raise UsageError(f"argument --params: {path} nests arrays or tables too deep for a parameter file") from None
+    except ValueError:  # a TOML integer longer than Python converts
+        raise UsageError(f"argument --params: {too_long_integer(path)}") from None
     if not isinstance(data, dict):
         raise UsageError(f"argument --params: {path} must hold a table/object of parameter = value")
     declared = {v.name: v for v in parameters(process_fmu())}

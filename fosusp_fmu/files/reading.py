@@ -11,6 +11,7 @@ import json
 import os
 import re
 import stat
+import sys
 from pathlib import Path
 from typing import Any, Union
 
@@ -76,8 +77,20 @@ def json_depth(text: str) -> int:
 
 def load_json(text: str, source: Union[str, Path], max_depth: int = MAX_JSON_DEPTH) -> Any:
     """The JSON document ``text`` read from ``source``; :class:`InputFileError` if it nests deeper than
-    ``max_depth``, json.JSONDecodeError if it is not JSON."""
+    ``max_depth`` or holds an integer too long for Python to convert (over 4300 digits),
+    json.JSONDecodeError if it is not JSON."""
     depth = json_depth(text)
     if depth > max_depth:
         raise InputFileError(f"{source} nests arrays or objects {depth} levels deep; at most {max_depth} are allowed")
-    return json.loads(text)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        raise
+    except ValueError:  # int() refuses a literal of more than sys.get_int_max_str_digits() digits
+        raise too_long_integer(source) from None
+
+
+def too_long_integer(source: Union[str, Path]) -> InputFileError:
+    """The refusal of a JSON or TOML input holding an integer longer than Python converts."""
+    return InputFileError(f"{source} holds an integer of more than {sys.get_int_max_str_digits()} digits, longer "
+                          f"than a number can be read from")

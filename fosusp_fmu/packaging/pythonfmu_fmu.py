@@ -18,6 +18,7 @@ import tempfile
 from pathlib import Path
 from typing import Iterable
 
+from ..files.writing import write_atomic
 from .build_packages import isolate_modules
 from .tool_errors import raise_if_disk_full
 
@@ -120,7 +121,7 @@ def _stamp(target: Path) -> Path:
 
 def write_stamp(target: Path, digest: str) -> None:
     """Record beside ``target`` that it was built from sources of this ``digest`` (what :func:`is_current` reads)."""
-    _stamp(target).write_text(build_digest(digest) + "\n")
+    write_atomic(_stamp(target), build_digest(digest) + "\n")
 
 
 def is_current(target: Path, digest: str) -> bool:

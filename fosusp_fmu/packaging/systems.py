@@ -21,13 +21,13 @@ the input directly, like the wheel load, see the value held over the step before
 """
 from __future__ import annotations
 
-import os
 import tempfile
 import zipfile
 from pathlib import Path
 from typing import Dict, Mapping, Optional, Tuple
 from xml.etree.ElementTree import Element, SubElement, indent, tostring
 
+from ..files.writing import write_atomic
 from .pythonfmu_fmu import DIST, FMU_NAME
 from .road_fmu import ROAD_FMU_NAME
 
@@ -159,7 +159,7 @@ def write_osp_structure(folder: Path, road: Optional[Mapping[str, object]] = Non
     """Write ``OspSystemStructure.xml`` into ``folder``, which must hold both FMUs."""
     folder = Path(folder)
     path = folder / OSP_NAME
-    _replace(path, osp_structure(folder / ROAD_FMU_NAME, folder / FMU_NAME, road, suspension))
+    write_atomic(path, osp_structure(folder / ROAD_FMU_NAME, folder / FMU_NAME, road, suspension))
     return path
 
 
@@ -180,14 +180,6 @@ def write_ssp(path: Path, road_fmu: Path, suspension_fmu: Path, road: Optional[M
     finally:
         scratch.unlink(missing_ok=True)
     return path
-
-
-def _replace(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (a reader sees the old file or the new one)."""
-    with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}-", delete=False) as handle:
-        handle.write(data)
-    os.chmod(handle.name, 0o644)
-    os.replace(handle.name, path)
 
 
 def build_system(dest: Path = DIST, road: Optional[Mapping[str, object]] = None) -> Tuple[Path, Path]:

@@ -41,7 +41,7 @@ def parse_profile_csv(lines: Iterable[str] | str, source: str | Path) -> Tuple[n
         lines = io.StringIO(lines, newline="")
     allowed = "each line must be 'distance,elevation', two numbers in metres"
     points: list[tuple[float, ...]] = []
-    for number, row in enumerate(csv.reader(lines), start=1):
+    for number, row in _numbered_rows(lines, source, allowed):
         if not row or all(not cell.strip() for cell in row):
             continue
         try:
@@ -66,6 +66,16 @@ def parse_profile_csv(lines: Iterable[str] | str, source: str | Path) -> Tuple[n
                          f"hold; {allowed}")
     data = np.array(points)
     return data[:, 0], data[:, 1]
+
+
+def _numbered_rows(lines: Iterable[str], source: str | Path, allowed: str):
+    """(line number, fields) of the CSV ``lines``; a line csv cannot split (a field over its limit of 128 KiB)
+    raises ValueError naming ``source`` and the line."""
+    reader = csv.reader(lines)
+    try:
+        yield from enumerate(reader, start=1)
+    except csv.Error as exc:
+        raise ValueError(f"{source}, line {reader.line_num}: {exc}; {allowed}") from None
 
 
 def profile_duration(distance: np.ndarray, speed: float) -> float:
