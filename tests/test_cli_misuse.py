@@ -114,6 +114,9 @@ CASES = {
                                         "steps; the indices need at least 2"),
     "workers-per-cpu": Case([*TINY_OPTIMISE[:-2], "--workers", "100000"], "argument --workers: '100000' is not "
                                                                           "allowed; it must be an integer between 1"),
+    "scheduler-timeout-1e308": Case(["optimise", "--scheduler", "tcp://127.0.0.1:1", "--scheduler-timeout", "1e308"],
+                                    "argument --scheduler-timeout: '1e308' is not allowed; it must be a number > 0 "
+                                    "and <= 86400 (a day)"),
     # files and paths
     "out-symlink-loop": Case(["simulate", "--out", "loop/res"], "argument --out: loop/res cannot be reached: Too "
                                                                 "many levels of symbolic links", {"loop": LOOP}),

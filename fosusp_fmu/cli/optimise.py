@@ -15,11 +15,13 @@ from .refusals import refuse_options
 from .results import check_out, finish, result_folder, writable
 from .roads import CONVENTIONS, ROAD_CLASSES
 from .run_size import check_run, check_transient
-from .values import count, nonnegative, positive
+from .values import count, nonnegative, positive, positive_up_to
 
 HELP = "GA on J or NSGA-II (Pareto) design of c, lambda_max, lambda_min, mu"
 DESIGN_OPTIONS = ("c", "lambda_max", "lambda_min", "mu")
 """Parameters the optimiser chooses (so they cannot be given to ``optimise``)."""
+MAX_SCHEDULER_TIMEOUT = 86400.0
+"""Longest ``--scheduler-timeout`` [s]: a day (the deadline of a far longer wait, 1e308 s, cannot be represented)."""
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -45,8 +47,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "ISO 2631-1 frequency-weighted RMS a_w")
     add_workers(p)
     p.add_argument("--scheduler", help="Dask scheduler address (tcp://host:8786): evaluate on that cluster")
-    p.add_argument("--scheduler-timeout", type=positive,
-                   help="seconds to wait for the scheduler's connection and first answer (default 10)")
+    p.add_argument("--scheduler-timeout", type=positive_up_to(MAX_SCHEDULER_TIMEOUT, " (a day)"),
+                   help=f"seconds to wait for the scheduler's connection and first answer, at most "
+                        f"{MAX_SCHEDULER_TIMEOUT:g} (default 10)")
     p.add_argument("--checkpoint", type=Path,
                    help="checkpoint file (JSON): saved every generation, resumed from if present")
     add_out(p, "results/optimise")

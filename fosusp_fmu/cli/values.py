@@ -36,6 +36,17 @@ def positive(text: str) -> float:
     return _number(text, positive=True)
 
 
+def positive_up_to(maximum: float, why: str) -> Callable[[str], float]:
+    """A finite number > 0 and <= ``maximum`` (for the reason ``why``)."""
+    def parse(text: str) -> float:
+        value = positive(text)
+        if value > maximum:
+            raise argparse.ArgumentTypeError(f"{text!r} is not allowed; it must be a number > 0 and <= {maximum:g}"
+                                             f"{why}")
+        return value
+    return parse
+
+
 def nonnegative(text: str) -> float:
     """A finite number >= 0."""
     value = _number(text, positive=False)
