@@ -7,7 +7,9 @@ an :class:`InputFileError` naming the file and the limit it broke.
 """
 from __future__ import annotations
 
+import itertools
 import json
+import operator
 import os
 import re
 import stat
@@ -19,7 +21,9 @@ MAX_JSON_DEPTH = 64
 """Deepest nesting of arrays and objects a JSON input may have (a checkpoint nests 7 deep)."""
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
-_STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
+_NOT_BRACKETS = re.compile(r'"(?:[^"\\]|\\.)*"|[^"\[\]{}]+', re.DOTALL)
+"""Strings and runs of anything but brackets: what :func:`json_depth` removes."""
+_DEPTH_STEPS = str.maketrans({"[": "\x02", "{": "\x02", "]": "\x00", "}": "\x00", "\"": None})  # a stray quote: dropped
 
 
 class InputFileError(ValueError):
@@ -67,12 +71,8 @@ def read_text(path: Union[str, Path], limit: int, what: str) -> str:
 
 def json_depth(text: str) -> int:
     """How deep arrays and objects nest in the JSON ``text`` (brackets inside strings do not count)."""
-    brackets = _STRINGS.sub("", text)
-    depth = deepest = 0
-    for match in re.finditer(r"[\[\]{}]", brackets):
-        depth += 1 if match.group() in "[{" else -1
-        deepest = max(deepest, depth)
-    return deepest
+    brackets = _NOT_BRACKETS.sub("", text).translate(_DEPTH_STEPS)  # "[" and "{" as chr(2), "]" and "}" as chr(0)
+    return max(itertools.accumulate(map(operator.sub, brackets.encode("ascii"), itertools.repeat(1))), default=0)
 
 
 def load_json(text: str, source: Union[str, Path], max_depth: int = MAX_JSON_DEPTH) -> Any:
