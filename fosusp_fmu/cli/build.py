@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..packaging.pythonfmu_fmu import DIST, build_fmu
-from ..reporting.result_folders import FULL
+from ..files.writing import FULL_DISK
 from .errors import UsageError
 from .options import add_json
 from .results import finish, writable
@@ -40,7 +40,7 @@ def run(args) -> int:
         if made:  # the folder made for the build goes again, if nothing was built into it
             with contextlib.suppress(OSError):
                 args.dest.rmdir()
-        if isinstance(exc, OSError) and exc.errno in FULL:
+        if isinstance(exc, OSError) and exc.errno in FULL_DISK:
             raise UsageError(f"argument --dest: cannot write into {args.dest}: {exc.strerror}") from None
         raise
     return finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "road_fmu": str(road),

@@ -18,6 +18,10 @@ from pathlib import Path
 from typing import Union
 
 
+FULL_DISK = (errno.ENOSPC, errno.EFBIG, errno.EDQUOT)
+"""Error numbers of a file system that cannot take more (full, a file too large for it, over quota)."""
+
+
 def write_atomic(path: Union[str, Path], data: Union[str, bytes]) -> None:
     """Replace the file ``path`` (or the file it links to) by ``data`` (text is written as UTF-8)."""
     target = Path(os.path.realpath(path))

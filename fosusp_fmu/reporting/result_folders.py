@@ -1,12 +1,14 @@
 """Result folders written atomically: complete (with a ``summary.json`` naming every file) or absent.
 
 A :class:`ResultFolder` collects a run's files in a fresh hidden folder beside the destination
-(``.<name>.partial-<pid>-XXXX``, on the same file system) and only :meth:`ResultFolder.commit` moves it
+(``.<name>.partial-<pid>-XXXX``, on the same file system; a long name is shortened to a digest,
+:func:`hidden_stem`) and only :meth:`ResultFolder.commit` moves it
 into place, after writing ``summary.json``.  If the run fails or is interrupted the hidden folder is
 deleted (with the parent folders made for it, if still empty), so nothing partial is ever left under
 the destination's name.  A process killed outright (SIGKILL, a power cut) cannot delete it; the next
 run into the same parent folder removes such leftovers, the hidden folders of processes that no longer
-exist (:attr:`ResultFolder.removed`).
+exist (:attr:`ResultFolder.removed`).  A full disk while a run writes is reported naming the file by its
+place under the destination, not in the hidden folder.
 
 An existing destination is replaced as a whole if it is a previous result of the same command (its
 ``summary.json`` names the command) or is empty; a result of another command only with ``force``, and
@@ -28,11 +30,10 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional
 
 from ..files.reading import load_json, read_text
+from ..files.writing import FULL_DISK
 from ..fmi.interrupts import GUARD, STOP_SIGNALS
 
 SUMMARY = "summary.json"
-FULL = (errno.ENOSPC, errno.EFBIG, errno.EDQUOT)
-"""Errors of a file system that cannot take more: reported naming the result's file, not the hidden one."""
 SUMMARY_LIMIT = 16 << 20
 """Largest ``summary.json`` read to learn which command wrote a folder [bytes]."""
 LONG_NAME = 64
@@ -196,7 +197,7 @@ class ResultFolder:
 
     def __exit__(self, kind, exc, traceback) -> None:
         self.discard()
-        if isinstance(exc, OSError) and exc.errno in FULL:
+        if isinstance(exc, OSError) and exc.errno in FULL_DISK:  # named as the result's file, not the hidden one
             raise OSError(exc.errno, exc.strerror, str(self._shown(exc.filename))) from None
 
     def _shown(self, filename) -> Path:
