@@ -17,6 +17,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from fosusp_fmu.fmi.session import FmuSession
+from fosusp_fmu.packaging.build_packages import rewrite_imports
 from fosusp_fmu.packaging.road_fmu import PACKED_MODULES, build_road_fmu, ensure_road_fmu
 from fosusp_fmu.roads import MeasuredRoad, RandomRoad
 
@@ -71,12 +72,17 @@ def test_fmpy_validates_the_road_fmu():
 
 
 def test_the_fmu_packs_the_harness_road_modules_unchanged():
-    """Under its build's package (the road modules import nothing else of ours, so no import is renamed)."""
+    """Under its build's package, with only the import of another packed module renamed into it (the
+    profile reader's import of the number parser)."""
     with zipfile.ZipFile(ensure_road_fmu()) as archive:
         package = archive.read("resources/slavemodule.txt").decode().removesuffix("_iso8608_road")
         assert package.startswith("ISO8608Road_")
-        for module in PACKED_MODULES[:2]:
-            assert archive.read(f"resources/{package}/{module.name}") == module.read_bytes()
+        moved = {module.stem for module in PACKED_MODULES}
+        for module in PACKED_MODULES[:3]:
+            packed = archive.read(f"resources/{package}/{module.name}").decode()
+            assert packed == rewrite_imports(module.read_text(), moved, package, module.name)
+        assert f"from {package}.plain_numbers import decimal_number" in \
+            archive.read(f"resources/{package}/road_profile.py").decode()
         assert "resources/profile.csv" not in archive.namelist()
 
 

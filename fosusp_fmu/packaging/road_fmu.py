@@ -1,9 +1,11 @@
 """Build, validate and locate the road FMU ``ISO8608Road.fmu``.
 
 The FMU's script is ``fmu_src/road/iso8608_road.py``; the road code it runs is the harness's
-:mod:`fosusp_fmu.roads.iso8608_ou` (random road) and :mod:`fosusp_fmu.roads.road_profile` (measured profile, with the number
-parser it uses, :mod:`fosusp_fmu.files.plain_numbers`), copied byte for byte into the FMU's resources, so the FMU and the harness share one implementation (``fmu_src/fmi_description.py``,
-its model-description helpers, is packed too).  Optionally a measured profile CSV is packed as
+:mod:`fosusp_fmu.roads.iso8608_ou` (random road) and :mod:`fosusp_fmu.roads.road_profile` (measured profile,
+with the number parser it uses, :mod:`fosusp_fmu.files.plain_numbers`), copied into the FMU's resources
+unchanged but for the name of the parser in the profile reader's import (renamed into the build's
+package, as every packed import is), so the FMU and the harness share one implementation
+(``fmu_src/fmi_description.py``, its model-description helpers, is packed too).  Optionally a measured profile CSV is packed as
 ``resources/profile.csv`` (the FMU's parameter ``road = "profile"`` then drives it).  A digest of the
 packed files is written beside the FMU, so :func:`ensure_road_fmu` rebuilds exactly when the FMU is
 missing, was built with a profile, or a source changed.

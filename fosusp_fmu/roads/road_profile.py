@@ -1,8 +1,9 @@
 """A measured road profile: reading it from CSV and the elevation under a car driving it at constant speed.
 
-Imported by the harness (:class:`fosusp_fmu.roads.MeasuredRoad`) and packed unchanged into a road FMU
-built with a profile, so both read and interpolate a profile with the same code; it imports only the
-standard library, numpy and :mod:`fosusp_fmu.files.plain_numbers` (packed beside it) for that reason.
+Imported by the harness (:class:`fosusp_fmu.roads.MeasuredRoad`) and packed into the road FMU (only the
+name in its import of the number parser renamed into the build's package), so both read and interpolate
+a profile with the same code; it imports only the standard library, numpy and
+:mod:`fosusp_fmu.files.plain_numbers` (packed beside it) for that reason.
 
 The car starts at the first point d0 and is at distance d0 + u t at time t; between profile points
 the elevation is interpolated linearly.  Elevations are used as given.
@@ -18,7 +19,7 @@ import numpy as np
 
 try:
     from ..files.plain_numbers import decimal_number
-except ImportError:  # packed in the road FMU, beside this module
+except ImportError:  # packed in the road FMU, beside this module (no package above it to import from)
     from plain_numbers import decimal_number
 
 
