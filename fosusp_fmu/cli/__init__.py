@@ -15,7 +15,8 @@ progress on stderr.  Results are written atomically (:mod:`fosusp_fmu.reporting.
 complete result with a ``summary.json`` naming every file, or absent.
 
 Exit status: 0 on success; 2 for a refused argument, option, input file, checkpoint or parameter, or
-an output that cannot be written (one line naming it and what is allowed, no traceback); 130 after
+an output that cannot be written, the standard output among them (one line naming it and what is
+allowed, no traceback); 130 after
 Ctrl-C and 143 after SIGTERM (one line saying what was kept; the FMU never sees the signal, see
 :mod:`fosusp_fmu.fmi.interrupts`); 1 for an unexpected error, a bug (one line; ``fosusp --debug`` shows the traceback).
 
@@ -28,7 +29,8 @@ Where things live:
 * shared by the subcommands, each in one place: :mod:`.options` (the suspension and numerics options and
   the suspension they describe, ``--json``, ``--out``, ``--workers``), :mod:`.roads` (the road choice and
   its options), :mod:`.refusals` (options that do not apply, the suspension's rules among them),
-  :mod:`.values` (value checks of the options), :mod:`.results` (result folders and the printed summary),
+  :mod:`.values` (value checks of the options), :mod:`.run_size` (the steps and memory of a run, checked
+  before it starts), :mod:`.results` (result folders and the printed summary),
   :mod:`.progress` (in-process runs with a progress bar), :mod:`.index_text` (units and the text of
   indices and suspensions) and :mod:`.errors` (:class:`~.errors.UsageError` and the exit status of every
   failure).

@@ -1,8 +1,9 @@
 """What goes wrong on the command line, and its exit status.
 
 0 on success; 2 for a refused argument, option, input file, checkpoint or parameter (:class:`UsageError`,
-raised anywhere in a subcommand), an FMU's refusal of the run, or an output that cannot be written: one
-line ``fosusp: error: ...``, no traceback; 130 after Ctrl-C and 143 after SIGTERM (one line saying what was
+raised anywhere in a subcommand), an FMU's refusal of the run or ``FOSUSP_FMU`` naming something else than
+the suspension FMU, or an output that cannot be written (a file, a folder, the standard output): one line
+``fosusp: error: ...``, no traceback; 130 after Ctrl-C and 143 after SIGTERM (one line saying what was
 kept); 1 for an unexpected error, a bug (one line; ``fosusp --debug`` shows the traceback).
 """
 from __future__ import annotations
