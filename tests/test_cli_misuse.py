@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Dict, Optional, Sequence
 
 import pytest
-from hypothesis import HealthCheck, event, given, settings, strategies as st
+from hypothesis import HealthCheck, event, example, given, settings, strategies as st
 
 from fosusp_fmu import cli
 
@@ -85,6 +85,9 @@ CASES = {
     "checkpoint-long-integer": Case([*TINY_OPTIMISE, "--checkpoint", "ga.json"], "argument --checkpoint: ga.json "
                                                                                  "holds an integer of more than 4300",
                                     {"ga.json": '{"schema": ' + "9" * 5000 + "}"}),
+    "params-internal-step-zero": Case(["sweep", "--params", "p.toml"], "argument --params: internal_step = 0.0 is not "
+                                                                       "allowed; it must be a number > 0",
+                                      {"p.toml": "internal_step = 0.0\n"}),
     "checkpoint-json-deep": Case([*TINY_OPTIMISE, "--checkpoint", "ga.json"],
                                  "argument --checkpoint: ga.json nests arrays or objects 100000 levels deep",
                                  {"ga.json": DEEP}),
@@ -408,18 +411,29 @@ def test_no_option_value_makes_the_cli_exit_1(argv, stopped_at_the_run, capsys):
 
 
 LINES = st.lists(st.tuples(VALUES, VALUES).map(",".join) | VALUES, max_size=5).map("\n".join)
+TOML_VALUES = st.one_of(st.sampled_from(["0", "0.0", "-1", "1e-300", "1e308", "nan", "inf", "-inf", "true", '"avs"',
+                                          '"passive"', "[1]", "{a = 1}", "1979-05-27", "9" * 5000, "1", "2", "0.1"]),
+                        VALUES)
 PARAMETER_FILES = st.one_of(
-    st.dictionaries(st.sampled_from(["m1", "mu", "control", "internal_step", "lambda_min", "tyre", "c"]),
-                    VALUES, max_size=3).map(lambda d: "\n".join(f"{k} = {v}" for k, v in d.items())),
+    st.dictionaries(st.sampled_from(["m1", "mu", "control", "internal_step", "memory_tolerance", "lambda_min",
+                                     "fractional_memory"]),
+                    TOML_VALUES, min_size=1, max_size=3).map(lambda d: "\n".join(f"{k} = {v}" for k, v in d.items())),
     st.text(max_size=40))
 
 
-@FUZZ
-@given(kind=st.sampled_from(["p.toml", "p.json", "r.csv"]), text=st.one_of(PARAMETER_FILES, LINES))
-def test_no_file_content_makes_the_cli_exit_1(kind, text, stopped_at_the_run, capsys):
+@settings(FUZZ, max_examples=300)
+@example(kind="p.toml", text="internal_step = 0", command=["sweep"])  # inputs that once exited 1, kept as examples
+@example(kind="p.json", text='{"m1": ' + "9" * 5000 + "}", command=["sweep"])
+@example(kind="r.csv", text="0,0\n1," + "1" * 200_000, command=["simulate"])
+@given(kind=st.sampled_from(["p.toml", "p.json", "r.csv"]), text=st.one_of(PARAMETER_FILES, LINES),
+       command=st.sampled_from([["simulate", "--no-baseline"], ["simulate", "--road", "harmonic"], ["sweep"]]))
+def test_no_file_content_makes_the_cli_exit_1(kind, text, command, stopped_at_the_run, capsys):
     (stopped_at_the_run / kind).write_text(text)
-    argv = ["--params", kind] if kind != "r.csv" else ["--road", "profile", "--profile", kind]
-    _outcome(["simulate", "--no-baseline", *argv, "--out", "res"], capsys)
+    if kind == "r.csv":
+        command, argv = ["simulate", "--no-baseline"], ["--road", "profile", "--profile", kind]
+    else:
+        argv = ["--params", kind]
+    _outcome([*command, *argv, "--out", "res"], capsys)
 
 
 def _leaves(value, path=()):

@@ -82,6 +82,9 @@ def parameters_from(args, refuse: Sequence[str] = ()) -> Tuple[Suspension, Dict[
     physical = {f.name for f in fields(Suspension)}
     suspension = Suspension(**{k: (int(v) if k == "control" else float(v)) for k, v in values.items() if k in physical})
     numerics = {k: v for k, v in values.items() if k not in physical}
+    if "internal_step" in numerics and not numerics["internal_step"] > 0:  # the steps of a run are sized with it
+        raise UsageError(f"argument --params: internal_step = {numerics['internal_step']!r} is not allowed; it must be "
+                         f"a number > 0 [s] (its range: 'fosusp params')")
     return suspension, numerics
 
 
