@@ -8,8 +8,8 @@ where the run would start (stopped there, so the fuzz simulates nothing and stay
 
 The cases run in this process (``fosusp_fmu.cli.main``); those about the process itself (stdout, the
 ``FOSUSP_FMU`` environment variable, which a process reads once) run a real ``fosusp``.  The memory cases
-ask for at least 5 TiB (``simulate --step 1e-9``: 2e10 steps) or for more than a number can count, so they
-are refused on any machine with less memory than that available.
+ask for at least 300 GiB (``demo --duration 1e6``: 1e9 steps; ``simulate --step 1e-9``: about 11 TiB) or
+for more than a number can count, so they are refused on any machine with less memory than that available.
 """
 from __future__ import annotations
 
