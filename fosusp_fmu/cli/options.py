@@ -15,11 +15,16 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any, Dict, Sequence, Tuple
 
+from ..files.reading import InputFileError, load_json, read_text, too_long_integer
 from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .errors import UsageError
 from .refusals import refuse_chosen, refuse_valve_options
-from .values import count, finite, flag, positive
+from .values import WORKERS_PER_CPU, count, finite, flag, positive, workers
+
+PARAMS_LIMIT = 1 << 20
+"""Largest ``--params`` file read [bytes] (a template of every parameter is about 3 KiB)."""
+
 
 def add_suspension_arguments(p: argparse.ArgumentParser, chosen: Sequence[str] = ()) -> None:
     """The suspension and numerics options; those in ``chosen`` (the command sets them) are not listed
@@ -51,7 +56,8 @@ def add_out(p, default: str) -> None:
 
 
 def add_workers(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--workers", type=count(1), help="worker processes for the FMU runs (default: CPUs)")
+    p.add_argument("--workers", type=workers, help=f"worker processes for the FMU runs, 1 to {WORKERS_PER_CPU} per CPU "
+                                                  f"(default: CPUs)")
 
 
 def parameters_from(args, refuse: Sequence[str] = ()) -> Tuple[Suspension, Dict[str, float]]:
@@ -76,6 +82,9 @@ def parameters_from(args, refuse: Sequence[str] = ()) -> Tuple[Suspension, Dict[
     physical = {f.name for f in fields(Suspension)}
     suspension = Suspension(**{k: (int(v) if k == "control" else float(v)) for k, v in values.items() if k in physical})
     numerics = {k: v for k, v in values.items() if k not in physical}
+    if "internal_step" in numerics and not numerics["internal_step"] > 0:  # the steps of a run are sized with it
+        raise UsageError(f"argument --params: internal_step = {numerics['internal_step']!r} is not allowed; it must be "
+                         f"a number > 0 [s] (its range: 'fosusp params')")
     return suspension, numerics
 
 
@@ -85,16 +94,18 @@ def _load_parameter_file(path: Path) -> Dict[str, Any]:
 
     kind = "TOML" if path.suffix.lower() == ".toml" else "JSON"
     try:
-        text = path.read_text()
+        text = read_text(path, PARAMS_LIMIT, "a TOML or JSON file of parameter = value")
+        data = tomllib.loads(text) if kind == "TOML" else load_json(text, path)
     except OSError as exc:
         raise UsageError(f"argument --params: cannot read {path}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise UsageError(f"argument --params: {path} is not a text file (not UTF-8); give a TOML or JSON "
-                         f"file of parameter = value") from None
-    try:
-        data = tomllib.loads(text) if kind == "TOML" else json.loads(text)
+    except InputFileError as exc:
+        raise UsageError(f"argument --params: {exc}") from None
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise UsageError(f"argument --params: {path} is not valid {kind}: {exc}") from None
+    except RecursionError:  # TOML arrays nested thousands deep
+        raise UsageError(f"argument --params: {path} nests arrays or tables too deep for a parameter file") from None
+    except ValueError:  # a TOML integer longer than Python converts
+        raise UsageError(f"argument --params: {too_long_integer(path)}") from None
     if not isinstance(data, dict):
         raise UsageError(f"argument --params: {path} must hold a table/object of parameter = value")
     declared = {v.name: v for v in parameters(process_fmu())}

@@ -18,7 +18,9 @@ import tempfile
 from pathlib import Path
 from typing import Iterable
 
+from ..files.writing import write_atomic
 from .build_packages import isolate_modules
+from .tool_errors import raise_if_disk_full
 
 ROOT = Path(__file__).resolve().parents[2]
 SOURCE = ROOT / "fmu_src"
@@ -96,6 +98,7 @@ def run_builder(script: Path, built: Path, project_files: Iterable[Path], option
                  "options": {k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in options.items()}}
     proc = subprocess.run([sys.executable, "-c", _BUILDER, json.dumps(arguments)], capture_output=True, text=True)
     if proc.returncode != 0 or not built.is_file():
+        raise_if_disk_full(proc.stderr + proc.stdout, built.parent.parent)
         raise RuntimeError(f"pythonfmu could not build the FMU from {script} (exit status {proc.returncode}):\n"
                            f"{proc.stderr.strip() or proc.stdout.strip()}")
 
@@ -118,7 +121,7 @@ def _stamp(target: Path) -> Path:
 
 def write_stamp(target: Path, digest: str) -> None:
     """Record beside ``target`` that it was built from sources of this ``digest`` (what :func:`is_current` reads)."""
-    _stamp(target).write_text(build_digest(digest) + "\n")
+    write_atomic(_stamp(target), build_digest(digest) + "\n")
 
 
 def is_current(target: Path, digest: str) -> bool:

@@ -1,12 +1,14 @@
 """Result folders written atomically: complete (with a ``summary.json`` naming every file) or absent.
 
 A :class:`ResultFolder` collects a run's files in a fresh hidden folder beside the destination
-(``.<name>.partial-<pid>-XXXX``, on the same file system) and only :meth:`ResultFolder.commit` moves it
+(``.<name>.partial-<pid>-XXXX``, on the same file system; a long name is shortened to a digest,
+:func:`hidden_stem`) and only :meth:`ResultFolder.commit` moves it
 into place, after writing ``summary.json``.  If the run fails or is interrupted the hidden folder is
 deleted (with the parent folders made for it, if still empty), so nothing partial is ever left under
 the destination's name.  A process killed outright (SIGKILL, a power cut) cannot delete it; the next
 run into the same parent folder removes such leftovers, the hidden folders of processes that no longer
-exist (:attr:`ResultFolder.removed`).
+exist (:attr:`ResultFolder.removed`).  A full disk while a run writes is reported naming the file by its
+place under the destination, not in the hidden folder.
 
 An existing destination is replaced as a whole if it is a previous result of the same command (its
 ``summary.json`` names the command) or is empty; a result of another command only with ``force``, and
@@ -14,6 +16,9 @@ anything else never, so a mistyped ``--out`` cannot delete someone's folder and 
 """
 from __future__ import annotations
 
+import errno
+import glob
+import hashlib
 import json
 import os
 import re
@@ -24,9 +29,16 @@ import time
 from pathlib import Path
 from typing import Any, Dict, List, Optional
 
+from ..files.reading import load_json, read_text
+from ..files.writing import FULL_DISK
 from ..fmi.interrupts import GUARD, STOP_SIGNALS
 
 SUMMARY = "summary.json"
+SUMMARY_LIMIT = 16 << 20
+"""Largest ``summary.json`` read to learn which command wrote a folder [bytes]."""
+LONG_NAME = 64
+"""A destination whose name is longer than this [bytes] gets hidden folders named by a digest of it (a
+hidden folder's name adds about 30 bytes, and a name may have 255 at most)."""
 
 
 class OutputFolderError(ValueError):
@@ -39,7 +51,13 @@ def check_destination(final: Path, command: Optional[str] = None, force: bool = 
     With ``command``, a previous result of another command (or one whose summary cannot be read) is
     refused too, unless ``force``.
     """
-    if final.resolve() == Path.cwd().resolve() or final.resolve() == Path(final.resolve().anchor):
+    try:
+        os.stat(final)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise OutputFolderError(f"{final} cannot be reached: {exc.strerror} (a loop of symbolic links)") from None
+    where = Path(os.path.realpath(final))  # never raises, not even inside a loop of symbolic links
+    if where == Path(os.path.realpath(Path.cwd())) or where == Path(where.anchor):
         raise OutputFolderError(f"{final} is the current or the root folder; name a folder of its own for the result")
     if final.is_symlink() or (final.exists() and not final.is_dir()):
         raise OutputFolderError(f"{final} exists and is not a folder")
@@ -51,8 +69,8 @@ def check_destination(final: Path, command: Optional[str] = None, force: bool = 
     if command is None or force:
         return
     try:
-        previous = json.loads((final / SUMMARY).read_text()).get("command")
-    except (OSError, UnicodeDecodeError, ValueError, AttributeError):
+        previous = load_json(read_text(final / SUMMARY, SUMMARY_LIMIT, "a result summary"), final / SUMMARY)["command"]
+    except (OSError, ValueError, KeyError, TypeError):  # unreadable, too large, not JSON, not an object
         previous = None
     if previous != command:
         held = f"the result of 'fosusp {previous}'" if isinstance(previous, str) else "a result of unknown origin"
@@ -61,6 +79,15 @@ def check_destination(final: Path, command: Optional[str] = None, force: bool = 
 
 
 _HIDDEN = re.compile(r"\.(?P<name>.+)\.(?:partial|old)-(?:(?P<pid>\d+)-)?[^/]*")
+
+
+def hidden_stem(final: Path) -> str:
+    """The name of ``final`` as its hidden folders carry it: the name itself, or for a name longer than
+    :data:`LONG_NAME` bytes ``fosusp-`` and 16 hex digits of its SHA-256 (so any valid name works)."""
+    name = final.name
+    if len(os.fsencode(name)) <= LONG_NAME:
+        return name
+    return "fosusp-" + hashlib.sha256(os.fsencode(name)).hexdigest()[:16]
 
 
 def _alive(pid: int) -> bool:
@@ -80,9 +107,10 @@ def remove_leftovers(final: Path, started: float) -> List[Path]:
     older than ``started`` (a time stamp).  Returns what was removed.
     """
     removed = []
-    for path in final.parent.glob(f".{final.name}.*-*"):
+    stem = hidden_stem(final)
+    for path in final.parent.glob(f".{glob.escape(stem)}.*-*"):
         match = _HIDDEN.fullmatch(path.name)
-        if match is None or match["name"] != final.name or not path.is_dir() or path.is_symlink():
+        if match is None or match["name"] != stem or not path.is_dir() or path.is_symlink():
             continue
         pid = match["pid"]
         stale = not _alive(int(pid)) if pid is not None else path.stat().st_mtime < started
@@ -109,7 +137,7 @@ class ResultFolder:
         try:
             self.final.parent.mkdir(parents=True, exist_ok=True)
             self.removed = remove_leftovers(self.final, started)
-            self.work = Path(tempfile.mkdtemp(prefix=f".{self.final.name}.partial-{os.getpid()}-",
+            self.work = Path(tempfile.mkdtemp(prefix=f".{hidden_stem(self.final)}.partial-{os.getpid()}-",
                                               dir=self.final.parent))
             umask = os.umask(0o022)
             os.umask(umask)
@@ -139,7 +167,8 @@ class ResultFolder:
             check_destination(self.final, self.command, self.force)
             old: Optional[Path] = None
             if self.final.exists():
-                old = Path(tempfile.mkdtemp(prefix=f".{self.final.name}.old-{os.getpid()}-", dir=self.final.parent))
+                old = Path(tempfile.mkdtemp(prefix=f".{hidden_stem(self.final)}.old-{os.getpid()}-",
+                                            dir=self.final.parent))
                 os.replace(self.final, old / "result")
             os.replace(self.work, self.final)
             self.committed = True
@@ -166,5 +195,14 @@ class ResultFolder:
     def __enter__(self) -> "ResultFolder":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, kind, exc, traceback) -> None:
         self.discard()
+        if isinstance(exc, OSError) and exc.errno in FULL_DISK:  # named as the result's file, not the hidden one
+            raise OSError(exc.errno, exc.strerror, str(self._shown(exc.filename))) from None
+
+    def _shown(self, filename) -> Path:
+        """The file a user knows for ``filename`` (in the hidden folder, or unnamed): under ``final``."""
+        try:
+            return self.final / Path(filename).relative_to(self.work)
+        except (TypeError, ValueError):  # no file named, or one outside the hidden folder
+            return Path(filename) if filename is not None else self.final
