@@ -7,7 +7,8 @@ judges the paper's claims on that data (:mod:`.claims`) and lays everything out 
 
 The studies:
 
-* :mod:`.harmonic`: Figures 2-3 (P-FOIB), 7 (averaging against the FMU), 8-12 (SA-FOIB and its peaks).
+* :mod:`.harmonic`: Figures 2-3 (P-FOIB), 7 (averaging against the FMU), 8-12 (SA-FOIB and its peaks), and
+  the fitted FMU peaks of every SA-FOIB curve a claim reads, in every model column.
 * :mod:`.random_road`: Figures 13-15 and Tables 2-3, with batch-means intervals (:mod:`.uncertainty`).
 * :mod:`.design`: Figures 16-18 and Table 4: the GA, the retuned passive damper, the compared suspensions.
 * :mod:`.parameter_match`: a plausible parameter set for the paper's traditional row, the second column.
@@ -40,8 +41,9 @@ from ..fmi.fmu_choice import process_fmu
 from ..design.optimisation import jsonable
 from . import layout
 from .claims import COLUMNS, Data, build_claims, measure
+from .claims.harmonic_peaks import peak_cases
 from .design import design_study
-from .harmonic import harmonic_studies
+from .harmonic import fit_fmu_peaks, harmonic_studies
 from .models import DEFAULTS
 from .parameter_match import match_parameters
 from .random_road import random_road_study
@@ -91,6 +93,8 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
                               lambda c=c: design_study(c, settings, runs, workers, progress), progress)
               for name, c in columns.items()}
     family = [m.column(f"matched: {m.name}") for m in match.family]
+    fits = clock.run("FMU peaks (every column)", lambda: fit_fmu_peaks(
+        [s for c in list(columns.values()) + family for s in peak_cases(c, settings)], runs), progress)
     second_road = {name: replace(c, name=f"{name}, second road", road=replace(c.road, seed=SECOND_ROAD_SEED))
                    for name, c in columns.items()}
     for c in family + list(second_road.values()):
@@ -98,10 +102,8 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
         design[c.name] = clock.run(f"robustness: {c.name}, Table 4",
                                    lambda c=c: design_study(c, settings, runs, workers, progress, with_ga=False),
                                    progress)
-    linear = [[(s.suspensions[n], s.validation_road, s.runs[n]) for n in s.runs if s.suspensions[n].is_linear]
-              for s in design.values()]
-    tolerances = measure(harmonic, linear)
-    claims = clock.run("claims", lambda: build_claims(Data(settings, harmonic, road, design, tolerances), columns,
+    tolerances = measure(harmonic)
+    claims = clock.run("claims", lambda: build_claims(Data(settings, harmonic, road, design, tolerances, fits), columns,
                                                    family, second_road), progress)
     design = {name: design[name] for name in columns}
     road = {name: road[name] for name in columns}
@@ -110,7 +112,7 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
 
     def lay_out() -> None:
         layout.introduction(report, settings, match, columns)
-        layout.claims_section(report, claims, tolerances)
+        layout.claims_section(report, claims, tolerances, fits)
         layout.harmonic_section(report, harmonic, settings)
         layout.random_road_section(report, road, settings)
         layout.design_section(report, design, settings)

@@ -4,13 +4,16 @@ The paper's harmonic figures come from the exact response of the linear P-FOIB a
 averaging solution of the switching SA-FOIB; so do our curves and peak sequences
 (:func:`passive_peaks`, :func:`switching_peaks`: analytical, milliseconds, so they are also computed
 for the matched parameter column).  The FMU's first-harmonic steady state is set beside the SA-FOIB
-curves at the sweep frequencies (the numerical check the paper's Figure 7 makes), and its peaks are
-kept for the claims' evidence.
+curves at the sweep frequencies (the numerical check the paper's Figure 7 makes).
+
+The claims about the SA-FOIB's peaks are decided by the model itself: :func:`fit_fmu_peaks` runs the FMU
+at five frequencies around each averaging peak of each curve a claim reads (in every model column) and
+fits the peak (:class:`FittedPeak`), with the fit's error measured on the same frequencies.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -209,6 +212,92 @@ def averaging_check(settings: Settings, runs: Runs) -> AveragingCheck:
                           {n: float(sweep.frequency[worst[n]]) for n in INDICES}, t,
                           {n: HARMONIC_AMPLITUDE * np.abs(getattr(flow.gains, n)) for n in INDICES},
                           {n: result[n][shown] for n in INDICES}, SLOW_FLOW_FREQUENCY, flow.decay_rate)
+
+
+PEAK_SPACING = 0.01
+"""Spacing in ln f of the FMU runs around an averaging peak (1 %): on the averaging curves of the report the
+parabola through three such points is within about 1e-6 of the refined peak, also when the peak lies 1 %
+off the middle point (the FMU's peaks lie within a fraction of a percent of the averaging's)."""
+PEAK_OFFSETS = (-2, -1, 0, 1, 2)
+"""The runs around each averaging peak, in steps of :data:`PEAK_SPACING`: the inner three give the peak,
+the outer two with the middle one its grid check."""
+BANDS = ("low", "high")
+
+
+@dataclass(frozen=True)
+class FittedPeak:
+    """One resonance peak of the FMU's first harmonic, fitted, beside the averaging solution's.
+
+    ``gains``: the FMU's at ``frequencies`` (the averaging peak's frequency times exp(k x 1 %) for k in
+    :data:`PEAK_OFFSETS`); ``value`` and ``frequency``: the vertex of the parabola in (ln f, ln |gain|)
+    through the inner three; ``error``: its measured error, the sum of the fit error (the same parabola
+    through the averaging solution at the same frequencies, against the refined averaging peak) and the
+    grid error (the vertex through the outer two and the middle one against the inner fit, on the FMU's own
+    gains, so it also shows the FMU's scatter); infinite when the FMU's vertex lies outside the inner
+    three frequencies.  ``averaging``: the refined averaging peak.  The FMU's own step error is not in it:
+    every run has the same step, and :mod:`fosusp_fmu.studies.sweeps` bounds that error (1 % at
+    f h = 0.035; the peaks lie below 12 Hz, f h below 0.006 at its 0.5 ms step)."""
+
+    frequencies: Tuple[float, ...]
+    gains: Tuple[float, ...]
+    frequency: float
+    value: float
+    error: float
+    averaging: float
+
+    @property
+    def averaging_error(self) -> float:
+        """|averaging / FMU - 1| at this peak: the paper's method against the model."""
+        return abs(self.averaging / self.value - 1.0)
+
+
+PeakFits = Dict[Tuple[str, str], Optional[FittedPeak]]
+"""The fitted FMU peaks of one suspension by (index, band) (None where the averaging curve lacks two peaks)."""
+
+
+def parabola_peak(f: Sequence[float], g: Sequence[float]) -> Tuple[float, float, bool]:
+    """(frequency, value, inside) of the vertex of the parabola through three (ln f, ln g) points; ``inside``:
+    the vertex is a maximum between the outer two frequencies."""
+    x, y = np.log(np.asarray(f, dtype=float)), np.log(np.asarray(g, dtype=float))
+    a, b, c = np.polyfit(x, y, 2)
+    if not a < 0.0:
+        k = int(np.argmax(y))
+        return float(np.exp(x[k])), float(np.exp(y[k])), False
+    xv = -b / (2.0 * a)
+    return float(np.exp(xv)), float(np.exp(np.polyval([a, b, c], xv))), bool(x[0] <= xv <= x[-1])
+
+
+INNER, OUTER = [1, 2, 3], [0, 2, 4]
+"""Positions in :data:`PEAK_OFFSETS` of the fit's three runs and of its grid check's."""
+
+
+def fitted_peak(frequencies: Sequence[float], fmu: Sequence[float], averaging_gains: Sequence[float],
+                averaging: float) -> FittedPeak:
+    """The :class:`FittedPeak` of the FMU's gains and the averaging solution's at the same frequencies."""
+    f, g, a = (np.asarray(x, dtype=float) for x in (frequencies, fmu, averaging_gains))
+    frequency, value, inside = parabola_peak(f[INNER], g[INNER])
+    _, coarse, _ = parabola_peak(f[OUTER], g[OUTER])
+    _, resampled, _ = parabola_peak(f[INNER], a[INNER])
+    error = abs(resampled / averaging - 1.0) + abs(coarse / value - 1.0) if inside else float("inf")
+    return FittedPeak(tuple(float(x) for x in f), tuple(float(x) for x in g), frequency, value, error, averaging)
+
+
+def _peak_frequencies(table: PeakTable) -> Dict[Tuple[str, str], Optional[Tuple[float, ...]]]:
+    return {(n, b): None if table[n] is None else
+            tuple(float(getattr(table[n], b).frequency * np.exp(k * PEAK_SPACING)) for k in PEAK_OFFSETS)
+            for n in INDICES for b in BANDS}
+
+
+def fit_fmu_peaks(suspensions: Iterable[Suspension], runs: Runs) -> Dict[Suspension, PeakFits]:
+    """The fitted FMU peaks of each switching suspension, all runs as one batch (5 per index and band)."""
+    tables = {s: peaks_of(HARMONIC_FREQUENCIES, gains(s)) for s in dict.fromkeys(suspensions)}
+    plan = {s: _peak_frequencies(t) for s, t in tables.items()}
+    points = [(s, f) for s, freqs in plan.items() for fs in freqs.values() if fs is not None for f in fs]
+    states = dict(zip(points, runs.harmonic_points(points)))
+    return {s: {(n, b): None if fs is None else
+                fitted_peak(fs, [abs(states[(s, f)].first_harmonic[n]) for f in fs], gains(s, np.array(fs))[n],
+                            getattr(tables[s][n], b).value)
+                for (n, b), fs in freqs.items()} for s, freqs in plan.items()}
 
 
 def harmonic_studies(settings: Settings, runs: Runs) -> HarmonicStudies:

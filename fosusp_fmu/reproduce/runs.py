@@ -1,7 +1,8 @@
 """The FMU runs the studies share, run in parallel batches and cached (each suspension runs once).
 
 * Random road: one run per suspension and road on the common realisation, reduced inside the worker to
-  its per-batch mean squares (:class:`~.uncertainty.BatchRecord`), its PSD and a short excerpt.
+  its per-batch mean squares (:class:`~.uncertainty.BatchRecord`), its per-batch band powers
+  (:func:`band_power` of each batch's PSD over :data:`~.settings.PSD_BANDS`), its PSD and a short excerpt.
 * Harmonic road: the first-harmonic steady state of each (suspension, frequency), all the sweeps of a
   study as one batch of tasks (:func:`fosusp_fmu.studies.sweeps.harmonic_task`).
 """
@@ -23,8 +24,8 @@ from ..indices import INDICES, psd
 from ..indices.valve_duty import VALVE_OUTPUTS, ValveDuty, valve_duty
 from ..roads import RandomRoad
 from ..suspension import Suspension
-from ..studies.sweeps import FrequencyResponse, harmonic_task
-from .settings import EXCERPT, HARMONIC_AMPLITUDE, PSD_MAX_FREQUENCY, ROAD_STEP, TRANSIENT
+from ..studies.sweeps import FrequencyResponse, SteadyState, harmonic_task
+from .settings import EXCERPT, HARMONIC_AMPLITUDE, PSD_BANDS, PSD_MAX_FREQUENCY, ROAD_STEP, TRANSIENT
 from .uncertainty import BatchRecord, batch_mean_squares
 
 
@@ -40,12 +41,37 @@ class RoadRun:
     excerpt: Dict[str, np.ndarray]
     a_w: float
     duty: ValveDuty
+    band_powers: Dict[Tuple[str, Tuple[float, float]], np.ndarray] = field(default_factory=dict)
+    """(index, band) -> the band's power in each batch (the paired intervals of the Figure 18 claim)."""
+
+
+Band = Tuple[float, float]
+
+
+def band_power(f: np.ndarray, p: np.ndarray, band: Band) -> float:
+    """Power in the band [low, high) [Hz] of a one-sided PSD on a uniform grid f = k df: the sum of the bins
+    whose exact frequency k df lies in the band, times df.  Bins are told by their integer k, so float
+    frequencies a hair below an edge (0.0999999999999666) fall where their exact value does."""
+    df = float(f[1] - f[0])
+    k = np.rint(f / df).astype(int)
+    low, high = (int(np.ceil(edge / df - 1e-9)) for edge in band)
+    return float(np.sum(p[(k >= low) & (k < high)]) * df)
+
+
+def batch_band_powers(time: np.ndarray, x: np.ndarray, batches: int, segment: float,
+                      bands: Sequence[Band] = PSD_BANDS) -> Dict[Band, np.ndarray]:
+    """Each band's power in each of ``batches`` equal consecutive parts of a record (Welch PSD of each part)."""
+    n = len(x) // batches
+    spectra = [psd(time[k * n:(k + 1) * n], x[k * n:(k + 1) * n], 0.0, segment) for k in range(batches)]
+    return {b: np.array([band_power(f, p, b) for f, p in spectra]) for b in bands}
 
 
 def reduce_road_run(result: Result, batches: int, psd_segment: float) -> RoadRun:
     """Reduce a random-road run inside the worker (only these arrays travel back)."""
     keep = result.time >= TRANSIENT
     record = BatchRecord({n: batch_mean_squares(result[n][keep], batches) for n in INDICES})
+    bands = {(n, b): p for n in INDICES
+             for b, p in batch_band_powers(result.time[keep], result[n][keep], batches, psd_segment).items()}
     spectra = {n: psd(result.time, result[n], TRANSIENT, psd_segment) for n in INDICES}
     f = spectra[INDICES[0]][0]
     band = f <= PSD_MAX_FREQUENCY
@@ -53,7 +79,7 @@ def reduce_road_run(result: Result, batches: int, psd_segment: float) -> RoadRun
     return RoadRun(record, f[band], {n: spectra[n][1][band] for n in INDICES},
                    result.time[shown], {n: result[n][shown] for n in INDICES},
                    weighted_rms(result.time, result["body_acceleration"], TRANSIENT),
-                   valve_duty({"time": result.time, **result.outputs}, TRANSIENT))
+                   valve_duty({"time": result.time, **result.outputs}, TRANSIENT), bands)
 
 
 @dataclass
@@ -89,6 +115,7 @@ class Runs:
     psd_segment: float
     road_runs: Dict[Tuple[Suspension, RandomRoad, float, int], RoadRun] = field(default_factory=dict)
     sweeps: Dict[Tuple[Suspension, Tuple[float, ...]], FrequencyResponse] = field(default_factory=dict)
+    points: Dict[Tuple[Suspension, float], SteadyState] = field(default_factory=dict)
 
     def road(self, suspensions: Sequence[Suspension], road: RandomRoad, batches: int,
              batch_length: float) -> List[RoadRun]:
@@ -117,3 +144,12 @@ class Runs:
                     s, np.array(grid), {n: np.array([m.first_harmonic[n] for m in mine]) for n in INDICES},
                     {n: np.array([m.half_peak_to_peak[n] for m in mine]) for n in INDICES})
         return [self.sweeps[(s, grid)] for s in suspensions]
+
+    def harmonic_points(self, pairs: Sequence[Tuple[Suspension, float]]) -> List[SteadyState]:
+        """First-harmonic FMU steady states of (suspension, frequency) pairs, as one batch of runs."""
+        missing = [p for p in dict.fromkeys(pairs) if p not in self.points]
+        if missing:
+            states = run_many([harmonic_task(s, f, HARMONIC_AMPLITUDE) for s, f in missing], workers=self.workers,
+                              progress=self.progress, description="FMU runs at the peaks")
+            self.points.update(zip(missing, states))
+        return [self.points[p] for p in pairs]

@@ -103,6 +103,10 @@ EXCERPT = 3.0
 """Length [s] of the time-series excerpt of Figure 17."""
 PSD_MAX_FREQUENCY = 25.0
 """Upper end [Hz] of the PSD data."""
+PSD_BANDS = ((0.1, 1.0), (1.0, PSD_MAX_FREQUENCY))
+"""Frequency bands [Hz] of the Figure 18 claim, [low, high): the paper's 'below 1 Hz' and the rest of our
+PSD range.  A bin belongs to a band by its exact frequency k / T (T the PSD segment), not by the float
+frequency the spectrum returns (0.0999999999999666 for 0.1)."""
 GA_SEED = 0
 """Seed of the GA's own random generator."""
 

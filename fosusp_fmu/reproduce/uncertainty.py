@@ -84,6 +84,13 @@ def paired_difference(a: Sequence[float], b: Sequence[float]) -> Interval:
     return mean_interval(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
 
 
+def ratio_interval(a: Sequence[float], b: Sequence[float]) -> Interval:
+    """Ratio of the means of a and b over paired batches, with its interval: 1 + d / mean(b) at the paired
+    difference d of the batches and at its interval's ends (common random numbers)."""
+    d, base = paired_difference(a, b), float(np.mean(b))
+    return Interval(*(1.0 + x / base for x in (d.value, d.low, d.high)))
+
+
 @dataclass(frozen=True)
 class BatchRecord:
     """Per-batch mean squares of the three indices of one run: ``mean_squares[index]`` has one value per batch."""
@@ -108,6 +115,6 @@ class BatchRecord:
 
     def change(self, other: "BatchRecord", index: str) -> Interval:
         """Relative change [-] of this run's RMS against ``other``'s, with the paired interval (same road):
-        sqrt(1 + d / ms_other) - 1 at the paired mean-square difference d and its ends."""
-        d, base = self.above(other, index), float(np.mean(other.mean_squares[index]))
-        return Interval(*(math.sqrt(max(1.0 + x / base, 0.0)) - 1.0 for x in (d.value, d.low, d.high)))
+        the square root of the mean squares' :func:`ratio_interval`, less 1."""
+        r = ratio_interval(self.mean_squares[index], other.mean_squares[index])
+        return Interval(*(math.sqrt(max(x, 0.0)) - 1.0 for x in (r.value, r.low, r.high)))

@@ -1,51 +1,55 @@
 """Harmonic peaks: the trends and comparisons the paper states of its resonance peaks (Figures 2-3, 8-12).
 
-* Trends of harmonic resonance peaks (exact P-FOIB response, averaging SA-FOIB) are classified as
-  decreasing, increasing, falls then rises, rises then falls, flat or non-monotone, rises and falls
-  (between any two points) within the tolerance of the method counting as none: the exact peaks' grid
-  error for a P-FOIB, the averaging method's error against the FMU at the peaks of the claim's figure
-  for an SA-FOIB.  A claimed trend agrees when the shape is the claimed one; it is not resolved when the
-  shape is the claimed one with some changes within the tolerance (flat, or a valley whose rise is not
-  resolved), and differs otherwise.  A comparison between suspensions decides each peak ratio beyond 1 plus or minus the
-  sum of the two methods' tolerances.
+* Harmonic resonance peaks are decided by the model: the exact response for a P-FOIB, the FMU's own
+  peaks for an SA-FOIB (FMU runs around each averaging peak, a parabola through them), each peak
+  with its own measured error.  Two peaks differ when their ratio lies beyond 1 plus or minus the sum of
+  their two errors, so every comparison's tolerance is that of the curves it compares, at the peaks it
+  compares.  A trend of peaks is decreasing (increasing) when some fall (rise) between two of its points
+  is decided and no rise (fall) is, and decreasing (increasing) at every step when every step is decided
+  so; it falls then rises when a decided fall precedes its minimum and a decided rise follows it, with no
+  decided rise before or fall after it; flat when nothing is decided.  A claimed trend agrees when the
+  shape is the claimed one; it is not resolved when the shape could still be the claimed one once the
+  undecided changes are known (flat; a valley whose fall or rise is undecided), and differs otherwise: a
+  trend decided at every step is no valley.  The averaging solution, the paper's method, is set beside
+  the FMU at every peak as its own claim (C08), and the evidence column says where judging on it instead
+  (each curve's averaging peak with its own error against the FMU) would change a verdict.
 
-The tolerance of each method is measured on the run's own data (:func:`exact_peak_tolerance`,
-:func:`averaging_tolerances`):
+The errors are measured on the run's own data (:func:`exact_peak_tolerance`,
+:func:`~fosusp_fmu.reproduce.harmonic.fit_fmu_peaks`):
 
 * **Exact peaks** (linear suspensions): the refined resonance peaks of the exact response on the
   report's frequency grid against those on a grid :data:`REFINE` times as fine, largest relative
   difference over the P-FOIB curves of Figures 2-3.
-* **Averaging peaks** (switching suspensions): the averaging solution against the FMU's first harmonic
-  at the sweep frequencies bracketing each averaging peak, largest relative difference over the
-  SA-FOIB curves the FMU swept in each figure (Figures 7-10, default parameters).  A claim about a
-  figure uses that figure's value (the method's error grows with the fractional order and the
-  inertance, so one figure's worst curve does not set another's); between two averaging peaks, or an
-  averaging and an exact peak, a relative difference within it is not resolved.  The same tolerance
-  serves the FMU's own peaks in the evidence (:func:`fmu_evidence`): it is the level at which the two
-  methods agree.
+* **FMU peaks** (switching suspensions, every model column): the parabola through the FMU's gains at
+  the averaging peak's frequency and 1 % below and above it; its error is the sum of its fit error (the
+  same parabola through the averaging solution at the same three frequencies, against the refined
+  averaging peak) and its grid error (the parabola through the FMU's gains 2 % below and above and at the
+  middle, against it).
 """
 from __future__ import annotations
 
-from typing import Callable, Dict, Iterable, List, Optional, Sequence, Tuple
+from dataclasses import dataclass
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ...indices import INDICES
 from ...reporting.plots import INDEX_SHORT as SHORT
+from ...suspension import Suspension
 from .. import harmonic as hs
 from ..models import ModelColumn
-from ..settings import CAPTIONS, HARMONIC_FREQUENCIES, paper_uses
+from ..settings import CAPTIONS, HARMONIC_FREQUENCIES, Settings, paper_uses
 from . import verdicts as v
 from .judgement import Data, Judgement, Rule, Statement, fmt, in_words, pct
-from .verdicts import DEC, FLAT, HILL, INC, OTHER, VALLEY
+from .verdicts import DEC, DEC_EVERY, FLAT, HILL, INC, INC_EVERY, OTHER, VALLEY
 
 IN_WORDS = in_words(__doc__)
-BANDS = ("low", "high")
+BANDS = hs.BANDS
 REFINE = 4
 """How many times finer the check grid of the exact peaks is."""
 
 
-# --- the methods' tolerances ------------------------------------------------------------------------------
+# --- the methods' errors ----------------------------------------------------------------------------------
 def _peak_values(table: hs.PeakTable) -> np.ndarray:
     return np.array([p.value for n in INDICES if table[n] is not None for p in (table[n].low, table[n].high)])
 
@@ -61,54 +65,79 @@ def exact_peak_tolerance(figures: Sequence[hs.HarmonicFigure]) -> float:
     return worst
 
 
-def averaging_peak_tolerance(curves: Iterable[hs.CurveSet]) -> float:
-    """Largest |averaging / FMU - 1| at the two sweep frequencies bracketing each averaging peak."""
-    worst = 0.0
-    for cs in curves:
-        f = cs.fmu.frequency
-        averaged = hs.gains(cs.suspension, f)
-        for n in INDICES:
-            if cs.peaks[n] is None:
-                continue
-            for peak in (cs.peaks[n].low, cs.peaks[n].high):
-                k = int(np.clip(np.searchsorted(f, peak.frequency), 1, f.size - 1))
-                fmu = np.abs(cs.fmu.first_harmonic[n][k - 1:k + 1])
-                worst = max(worst, float(np.max(np.abs(averaged[n][k - 1:k + 1] / fmu - 1.0))))
-    return worst
+Key = Tuple[str, str]
+FMU, AVERAGING = "FMU", "averaging"
+"""The two sources of an SA-FOIB's peaks: the model's (the verdict) and the paper's method (the evidence)."""
 
 
-def averaging_tolerances(harmonic: hs.HarmonicStudies) -> Dict[str, float]:
-    """Each figure's averaging tolerance (figure -> :func:`averaging_peak_tolerance` of its FMU-swept curves)."""
-    swept = {"Figure 7": [harmonic.averaging.curve], **{fig.figure: fig.curves for fig in harmonic.switching}}
-    return {figure: averaging_peak_tolerance(curves) for figure, curves in swept.items()}
+@dataclass(frozen=True)
+class Peaks:
+    """One suspension's resonance peaks by (index, band), each with its own relative error."""
+
+    values: Mapping[Key, float]
+    errors: Mapping[Key, float]
+
+
+def exact_peaks(s: Suspension, tolerance: float) -> Peaks:
+    """The exact peaks of a linear suspension, each with the exact peaks' grid error."""
+    table = hs.peaks_of(HARMONIC_FREQUENCIES, hs.gains(s))
+    values = {(n, b): _peak(table, n, b) for n in INDICES for b in BANDS}
+    return Peaks(values, {k: tolerance for k in values})
+
+
+def fitted_peaks(fits: hs.PeakFits, source: str) -> Peaks:
+    """An SA-FOIB's FMU peaks with their fit errors, or (``source`` averaging) its averaging peaks with each
+    one's own error against the FMU peak."""
+    values = {k: np.nan if p is None else (p.value if source == FMU else p.averaging) for k, p in fits.items()}
+    errors = {k: np.inf if p is None else (p.error if source == FMU else p.averaging_error) for k, p in fits.items()}
+    return Peaks(values, errors)
+
+
+def decided(a: Peaks, b: Peaks, key: Key) -> int:
+    """a's peak against b's: +1 or -1 beyond the sum of their errors, 0 within it."""
+    return v.decide(a.values[key] / b.values[key] - 1.0, a.errors[key] + b.errors[key])
 
 
 # --- classification ------------------------------------------------------------------------------------
-def _largest_rise(y: np.ndarray) -> float:
-    """The largest increase y[j] - y[i] over i < j (0 for a non-increasing sequence)."""
-    return float(np.max(y - np.minimum.accumulate(y))) if y.size else 0.0
+def _signs(values: Sequence[float], errors) -> np.ndarray:
+    """signs[i, j] (i < j): the decided sign of values[j] against values[i], beyond errors[i] + errors[j]."""
+    y = np.asarray(values, dtype=float)
+    e = np.broadcast_to(np.asarray(errors, dtype=float), y.shape)
+    out = np.zeros((y.size, y.size), dtype=int)
+    for i in range(y.size):
+        for j in range(i + 1, y.size):
+            out[i, j] = v.decide(y[j] / y[i] - 1.0, e[i] + e[j])
+    return out
 
 
-def shape(values: Sequence[float], tolerance: float) -> str:
-    """Shape of a deterministic sequence, changes of at most ``tolerance`` x max |value| counting as none.
+def _any(signs: np.ndarray, sign: int, lo: int = 0, hi: Optional[int] = None) -> bool:
+    """Whether some pair of points within lo..hi (inclusive) changes decidedly by ``sign``."""
+    block = signs[lo:(signs.shape[0] if hi is None else hi + 1), lo:(signs.shape[0] if hi is None else hi + 1)]
+    return bool(np.any(np.triu(block, 1) == sign))
 
-    Decreasing: no rise anywhere beyond the tolerance (and some fall); increasing likewise; falls then
-    rises: no rise before the minimum and no fall after it; rises then falls the mirror; flat: neither
-    rise nor fall; otherwise non-monotone.  Rises and falls are measured between any two points, so a
-    finely sampled trend is not mistaken for a flat one.
+
+def shape(values: Sequence[float], errors) -> str:
+    """Shape of a sequence of peaks, each with its relative error (one number: the same for all).
+
+    Rises and falls are decided between any two points (so a finely sampled trend is not mistaken for a
+    flat one): decreasing when some fall is decided and no rise, at every step when each step is a decided
+    fall (increasing likewise); falls then rises when a fall is decided, no rise before the minimum and no
+    fall after it, and some rise (rises then falls the mirror); flat when nothing is decided; otherwise
+    non-monotone.
     """
-    y = np.asarray(values, dtype=float) / np.max(np.abs(values))
-    rise, fall = _largest_rise(y), _largest_rise(-y)
-    if rise <= tolerance and fall <= tolerance:
+    signs = _signs(values, errors)
+    rise, fall = _any(signs, 1), _any(signs, -1)
+    steps = [signs[k, k + 1] for k in range(len(values) - 1)]
+    if not rise and not fall:
         return FLAT
-    if rise <= tolerance:
-        return DEC
-    if fall <= tolerance:
-        return INC
-    low, high = int(np.argmin(y)), int(np.argmax(y))
-    if _largest_rise(y[:low + 1]) <= tolerance and _largest_rise(-y[low:]) <= tolerance:
+    if not rise:
+        return DEC_EVERY if all(s < 0 for s in steps) else DEC
+    if not fall:
+        return INC_EVERY if all(s > 0 for s in steps) else INC
+    low, high = int(np.argmin(values)), int(np.argmax(values))
+    if not _any(signs, 1, 0, low) and not _any(signs, -1, low):
         return VALLEY
-    if _largest_rise(-y[:high + 1]) <= tolerance and _largest_rise(y[high:]) <= tolerance:
+    if not _any(signs, -1, 0, high) and not _any(signs, 1, high):
         return HILL
     return OTHER
 
@@ -119,77 +148,126 @@ def _peak(table: hs.PeakTable, index: str, band: str) -> float:
     return np.nan if p is None else (p.low.value if band == "low" else p.high.value)
 
 
-def _seq(tables: Sequence[hs.PeakTable], index: str, band: str) -> List[float]:
-    return [_peak(t, index, band) for t in tables]
+def _seq(peaks: Sequence[Peaks], index: str, band: str) -> List[float]:
+    return [p.values[(index, band)] for p in peaks]
 
 
-def _method(exact: bool, figure: str = "") -> str:
-    return "exact peaks' grid error" if exact else f"averaging against the FMU at the peaks of {figure}"
+def _errors(peaks: Sequence[Peaks], index: str, band: str) -> List[float]:
+    return [p.errors[(index, band)] for p in peaks]
 
 
-def _trend(tables: Sequence[hs.PeakTable], series: Sequence[Tuple[str, str]], claimed: str, tolerance: float,
-           method: str, extra: Optional[Tuple[Sequence[hs.PeakTable], str]] = None) -> Judgement:
+def _method(source: Optional[str]) -> str:
+    """What the peaks of a rule are (None: exact peaks only)."""
+    if source is None:
+        return "exact peaks' grid error"
+    return ("FMU peaks' fit errors" if source == FMU else "averaging peaks' own errors against the FMU") + \
+        " and exact peaks' grid error"
+
+
+def _spread(errors: Sequence[float]) -> str:
+    finite = [e for e in errors if np.isfinite(e)]
+    low, high = (min(finite), max(finite)) if finite else (np.inf, np.inf)
+    text = pct(low) if np.isclose(low, high, rtol=1e-3) else f"{pct(low)} to {pct(high)}"
+    return text + ("" if len(finite) == len(errors) else " (some peaks not fitted: infinite)")
+
+
+def _trend(peaks: Sequence[Peaks], series: Sequence[Key], claimed: str, method: str,
+           extra: Optional[Tuple[Sequence[Peaks], str]] = None) -> Judgement:
     """The shape of each (index, band) peak sequence against the claimed one; ``extra``: the sequences with
     our own grid points too and their names, judged only to say whether they would change the verdict."""
-    found = {f"{SHORT[n]} {b}": shape(_seq(tables, n, b), tolerance) for n, b in series}
-    text = "; ".join(f"{k} peak {fmt(_seq(tables, n, b))} ({found[k]})" for k, (n, b) in zip(found, series))
+    found = {f"{SHORT[n]} {b}": shape(_seq(peaks, n, b), _errors(peaks, n, b)) for n, b in series}
+    text = "; ".join(f"{k} peak {fmt(_seq(peaks, n, b))} ({found[k]})" for k, (n, b) in zip(found, series))
     verdict = v.of_shapes(found.values(), claimed)
     if extra is not None:
-        with_ours = v.of_shapes([shape(_seq(extra[0], n, b), tolerance) for n, b in series], claimed)
+        with_ours = v.of_shapes([shape(_seq(extra[0], n, b), _errors(extra[0], n, b)) for n, b in series], claimed)
         text += f" (without our points {extra[1]}; with them: {with_ours})" if with_ours != verdict else \
             f" (without our points {extra[1]}, which change nothing)"
-    return Judgement(f"{text} [paper: {claimed}]", verdict, f"{pct(tolerance)} ({method})")
+    errors = [e for n, b in series for e in _errors(peaks, n, b)]
+    return Judgement(f"{text} [paper: {claimed}]", verdict, f"each peak's own error, {_spread(errors)} ({method})")
 
 
-def _compare(pairs: Sequence[Tuple[str, hs.PeakTable, hs.PeakTable]], series: Sequence[Tuple[str, str]],
-             claimed: Dict[Tuple[str, str], int], tolerance: float, method: str) -> Judgement:
+def _compare(pairs: Sequence[Tuple[str, Peaks, Peaks]], series: Sequence[Key], claimed: Dict[Key, int],
+             method: str) -> Judgement:
     """Each pair (label, ours, reference): the ratio of each (index, band) peak against the claimed sign."""
-    parts, signs, wanted = [], [], []
+    parts, signs, wanted, errors = [], [], [], []
     for n, b in series:
-        ratios = [_peak(ours, n, b) / _peak(ref, n, b) for _, ours, ref in pairs]
-        signs += [v.decide(r - 1.0, tolerance) for r in ratios]
+        ratios = [ours.values[(n, b)] / ref.values[(n, b)] for _, ours, ref in pairs]
+        signs += [decided(ours, ref, (n, b)) for _, ours, ref in pairs]
+        errors += [ours.errors[(n, b)] + ref.errors[(n, b)] for _, ours, ref in pairs]
         wanted += [claimed[(n, b)]] * len(ratios)
         parts.append(f"{SHORT[n]} {b} peak ratio " + ", ".join(f"{r:.4f}" for r in ratios)
                      + f" [paper: {'larger' if claimed[(n, b)] > 0 else 'smaller'}]")
     held, against = sum(s == w for s, w in zip(signs, wanted)), sum(s == -w for s, w in zip(signs, wanted))
     text = "; ".join(parts) + f" (against {', '.join(label for label, *_ in pairs)}; {held} of {len(signs)} " \
                               f"decided as claimed, {against} against)"
-    return Judgement(text, v.of_signs(signs, wanted), f"{pct(tolerance)} ({method})")
+    return Judgement(text, v.of_signs(signs, wanted), f"the two peaks' errors summed, {_spread(errors)} ({method})")
 
 
-SUMMARY_FIGURE = "Figure 9"
-"""The harmonic summary's unoptimised SA-FOIB (λmax 0.1, λmin 0, μ 1.7) is Figure 9's λmax = 0.1 curve: its
-averaging tolerance is that figure's."""
-SUMMARY_METHOD = f"averaging ({SUMMARY_FIGURE}) and exact peaks"
 ALL_BANDS = [(n, b) for n in INDICES for b in BANDS]
 LOW3 = [(n, "low") for n in INDICES]
 HIGH3 = [(n, "high") for n in INDICES]
 SDD_WDL = [(n, b) for n in INDICES[1:] for b in BANDS]
+SWITCHING_FIGURES = ("Figure 8", "Figure 9", "Figure 10")
 
 
-def _base(column: ModelColumn, figure: str):
+def _base(column: ModelColumn, figure: str) -> Suspension:
     return column.baseline.with_(**CAPTIONS[figure].fixed, control=1)
 
 
-def _grid(figure: str) -> np.ndarray:
-    values = CAPTIONS[figure].values
-    return np.linspace(min(values), max(values), 19)
+def _values(settings: Settings, figure: str) -> Tuple[float, ...]:
+    """The swept values of a switching figure: its caption's, or ours where it lists none (Figure 8)."""
+    return CAPTIONS[figure].values or settings.mu_values
 
 
-def _sa_over(column, figure: str, values) -> List[hs.PeakTable]:
-    return hs.switching_peaks(_base(column, figure), CAPTIONS[figure].swept, values)
+def _sa_cases(column: ModelColumn, figure: str, values: Sequence[float]) -> List[Suspension]:
+    return [_base(column, figure).with_(**{CAPTIONS[figure].swept: float(x)}) for x in values]
 
 
-def _passive_at(column, figure: str, lam: float) -> hs.PeakTable:
-    return hs.passive_peaks(_base(column, figure).with_(lambda_max=lam), "lambda_min", [0.0])[0]
+def peak_cases(column: ModelColumn, settings: Settings) -> List[Suspension]:
+    """Every switching suspension whose peaks a claim of this column reads (each needs its FMU peak runs)."""
+    cases = [s for figure in SWITCHING_FIGURES for s in _sa_cases(column, figure, _values(settings, figure))]
+    return list(dict.fromkeys(cases + [column.sa_foib]))
+
+
+def _switching(d: Data, cases: Sequence[Suspension], source: str) -> Optional[List[Peaks]]:
+    """The peaks of switching suspensions from their FMU runs (None when a case was not run)."""
+    if any(s not in d.fits for s in cases):
+        return None
+    return [fitted_peaks(d.fits[s], source) for s in cases]
+
+
+def _exact_over(d: Data, column: ModelColumn, figure: str, parameter: str, values) -> List[Peaks]:
+    base = _base(column, figure)
+    return [exact_peaks(base.with_(**{parameter: float(x)}).with_(lambda_min=0.0).passive(), d.tolerances.exact_peak)
+            for x in values]
+
+
+def _passive_at(d: Data, column: ModelColumn, figure: str, lam: float) -> Peaks:
+    """The P-FOIB of a figure's caption at inertance ratio ``lam`` (λ 0: the traditional suspension)."""
+    return _exact_over(d, column, figure, "lambda_max", [lam])[0]
+
+
+def _model(judge: Callable[[Data, ModelColumn, str], Optional[Judgement]]) -> Rule:
+    """A rule on SA-FOIB peaks: judged on the FMU's peaks; ``rule.averaging`` judges the same on the averaging
+    peaks (the evidence column)."""
+    def rule(d: Data, c: ModelColumn) -> Optional[Judgement]:
+        return judge(d, c, FMU)
+    rule.averaging = lambda d, c: judge(d, c, AVERAGING)
+    return rule
+
+
+def averaging_evidence(d: Data, rule: Rule, column: ModelColumn) -> Optional[Judgement]:
+    """For a rule on SA-FOIB peaks, the same rule on the averaging peaks; None for every other rule."""
+    judge = getattr(rule, "averaging", None)
+    return None if judge is None else judge(d, column)
 
 
 def _fig2_values(d: Data, paper_only: bool) -> List[float]:
     return [x for x in d.settings.lambda_values if not paper_only or paper_uses({"lambda_max": x})]
 
 
-def _fig2(d: Data, column: ModelColumn, paper_only: bool = True) -> List[hs.PeakTable]:
-    return hs.passive_peaks(_base(column, "Figure 2"), "lambda_max", _fig2_values(d, paper_only))
+def _fig2(d: Data, column: ModelColumn, paper_only: bool = True) -> List[Peaks]:
+    return _exact_over(d, column, "Figure 2", "lambda_max", _fig2_values(d, paper_only))
 
 
 def _ours_label(d: Data) -> str:
@@ -198,95 +276,125 @@ def _ours_label(d: Data) -> str:
 
 def _fig2_trend(series, claimed) -> Rule:
     def rule(d: Data, c: ModelColumn) -> Judgement:
-        tol = d.tolerances.exact_peak
         extra = (_fig2(d, c, False), _ours_label(d)) if len(_fig2_values(d, False)) > len(_fig2_values(d, True)) \
             else None
-        return _trend(_fig2(d, c), series, claimed, tol, _method(True), extra)
+        return _trend(_fig2(d, c), series, claimed, _method(None), extra)
     return rule
 
 
-def _fig3(d: Data, column: ModelColumn) -> List[hs.PeakTable]:
-    return hs.passive_peaks(_base(column, "Figure 3"), "mu", d.settings.mu_values)
+def _fig3(d: Data, column: ModelColumn) -> List[Peaks]:
+    return _exact_over(d, column, "Figure 3", "mu", d.settings.mu_values)
 
 
-def _fig8(d: Data, column: ModelColumn) -> List[hs.PeakTable]:
-    return _sa_over(column, "Figure 8", d.settings.mu_values)
+def _sa(d: Data, column: ModelColumn, figure: str, source: str) -> Optional[List[Peaks]]:
+    return _switching(d, _sa_cases(column, figure, _values(d.settings, figure)), source)
 
 
-def _fractional_vs_integer(tables: Sequence[hs.PeakTable], mus: Sequence[float], tolerance: float,
-                           method: str) -> Judgement:
+def _fractional_vs_integer(peaks: Sequence[Peaks], mus: Sequence[float], method: str) -> Judgement:
     """Each fractional order against the last (mu = 2): low peaks larger, high peaks smaller."""
-    pairs = [(f"μ {x:g}", t, tables[-1]) for x, t in zip(mus[:-1], tables[:-1])]
-    return _compare(pairs, ALL_BANDS, {(n, b): (1 if b == "low" else -1) for n, b in ALL_BANDS}, tolerance, method)
+    pairs = [(f"μ {x:g}", t, peaks[-1]) for x, t in zip(mus[:-1], peaks[:-1])]
+    return _compare(pairs, ALL_BANDS, {(n, b): (1 if b == "low" else -1) for n, b in ALL_BANDS}, method)
+
+
+def _fig8_vs_integer(d: Data, c: ModelColumn, source: str) -> Optional[Judgement]:
+    peaks = _sa(d, c, "Figure 8", source)
+    return None if peaks is None else _fractional_vs_integer(peaks, d.settings.mu_values, _method(source))
 
 
 def _sa_trend(figure: str, series, claimed) -> Rule:
-    """A trend of the SA-FOIB's averaging peaks over a figure's parameter; the FMU sweep's peaks of the same
-    figure give the evidence (:func:`fmu_evidence`)."""
-    def rule(d: Data, c: ModelColumn) -> Judgement:
-        values = _grid(figure) if figure != "Figure 8" else d.settings.mu_values
-        return _trend(_sa_over(c, figure, values), series, claimed, d.tolerances.averaging(figure),
-                      _method(False, figure))
-    rule.fmu_trend = (figure, series, claimed)
-    return rule
+    """A trend of the SA-FOIB's peaks over a figure's swept values."""
+    def judge(d: Data, c: ModelColumn, source: str) -> Optional[Judgement]:
+        peaks = _sa(d, c, figure, source)
+        return None if peaks is None else _trend(peaks, series, claimed, _method(source))
+    return _model(judge)
 
 
-def _sa_against(figure: str, reference: Callable[[ModelColumn, float], hs.PeakTable], series, claimed) -> Rule:
-    """The SA-FOIB of a figure's caption values against a reference peak table (exact) per value."""
-    def rule(d: Data, c: ModelColumn) -> Judgement:
+def _sa_against(figure: str, reference: Callable[[Data, ModelColumn, float], Peaks], series, claimed) -> Rule:
+    """The SA-FOIB of a figure's caption values against a reference (exact) per value."""
+    def judge(d: Data, c: ModelColumn, source: str) -> Optional[Judgement]:
         values = CAPTIONS[figure].values
+        peaks = _sa(d, c, figure, source)
+        if peaks is None:
+            return None
         label = "λmax" if figure == "Figure 9" else "λmin"
-        pairs = [(f"{label} {x:g}", t, reference(c, x)) for x, t in zip(values, _sa_over(c, figure, values))]
-        return _compare(pairs, series, claimed, d.tolerances.peak(False, True, figure=figure),
-                        f"averaging ({figure}) and exact peaks")
-    return rule
+        pairs = [(f"{label} {x:g}", t, reference(d, c, x)) for x, t in zip(values, peaks)]
+        return _compare(pairs, series, claimed, _method(source))
+    return _model(judge)
 
 
-def _fig8_like_passive(d: Data, c: ModelColumn) -> Judgement:
+def _fig8_like_passive(d: Data, c: ModelColumn, source: str) -> Optional[Judgement]:
     """Figure 8's shapes over μ against Figure 3's (the P-FOIB) for each index and band."""
-    sa, pf = _fig8(d, c), _fig3(d, c)
-    tol_sa, tol_p = d.tolerances.averaging("Figure 8"), d.tolerances.exact_peak
+    sa, pf = _sa(d, c, "Figure 8", source), _fig3(d, c)
+    if sa is None:
+        return None
     signs, parts = [], []
     for n, b in ALL_BANDS:
-        a, p = shape(_seq(sa, n, b), tol_sa), shape(_seq(pf, n, b), tol_p)
-        signs.append(1 if a == p else (0 if FLAT in (a, p) else -1))
+        a, p = shape(_seq(sa, n, b), _errors(sa, n, b)), shape(_seq(pf, n, b), _errors(pf, n, b))
+        same = v.of_shapes([a], p) if p != FLAT else v.UNRESOLVED
+        signs.append({v.AGREES: 1, v.UNRESOLVED: 0}.get(same, -1))
         parts.append(f"{SHORT[n]} {b}: SA-FOIB {a}, P-FOIB {p}")
+    errors = [e for n, b in ALL_BANDS for e in _errors(sa, n, b)]
     return Judgement("; ".join(parts) + " [paper: similar]", v.of_signs(signs, [1] * len(signs)),
-                     f"{pct(tol_sa)} SA-FOIB, {pct(tol_p)} P-FOIB (averaging, exact)")
+                     f"each peak's own error, SA-FOIB {_spread(errors)} ({_method(source)})")
 
 
-def _fig9_ba_high(d: Data, column: ModelColumn) -> Judgement:
-    grid = _grid("Figure 9")
-    tol = d.tolerances.peak(False, True, figure="Figure 9")
-    ratios = [_peak(t, INDICES[0], "high") / _peak(_passive_at(column, "Figure 9", x), INDICES[0], "high")
-              for x, t in zip(grid, _sa_over(column, "Figure 9", grid))]
-    after_peak = np.array(ratios[int(np.argmax(ratios)):])
-    signs = [v.decide(ratios[0] - 1.0, tol), v.decide(1.0 - ratios[-1], tol),
-             -1 if _largest_rise(after_peak) > tol else (1 if after_peak.size > 1 else 0)]
-    return Judgement(f"SA-FOIB / P-FOIB BA high-peak ratio over λmax {grid[0]:g}-{grid[-1]:g}: {fmt(ratios)} "
+def _ratios(d: Data, c: ModelColumn, figure: str, source: str,
+            reference: Callable[[float], Peaks]) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """The SA-FOIB's BA high peak over a reference's at each caption value, with each ratio's error."""
+    peaks, key = _sa(d, c, figure, source), (INDICES[0], "high")
+    if peaks is None:
+        return None
+    refs = [reference(x) for x in CAPTIONS[figure].values]
+    return (np.array([p.values[key] / r.values[key] for p, r in zip(peaks, refs)]),
+            np.array([p.errors[key] + r.errors[key] for p, r in zip(peaks, refs)]))
+
+
+def _fig9_ba_high(d: Data, column: ModelColumn, source: str) -> Optional[Judgement]:
+    """SA-FOIB over the P-FOIB of the same λmax: first decidedly larger, last decidedly smaller, no decided rise
+    after the largest."""
+    found = _ratios(d, column, "Figure 9", source, lambda x: _passive_at(d, column, "Figure 9", x))
+    if found is None:
+        return None
+    ratios, errors = found
+    k = int(np.argmax(ratios))
+    after = _signs(ratios[k:], errors[k:])
+    signs = [v.decide(ratios[0] - 1.0, errors[0]), v.decide(1.0 - ratios[-1], errors[-1]),
+             -1 if _any(after, 1) else (1 if ratios.size - k > 1 else 0)]
+    values = CAPTIONS["Figure 9"].values
+    return Judgement(f"SA-FOIB / P-FOIB BA high-peak ratio at λmax {fmt(values)}: {fmt(ratios)} "
                      "(first larger, last smaller, no rise after the largest)", v.of_signs(signs, [1, 1, 1]),
-                     f"{pct(tol)} (averaging (Figure 9) and exact peaks)")
+                     f"the two peaks' errors summed, {_spread(errors)} ({_method(source)})")
 
 
-def _fig10_ba_high_vs_traditional(d: Data, column: ModelColumn) -> Judgement:
+def _fig10_ba_high_vs_traditional(d: Data, column: ModelColumn, source: str) -> Optional[Judgement]:
     """BA high peak of the SA-FOIB over the traditional one as λmin grows: rising, and larger at the end."""
-    grid = _grid("Figure 10")
-    tol = d.tolerances.peak(False, True, figure="Figure 10")
-    trad = _peak(_passive_at(column, "Figure 10", 0.0), INDICES[0], "high")
-    ratios = np.array([_peak(t, INDICES[0], "high") / trad for t in _sa_over(column, "Figure 10", grid)])
-    found = shape(ratios, tol)
-    above = np.nonzero(ratios > 1.0)[0]
-    cross = (f"; it exceeds 1 from λmin {np.interp(1.0, ratios, grid):.3g}" if above.size and above[0] > 0
+    traditional = _passive_at(d, column, "Figure 10", 0.0)
+    found = _ratios(d, column, "Figure 10", source, lambda x: traditional)
+    if found is None:
+        return None
+    ratios, errors = found
+    values = np.array(CAPTIONS["Figure 10"].values)
+    trend = shape(ratios, errors)
+    cross = (f"; it exceeds 1 from λmin {np.interp(1.0, ratios, values):.3g}" if ratios[0] < 1.0 < ratios[-1]
              and np.all(np.diff(ratios) > 0) else "")
-    verdict = v.combine([v.of_shapes([found], INC), v.of_signs([v.decide(ratios[-1] - 1.0, tol)], [1])])
-    return Judgement(f"SA-FOIB / traditional BA high-peak ratio over λmin {grid[0]:g}-{grid[-1]:g}: {fmt(ratios)} "
-                     f"({found}){cross} [paper: increasing, larger]", verdict,
-                     f"{pct(tol)} (averaging (Figure 10) and exact peaks)")
+    verdict = v.combine([v.of_shapes([trend], INC), v.of_signs([v.decide(ratios[-1] - 1.0, errors[-1])], [1])])
+    return Judgement(f"SA-FOIB / traditional BA high-peak ratio at λmin {fmt(values)}: {fmt(ratios)} "
+                     f"({trend}){cross} [paper: increasing, larger]", verdict,
+                     f"the two peaks' errors summed, {_spread(errors)} ({_method(source)})")
 
 
-def _traditional(figure: str) -> Callable[[ModelColumn, float], hs.PeakTable]:
+def _traditional(figure: str) -> Callable[[Data, ModelColumn, float], Peaks]:
     """The traditional suspension of a figure (its P-FOIB at λ 0: no inerter), whatever the swept value."""
-    return lambda c, x: _passive_at(c, figure, 0.0)
+    return lambda d, c, x: _passive_at(d, c, figure, 0.0)
+
+
+def _summary(reference: Callable[[Data, ModelColumn], Peaks], label: str, series) -> Rule:
+    """The unoptimised SA-FOIB (λmax 0.1, λmin 0, μ 1.7) against a reference: each peak in ``series`` smaller."""
+    def judge(d: Data, c: ModelColumn, source: str) -> Optional[Judgement]:
+        peaks = _switching(d, [c.sa_foib], source)
+        return None if peaks is None else _compare([(label, peaks[0], reference(d, c))], series,
+                                                   {k: -1 for k in series}, _method(source))
+    return _model(judge)
 
 
 CLAIMS = [
@@ -303,19 +411,18 @@ CLAIMS = [
               "they are slightly lower than the traditional passive two-element suspension", "comparison",
               lambda d, c: _compare([(f"λ {x:g}", t, _fig2(d, c)[0]) for x, t in zip(_fig2_values(d, True)[1:],
                                                                                       _fig2(d, c)[1:])],
-                                    ALL_BANDS, {k: -1 for k in ALL_BANDS}, 2 * d.tolerances.exact_peak, _method(True))),
+                                    ALL_BANDS, {k: -1 for k in ALL_BANDS}, _method(None))),
     Statement("C05", "Figure 3",
               "with the increase of the fractional order, the high-frequency resonance peaks of the dynamic "
               "performance indices first decrease and then increase", "trend",
-              lambda d, c: _trend(_fig3(d, c), HIGH3, VALLEY, d.tolerances.exact_peak, _method(True))),
+              lambda d, c: _trend(_fig3(d, c), HIGH3, VALLEY, _method(None))),
     Statement("C06", "Figure 3",
               "the corresponding low-frequency resonance peaks gradually decrease", "trend",
-              lambda d, c: _trend(_fig3(d, c), LOW3, DEC, d.tolerances.exact_peak, _method(True))),
+              lambda d, c: _trend(_fig3(d, c), LOW3, DEC, _method(None))),
     Statement("C07", "Figure 3; Conclusions (1)",
               "compared with the P-IOIB suspension, the P-FOIB suspension has smaller "
               "high-frequency resonance peak and slightly larger low-frequency resonance peak", "comparison",
-              lambda d, c: _fractional_vs_integer(_fig3(d, c), d.settings.mu_values, 2 * d.tolerances.exact_peak,
-                                                  _method(True))),
+              lambda d, c: _fractional_vs_integer(_fig3(d, c), d.settings.mu_values, _method(None))),
     Statement("C09", "Figure 8",
               "as the fractional order increases, the high-frequency resonance peaks of the dynamic "
               "performance indices first decrease and then increase", "trend", _sa_trend("Figure 8", HIGH3, VALLEY)),
@@ -325,11 +432,9 @@ CLAIMS = [
     Statement("C11", "Figure 8",
               "compared with the SA-IOIB suspension, the SA-FOIB suspension obtains smaller high-frequency "
               "resonance peaks and slightly larger low-frequency resonance peaks", "comparison",
-              lambda d, c: _fractional_vs_integer(_fig8(d, c), d.settings.mu_values,
-                                                  2 * d.tolerances.averaging("Figure 8"),
-                                                  _method(False, "Figure 8"))),
+              _model(_fig8_vs_integer)),
     Statement("C12", "Figure 8",
-              "the changing trend is similar to the passive one", "trend comparison", _fig8_like_passive),
+              "the changing trend is similar to the passive one", "trend comparison", _model(_fig8_like_passive)),
     Statement("C13", "Figures 9 and 11",
               "with the increase of λmax, the high-frequency resonance peak of the vehicle body "
               "acceleration first decreases and then increases", "trend",
@@ -344,14 +449,14 @@ CLAIMS = [
     Statement("C16", "Figures 9 and 11",
               "compared with the P-FOIB suspension, the low-frequency resonance peaks of the three "
               "dynamic performance indices are larger", "comparison",
-              _sa_against("Figure 9", lambda c, x: _passive_at(c, "Figure 9", x), LOW3, {k: 1 for k in LOW3})),
+              _sa_against("Figure 9", lambda d, c, x: _passive_at(d, c, "Figure 9", x), LOW3, {k: 1 for k in LOW3})),
     Statement("C17", "Figures 9 and 11",
               "while the high-frequency resonance peaks of the suspension dynamic deflection and "
               "wheel dynamic load are smaller", "comparison",
-              _sa_against("Figure 9", lambda c, x: _passive_at(c, "Figure 9", x), HIGH3[1:], {k: -1 for k in HIGH3})),
+              _sa_against("Figure 9", lambda d, c, x: _passive_at(d, c, "Figure 9", x), HIGH3[1:], {k: -1 for k in HIGH3})),
     Statement("C18", "Figures 9 and 11",
               "the high-frequency resonance peak of the vehicle body acceleration is first larger "
-              "and then gradually smaller", "comparison then", _fig9_ba_high),
+              "and then gradually smaller", "comparison then", _model(_fig9_ba_high)),
     Statement("C19", "Figure 9",
               "compared with the passive traditional two-element suspension (Curve 1), the low-frequency "
               "and high-frequency resonance peaks of the three dynamic performance indices are smaller", "comparison",
@@ -365,7 +470,7 @@ CLAIMS = [
     Statement("C22", "Figures 10 and 12",
               "compared with the P-FOIB suspension, the low-frequency resonance peaks of the three "
               "dynamic performance indices are larger, while the high-frequency resonance peaks are smaller",
-              "comparison", _sa_against("Figure 10", lambda c, x: _passive_at(c, "Figure 10", 0.1), ALL_BANDS,
+              "comparison", _sa_against("Figure 10", lambda d, c, x: _passive_at(d, c, "Figure 10", 0.1), ALL_BANDS,
                                         {(n, b): (1 if b == "low" else -1) for n, b in ALL_BANDS})),
     Statement("C23", "Figure 10",
               "compared with the passive traditional two-element suspension (Curve 1), the low-frequency "
@@ -376,38 +481,18 @@ CLAIMS = [
     Statement("C24", "Figure 10",
               "while the high-frequency resonance peak of the vehicle body acceleration is gradually larger "
               "with the increase of the minimum inertance-to-mass ratio", "comparison then",
-              _fig10_ba_high_vs_traditional),
+              _model(_fig10_ba_high_vs_traditional)),
     Statement("C25", "Harmonic summary; Abstract; Conclusions (2)",
               "the SA-FOIB suspension can further improve the "
               "high-frequency dynamic performance of the P-FOIB suspension, where the high-frequency resonance peaks "
               "of the three dynamic performance indices are smaller", "comparison",
-              lambda d, c: _compare([("P-FOIB λ 0.1", hs.switching_peaks(c.sa_foib, "mu", [1.7])[0],
-                                      hs.passive_peaks(c.sa_foib, "mu", [1.7])[0])], HIGH3, {k: -1 for k in HIGH3},
-                                    d.tolerances.peak(False, True, figure=SUMMARY_FIGURE), SUMMARY_METHOD)),
+              _summary(lambda d, c: exact_peaks(c.p_foib, d.tolerances.exact_peak), "P-FOIB λ 0.1", HIGH3)),
     Statement("C26", "Harmonic summary",
               "and can also obtain a better dynamic performance than the passive traditional "
               "two-element suspension, where both the low-frequency and high-frequency resonance peaks of the three "
               "dynamic performance indices are smaller", "comparison",
-              lambda d, c: _compare([("traditional", hs.switching_peaks(c.sa_foib, "mu", [1.7])[0],
-                                      hs.passive_peaks(c.traditional.with_(mu=1.7), "mu", [1.7])[0])], ALL_BANDS,
-                                    {k: -1 for k in ALL_BANDS}, d.tolerances.peak(False, True, figure=SUMMARY_FIGURE),
-                                    SUMMARY_METHOD)),
+              _summary(lambda d, c: exact_peaks(c.traditional.with_(mu=1.7, lambda_min=0.0).passive(),
+                                                d.tolerances.exact_peak), "traditional",
+                       ALL_BANDS)),
 ]
 """The paper's statements of its harmonic resonance peaks, judged by these rules."""
-
-
-def fmu_trend(d: Data, figure: str, series, claimed: str) -> Tuple[str, str]:
-    """The trend rule on the FMU sweep's peaks of a figure's caption values."""
-    fig = next(f for f in d.harmonic.switching if f.figure == figure)
-    tables = [c.fmu_peaks for c in fig.curves]
-    if any(t[n] is None for t in tables for n, _ in series):
-        return "FMU sweep too coarse for two peaks", v.NOT_REPRODUCIBLE
-    j = _trend(tables, series, claimed, d.tolerances.averaging(figure), _method(False, figure))
-    return j.text, j.verdict
-
-
-def fmu_evidence(d: Data, rule: Rule) -> Optional[Tuple[str, str]]:
-    """For a trend of the SA-FOIB's averaging peaks, the same trend rule on the FMU sweep's peaks (text,
-    verdict); None for every other rule."""
-    trend = getattr(rule, "fmu_trend", None)
-    return None if trend is None else fmu_trend(d, *trend)

@@ -13,6 +13,7 @@ from typing import Callable, Dict, Mapping, NamedTuple, Optional, Sequence, Tupl
 from ...design.problem import PAPER_OPTIMUM
 from ...design.report import PAPER_TABLE_4
 from .. import harmonic as hs
+from ...suspension import Suspension
 from ..design import DesignStudy
 from ..models import ModelColumn
 from ..random_road import RandomRoadStudy, exact_rms
@@ -37,40 +38,28 @@ class Judgement:
 
 @dataclass(frozen=True)
 class Tolerances:
-    """The tolerances (relative, [-]) measured on one report's own data (:mod:`.tolerances`): the harmonic
-    peaks' (:mod:`.harmonic_peaks`; ``averaging_peak`` is the largest over the figures,
-    ``averaging_by_figure`` each figure's, a figure not in it takes the largest) and the PSD band-power
-    ratio's (:mod:`.psd_bands`)."""
+    """The one tolerance measured for a whole method (relative, [-], :mod:`.tolerances`): the exact peaks'
+    grid error (:mod:`.harmonic_peaks`).  Every other comparison carries its own: the FMU peaks' fit errors
+    (:class:`~fosusp_fmu.reproduce.harmonic.FittedPeak`) and the paired intervals of random-road runs."""
 
     exact_peak: float
-    averaging_peak: float
-    psd_band: float
-    averaging_by_figure: Mapping[str, float] = field(default_factory=dict)
-
-    def averaging(self, figure: Optional[str] = None) -> float:
-        """The averaging tolerance of one figure's curves (the largest when ``figure`` is None or unmeasured)."""
-        return self.averaging_by_figure.get(figure, self.averaging_peak)
-
-    def peak(self, *linear: bool, figure: Optional[str] = None) -> float:
-        """Tolerance of a difference between peaks from these methods (True: exact, False: averaging, the
-        averaging term that of ``figure``)."""
-        return sum(self.exact_peak if e else self.averaging(figure) for e in linear)
 
     def describe(self) -> Dict[str, object]:
-        return {"exact_peak": self.exact_peak, "averaging_peak": self.averaging_peak,
-                "averaging_peak_by_figure": dict(self.averaging_by_figure), "psd_band": self.psd_band}
+        return {"exact_peak": self.exact_peak}
 
 
 @dataclass(frozen=True)
 class Data:
-    """What the rules read: settings, the harmonic studies, the measured tolerances and the road and design
-    studies of every column by name (the two primary columns and their robustness variants)."""
+    """What the rules read: settings, the harmonic studies, the measured tolerances, the road and design
+    studies of every column by name (the two primary columns and their robustness variants) and the fitted
+    FMU peaks of every switching suspension a harmonic claim reads, in every column."""
 
     settings: Settings
     harmonic: hs.HarmonicStudies
     road: Dict[str, RandomRoadStudy]
     design: Dict[str, DesignStudy]
     tolerances: Tolerances
+    fits: Mapping[Suspension, hs.PeakFits] = field(default_factory=dict)
 
 
 Rule = Callable[[Data, ModelColumn], Optional[Judgement]]

@@ -36,8 +36,8 @@ def _convergence(d: Data, column: ModelColumn) -> Optional[Judgement]:
             f"± {study.ga_noise:.4f}")
     tolerance = "the noise of J on the GA's record"
     if len(history) < PAPER_GA_GENERATIONS:
-        return Judgement(text + " (fewer generations than the paper's convergence point)", v.NOT_REPRODUCIBLE,
-                         tolerance)
+        return Judgement(text + f" (not run to the paper's {PAPER_GA_GENERATIONS} generations: the main job's time "
+                         "budget; Figure 16 shows the generations run)", v.NOT_RUN, tolerance)
     tail = history[PAPER_GA_GENERATIONS - 1].best[0] - last
     return Judgement(text, v.AGREES if tail <= study.ga_noise else v.DIFFERS, tolerance)
 

@@ -105,8 +105,9 @@ def _paper_consistency(d: Data, column: ModelColumn) -> Judgement:
         f"{SHORT[n]} {recomputed[n]:+.3f} % (printed {TABLE4_SA_VS_P[n]:+.2f} %)" for n in INDICES)
         + ("; its percentages follow from its RMS values" if arithmetic else "; its percentages do not follow from "
            "its RMS values") + "; its text claims BA larger, SDD and WDL smaller")
-    return Judgement(text, v.of_signs(signs, [CLAIMED_IN_TEXT[n] for n in INDICES]),
-                     f"the paper's rounding, {PAPER_PERCENT:g} %")
+    against = v.of_signs(signs, [CLAIMED_IN_TEXT[n] for n in INDICES]) == v.DIFFERS
+    text += "; they contradict each other in every index" if against else "; they do not contradict each other"
+    return Judgement(text, v.SELF_CONTRADICTION if against else v.AGREES, f"the paper's rounding, {PAPER_PERCENT:g} %")
 
 
 CLAIMS = [

@@ -1,69 +1,37 @@
 """The PSD claim (Figure 18): the optimised SA-FOIB's band powers against the other three suspensions'.
 
-* The PSD claim compares band-power ratios of two suspensions on one record beyond 1 plus or minus the
-  PSD tolerance (the error of that ratio for the linear suspensions, Welch against exact).
+* The PSD claim compares the band powers of two suspensions on one road realisation: each band-power
+  ratio is decided when its paired interval (over the batches of the two runs) excludes 1.  The bands
+  are [0.1, 1) and [1, 25) Hz, a PSD bin belonging to a band by its exact frequency.
 
-The claim compares two suspensions' band powers on one record, so the error that matters is that of
-their ratio, in which the realisation's own departure from the road's spectrum cancels.  The tolerance
-(:func:`psd_band_tolerance`) is measured on the pairs of linear suspensions run on one record: their
-Welch band-power ratio against the exact one (the exact PSDs integrated over the same bins), largest
-relative difference over the design studies' records, the pairs and both bands (:data:`PSD_BANDS`).
+Each run carries the power of each band in each batch (:func:`~fosusp_fmu.reproduce.runs.batch_band_powers`:
+the Welch PSD of the batch, summed over the bins of the band, :data:`~fosusp_fmu.reproduce.settings.PSD_BANDS`);
+the ratio of two runs' band powers has the paired interval of the ratio of their batch means
+(:func:`~fosusp_fmu.reproduce.uncertainty.ratio_interval`), as every random-road comparison does.
 """
 from __future__ import annotations
 
-from itertools import combinations
-from typing import Dict, Iterable, Optional, Sequence, Tuple
+from typing import Optional
 
-import numpy as np
-
-from ...analytical import linear_gains
 from ...indices import INDICES
 from ...reporting.plots import INDEX_SHORT as SHORT
 from ..design import OTHER_THREE, OUR_OPTIMUM, PAPER_DESIGN
 from ..models import ModelColumn
 from ..runs import RoadRun
+from ..settings import PSD_BANDS
+from ..uncertainty import Interval, ratio_interval
 from . import verdicts as v
-from .judgement import Data, Judgement, Rule, Statement, fmt, in_words, our_optimum, paper_design, pct
+from .judgement import PAIRED_TEXT, Data, Judgement, Rule, Statement, in_words, our_optimum, paper_design
 
 IN_WORDS = in_words(__doc__)
-LOW_BAND = (0.1, 1.0)
-HIGH_BAND = (1.0, 25.0)
-"""Frequency bands [Hz] of the PSD claim: the paper's 'below 1 Hz' and the rest of our PSD range."""
-PSD_BANDS = (LOW_BAND, HIGH_BAND)
+LOW_BAND, HIGH_BAND = PSD_BANDS
+CLAIMED = {LOW_BAND: 1, HIGH_BAND: -1}
+"""What the paper claims of the optimised SA-FOIB's band powers: higher below 1 Hz, lower above."""
 
 
-def band_power(run: RoadRun, index: str, band: Tuple[float, float]) -> float:
-    """Power of one index in a frequency band [Hz] from the run's Welch PSD."""
-    f = run.psd_frequency
-    inside = (f >= band[0]) & (f < band[1])
-    return float(np.trapezoid(run.psd[index][inside], f[inside]))
-
-
-def _band_powers(s, road, run: RoadRun, bands) -> Dict[Tuple[str, Tuple[float, float]], Tuple[float, float]]:
-    """(index, band) -> (Welch band power, exact band power) of one linear suspension's run."""
-    f = run.psd_frequency
-    gains = linear_gains(s, f)
-    out = {}
-    for n in INDICES:
-        exact = np.abs(getattr(gains, n)) ** 2 * road.psd(f)
-        for lo, hi in bands:
-            inside = (f >= lo) & (f < hi)
-            out[(n, (lo, hi))] = band_power(run, n, (lo, hi)), float(np.trapezoid(exact[inside], f[inside]))
-    return out
-
-
-def psd_band_tolerance(records: Iterable[Sequence[Tuple[object, object, RoadRun]]],
-                       bands: Sequence[Tuple[float, float]]) -> float:
-    """Largest |(Welch_a / Welch_b) / (exact_a / exact_b) - 1| over the pairs (a, b) of linear suspensions
-    of each record (a sequence of (suspension, road, run) triples run on one road realisation)."""
-    worst = 0.0
-    for triples in records:
-        powers = [_band_powers(*t, bands) for t in triples]
-        for a, b in combinations(powers, 2):
-            for key in a:
-                welch, exact = a[key][0] / b[key][0], a[key][1] / b[key][1]
-                worst = max(worst, abs(welch / exact - 1.0))
-    return worst
+def band_ratio(a: RoadRun, b: RoadRun, index: str, band) -> Interval:
+    """a's band power over b's in one index and band, with its paired interval."""
+    return ratio_interval(a.band_powers[(index, band)], b.band_powers[(index, band)])
 
 
 def _psd_bands(design: str) -> Rule:
@@ -71,19 +39,19 @@ def _psd_bands(design: str) -> Rule:
         study = d.design[column.name]
         if design not in study.runs:
             return None
-        tol = d.tolerances.psd_band
         opt = study.runs[design]
         signs, wanted, parts = [], [], []
         for n in INDICES:
-            ratios = {band: [band_power(opt, n, band) / band_power(study.runs[o], n, band) for o in OTHER_THREE]
-                      for band in PSD_BANDS}
-            for band, sign in zip(PSD_BANDS, (1, -1)):
-                signs += [v.decide(r - 1.0, tol) for r in ratios[band]]
-                wanted += [sign] * len(ratios[band])
-            parts.append(f"{SHORT[n]} power ratio below 1 Hz {fmt(ratios[LOW_BAND])}, above {fmt(ratios[HIGH_BAND])}")
+            texts = []
+            for band, sign in CLAIMED.items():
+                ratios = [band_ratio(opt, study.runs[o], n, band) for o in OTHER_THREE]
+                signs += [Interval(r.value - 1.0, r.low - 1.0, r.high - 1.0).sign() for r in ratios]
+                wanted += [sign] * len(ratios)
+                texts.append(f"{band[0]:g}-{band[1]:g} Hz " + ", ".join(
+                    f"{r.value:.4f} [{r.low:.4f}, {r.high:.4f}]" for r in ratios))
+            parts.append(f"{SHORT[n]} power ratio " + "; ".join(texts))
         return Judgement("; ".join(parts) + f" ({design} against " + ", ".join(OTHER_THREE) + ")",
-                         v.of_signs(signs, wanted),
-                         f"{pct(tol)} (Welch band-power ratio of two linear suspensions on one record against the exact)")
+                         v.of_signs(signs, wanted), f"{PAIRED_TEXT} (band powers per batch)")
     return rule
 
 

@@ -5,8 +5,9 @@ suspensions on the random road, each judged on paired runs.
   differ when the paired interval of their batch mean squares excludes zero; two linear suspensions are
   compared by their exact RMS.  A sweep is a valley (hill) when its minimum (maximum) is interior and
   both ends are decidedly above (below) it, decreasing (increasing) when its last value is decidedly below
-  (above) its first and no step is decided the other way, undecided when no difference along it is
-  decided.  A minimum is near the paper's fractional order when it lies inside the sweep and a sweep
+  (above) its first and no step is decided the other way (at every step when every step is decided so:
+  no valley), undecided when no difference along it is decided.  A superlative ("the smallest of the
+  four") holds only when every comparison it makes holds: one decided against makes it differ.  A minimum is near the paper's fractional order when it lies inside the sweep and a sweep
   value within the stated distance of the paper's order is not decidedly above it.
 
 The tolerance is no number typed in: a difference is decided when its paired interval (the batch-means
@@ -29,7 +30,7 @@ from ..uncertainty import paired_difference
 from . import verdicts as v
 from .judgement import (PAIRED_TEXT, Data, Judgement, Rule, Statement, fmt, in_words, our_optimum, paper_change,
                         paper_design, rms_change)
-from .verdicts import DEC, HILL, INC, OTHER, UNDECIDED, VALLEY
+from .verdicts import DEC, DEC_EVERY, HILL, INC, INC_EVERY, OTHER, UNDECIDED, VALLEY
 
 IN_WORDS = in_words(__doc__)
 NEAR = 0.1
@@ -46,7 +47,7 @@ def road_shape(runs: Sequence[RoadRun], index: str) -> str:
 
     Valley (hill): the grid minimum (maximum) is interior and both ends are decidedly above (below) it.
     Decreasing (increasing): the last is decidedly below (above) the first and no step is decided the
-    other way.  Undecided: no difference along the sweep is decided.  Otherwise non-monotone.
+    other way; at every step when each step is decided so.  Undecided: no difference along the sweep is decided.  Otherwise non-monotone.
     """
     ms = [r.record.mean_squares[index] for r in runs]
     value = [float(np.mean(m)) for m in ms]
@@ -62,9 +63,9 @@ def road_shape(runs: Sequence[RoadRun], index: str) -> str:
         return HILL
     overall = sign(last, 0)
     if overall < 0 and max(steps) <= 0:
-        return DEC
+        return DEC_EVERY if max(steps) < 0 else DEC
     if overall > 0 and min(steps) >= 0:
-        return INC
+        return INC_EVERY if min(steps) > 0 else INC
     if overall == 0 and not any(steps):
         return UNDECIDED
     return OTHER
@@ -135,18 +136,19 @@ def _versus_passive(d: Data, column: ModelColumn) -> Judgement:
 
 # --- the optimised design against the other suspensions (Table 4, Conclusions (3)) ----------------------
 def _extreme(design: str, series: Sequence[str], sign: int) -> Rule:
-    """``design`` against each of the three other suspensions, paired: below (sign -1) or above (+1)."""
+    """``design`` against each of the three other suspensions, paired: the smallest (sign -1) or largest (+1)
+    of the four in each index, a superlative per index (:func:`.verdicts.of_all`)."""
     def rule(d: Data, column: ModelColumn) -> Optional[Judgement]:
         study = d.design[column.name]
         if design not in study.runs:
             return None
         opt = study.runs[design].record
-        signs = [opt.above(study.runs[o].record, n).sign() for n in series for o in OTHER_THREE]
+        signs = {n: [opt.above(study.runs[o].record, n).sign() for o in OTHER_THREE] for n in series}
         text = "; ".join(f"{SHORT[n]} of {design} {opt.rms(n).value:.4g} against " + ", ".join(
-            f"{o} {study.runs[o].record.rms(n).value:.4g}" for o in OTHER_THREE) for n in series)
-        held = sum(x == sign for x in signs)
-        return Judgement(f"{text} ({held} of {len(signs)} decided as claimed)", v.of_signs(signs, [sign] * len(signs)),
-                         PAIRED_TEXT)
+            f"{o} {study.runs[o].record.rms(n).value:.4g}" for o in OTHER_THREE)
+            + f" ({sum(x == sign for x in signs[n])} of {len(OTHER_THREE)} decided as claimed)" for n in series)
+        verdict = v.combine([v.of_all(signs[n], [sign] * len(OTHER_THREE)) for n in series])
+        return Judgement(text, verdict, PAIRED_TEXT)
     return rule
 
 
@@ -160,7 +162,8 @@ def _both(first: Rule, second: Rule) -> Rule:
 
 
 def _goal(d: Data, column: ModelColumn) -> Judgement:
-    """The GA's stated goal on the paper's design: BA and WDL below the unoptimised SA-FOIB and the traditional."""
+    """The GA's stated goal, a stated aim (no finding): whether the paper's own Table 4 and the paper's design in
+    our model reach it (BA and WDL below the unoptimised SA-FOIB and the traditional)."""
     study = d.design[column.name]
     goal = INDICES[0], INDICES[2]
     signs, parts = [], []
@@ -170,7 +173,11 @@ def _goal(d: Data, column: ModelColumn) -> Judgement:
             signs.append(ci.sign())
             parts.append(f"{SHORT[n]} against {ref} {100 * ci.value:+.2f} % [{100 * ci.low:+.2f}, {100 * ci.high:+.2f}] "
                          f"(paper {paper_change('GA optimum', ref, n):+.2f} %)")
-    return Judgement("paper's design: " + ", ".join(parts), v.of_signs(signs, [-1] * len(signs)), PAIRED_TEXT)
+    papers = [paper_change("GA optimum", ref, n) for ref in ("SA-FOIB", "traditional") for n in goal]
+    reached = {True: "reaches it", False: "does not reach it"}
+    return Judgement(f"the paper's own Table 4 {reached[all(x < 0 for x in papers)]}; the paper's design in our model "
+                     f"{reached[v.of_signs(signs, [-1] * len(signs)) == v.AGREES]}: " + ", ".join(parts),
+                     v.STATED_AIM, PAIRED_TEXT)
 
 
 CLAIMS = [

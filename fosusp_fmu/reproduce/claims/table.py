@@ -75,15 +75,16 @@ COLUMNS = tuple(f.name for f in fields(Claim))
 """The columns of claims.csv and of the report's claims table."""
 
 
-def _evidence(verdict: str, matched: Optional[Judgement], fmu: Optional[Tuple[str, str]]) -> str:
-    """One sentence where we do not agree, or where the FMU sweep disagrees with the averaging solution:
-    what the matched column (and, for harmonic SA-FOIB trends, the FMU's own peaks) show."""
-    fmu_differs = fmu is not None and fmu[1] != verdict
-    if verdict == v.AGREES and not fmu_differs:
+def _evidence(verdict: str, matched: Optional[Judgement], averaging: Optional[Judgement]) -> str:
+    """One sentence where we do not agree, or where the averaging peaks (the paper's method) would give another
+    verdict than the FMU's: what the matched column and the averaging peaks show."""
+    averaging_differs = averaging is not None and averaging.verdict != verdict
+    if verdict in (v.AGREES,) + v.LABELS and not averaging_differs:
         return ""
     parts = [f"with the matched parameters the same rule gives '{matched.verdict}'" if matched else ""]
-    if fmu is not None:
-        parts.append(f"the FMU sweep peaks (at the sweep frequencies, the averaging tolerance) give '{fmu[1]}': {fmu[0]}")
+    if averaging_differs:
+        parts.append(f"on the averaging peaks (the paper's method, each with its own error against the FMU) it gives "
+                     f"'{averaging.verdict}': {averaging.text}")
     sentence = "; ".join(p for p in parts if p)
     return sentence[0].upper() + sentence[1:] + "." if sentence else ""
 
@@ -103,13 +104,13 @@ def build_claims(data: Data, columns: Dict[str, ModelColumn], family: Sequence[M
     claims = []
     for identifier, place, quote, kind, rule in STATEMENTS:
         ours, matched = rule(data, columns["defaults"]), rule(data, columns["matched"])
-        fmu = harmonic_peaks.fmu_evidence(data, rule)
-        verdict = ours.verdict if ours else v.NOT_REPRODUCIBLE
+        averaging = harmonic_peaks.averaging_evidence(data, rule, columns["defaults"])
+        verdict = ours.verdict if ours else v.NOT_RUN
         family_holds = _holds(matched, {c.name: rule(data, c) for c in family})
         road_holds = "; ".join(f"{name}: {_holds(j, {c.name: rule(data, c)})}" for name, c in second_road.items()
                                for j in [ours if name == "defaults" else matched])
         claims.append(Claim(identifier, place, quote, ours.text if ours else "n/a", verdict,
-                            _evidence(verdict, matched, fmu), matched.text if matched else "n/a",
-                            matched.verdict if matched else v.NOT_REPRODUCIBLE, kind,
+                            _evidence(verdict, matched, averaging), matched.text if matched else "n/a",
+                            matched.verdict if matched else v.NOT_RUN, kind,
                             (ours or matched).tolerance, comparator(rule), family_holds, road_holds))
     return claims

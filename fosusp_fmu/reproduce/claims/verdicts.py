@@ -12,28 +12,41 @@ as an equality.  A claim's verdict follows from its comparisons:
 * **differs in part**: some comparisons decided as claimed, some decided against;
 * **differs**: some decided against, none decided as claimed;
 * **not resolved**: none decided against, some not resolved;
-* **not reproducible**: the claim needs data we do not produce.
+* **not reproducible**: the claim needs data our model cannot produce.
 
-A matched-column row that is the parameter fit's own target is labelled **fit target** and counted as
-no evidence.
+Four labels are no verdict on the paper's findings and stay outside the tallies:
+
+* **fit target**: a matched-column row that is the parameter fit's own target;
+* **paper contradicts itself**: a row that sets two of the paper's own statements against each other (no
+  data of ours decides it);
+* **stated aim**: a row on what the paper says it aims at, not on what it finds (the row says whether
+  its result reaches the aim);
+* **not run**: a study we did not run at the paper's size (the row says why).
 """
 from __future__ import annotations
 
 from typing import Iterable, Optional, Sequence
 
-AGREES, IN_DIRECTION, IN_PART, DIFFERS, UNRESOLVED, NOT_REPRODUCIBLE, FIT_TARGET = (
-    "agrees", "agrees in direction, not in size", "differs in part", "differs", "not resolved",
-    "not reproducible", "fit target")
-VERDICTS = (AGREES, IN_DIRECTION, IN_PART, DIFFERS, UNRESOLVED, NOT_REPRODUCIBLE, FIT_TARGET)
-EVIDENCE = VERDICTS[:-1]
-"""The verdicts that count as evidence about the paper (all but the fit's own target)."""
+AGREES, IN_DIRECTION, IN_PART, DIFFERS, UNRESOLVED, NOT_REPRODUCIBLE = (
+    "agrees", "agrees in direction, not in size", "differs in part", "differs", "not resolved", "not reproducible")
+FIT_TARGET, SELF_CONTRADICTION, STATED_AIM, NOT_RUN = ("fit target", "paper contradicts itself", "stated aim",
+                                                       "not run")
+EVIDENCE = (AGREES, IN_DIRECTION, IN_PART, DIFFERS, UNRESOLVED, NOT_REPRODUCIBLE)
+"""The verdicts on the paper's findings: the ones the tallies count."""
+LABELS = (FIT_TARGET, SELF_CONTRADICTION, STATED_AIM, NOT_RUN)
+"""What a row can be labelled instead of a verdict (outside the tallies)."""
+VERDICTS = EVIDENCE + LABELS
 
 DEC, INC, VALLEY, HILL, FLAT, OTHER, UNDECIDED = ("decreasing", "increasing", "falls then rises",
                                                    "rises then falls", "flat", "non-monotone", "undecided")
+DEC_EVERY, INC_EVERY = "decreasing at every step", "increasing at every step"
+SATISFIES = {DEC: {DEC, DEC_EVERY}, INC: {INC, INC_EVERY}}
+"""Shapes that are a claimed one (a trend decided at every step is that trend); any other claim: itself."""
 COMPATIBLE = {DEC: {FLAT, UNDECIDED}, INC: {FLAT, UNDECIDED},
               VALLEY: {FLAT, UNDECIDED, DEC, INC}, HILL: {FLAT, UNDECIDED, DEC, INC}}
 """Shapes that leave a claimed shape not resolved (not contradicted): the claimed shape with some of its
-changes within the tolerance.  A valley whose rise (or fall) is not resolved looks decreasing (increasing)."""
+changes undecided.  A valley whose rise (or fall) is undecided looks decreasing (increasing); a trend
+decided at every step has no room for the other half of a valley, so it contradicts one."""
 
 
 def decide(difference: float, tolerance: float) -> int:
@@ -56,9 +69,18 @@ def of_signs(signs: Iterable[int], claimed: Iterable[int]) -> str:
 
 def of_shapes(found: Iterable[str], claimed: str) -> str:
     """The verdict of trends classified as ``found`` against one ``claimed`` shape."""
-    outcome = [+1 if s == claimed else (0 if s in COMPATIBLE.get(claimed, {FLAT, UNDECIDED}) else -1)
-               for s in found]
+    outcome = [+1 if s in SATISFIES.get(claimed, {claimed}) else
+               (0 if s in COMPATIBLE.get(claimed, {FLAT, UNDECIDED}) else -1) for s in found]
     return of_signs(outcome, [1] * len(outcome))
+
+
+def of_all(signs: Iterable[int], claimed: Iterable[int]) -> str:
+    """The verdict of a superlative ("the smallest of the four"): it holds only if every comparison does, so
+    one comparison decided against makes it differ, and it is not resolved while one is undecided."""
+    outcome = [s * c for s, c in zip(signs, claimed)]
+    if not outcome:
+        raise ValueError("a claim needs at least one comparison")
+    return DIFFERS if any(o < 0 for o in outcome) else (AGREES if all(o > 0 for o in outcome) else UNRESOLVED)
 
 
 def with_size(direction: str, sizes_within: Sequence[bool]) -> str:
@@ -70,8 +92,9 @@ def with_size(direction: str, sizes_within: Sequence[bool]) -> str:
 
 def combine(verdicts: Sequence[str]) -> str:
     """One verdict for a claim judged in several parts (each part's verdict by :func:`of_signs`)."""
-    if any(v == NOT_REPRODUCIBLE for v in verdicts):
-        return NOT_REPRODUCIBLE
+    for label in (NOT_REPRODUCIBLE, NOT_RUN):
+        if any(v == label for v in verdicts):
+            return label
     held = any(v in (AGREES, IN_DIRECTION, IN_PART) for v in verdicts)
     against = any(v in (DIFFERS, IN_PART) for v in verdicts)
     if against:
