@@ -29,18 +29,24 @@ from fosusp_fmu.indices.valve_duty import ValveDuty
 NO_VALVE = ValveDuty(events_per_second=0.0, fraction_at_b_max=1.0, fraction_at_b_min=0.0, fraction_sliding=0.0,
                      travel=0.0, travel_per_second=0.0, duration=1.0)
 RNG = np.random.default_rng(7)
+BAND_RNG = np.random.default_rng(11)
+"""The band powers' own noise (a generator of their own, so the mean squares' draws stay those of RNG)."""
 COMMON = 1.0 + 0.3 * RNG.standard_normal(10)
 """The road's batch-to-batch variation, shared by every synthetic run (common random numbers)."""
 FREQUENCY = np.linspace(0.0, 25.0, 251)
 
 
 def _run(levels, noise: float = 1e-4, psd_low: float = 1.0, psd_high: float = 1.0) -> RoadRun:
-    """A run whose batch mean squares are COMMON x level (per index) plus small independent noise, and whose
-    PSD is flat at psd_low below 1 Hz and psd_high above."""
+    """A run whose batch mean squares are COMMON x level (per index) plus small independent noise, whose
+    PSD is flat at psd_low below 1 Hz and psd_high above, and whose batch band powers are COMMON x those
+    levels with the same relative noise."""
     levels = levels if isinstance(levels, dict) else {n: levels for n in INDICES}
     ms = {n: COMMON * levels[n] + noise * RNG.standard_normal(COMMON.size) for n in INDICES}
     psd = np.where(FREQUENCY < 1.0, psd_low, psd_high)
-    return RoadRun(BatchRecord(ms), FREQUENCY, {n: psd.copy() for n in INDICES}, np.zeros(1), {}, 0.0, NO_VALVE)
+    bands = {(n, band): COMMON * level * (1.0 + noise * BAND_RNG.standard_normal(COMMON.size))
+             for n in INDICES for band, level in zip(pb.PSD_BANDS, (psd_low, psd_high))}
+    return RoadRun(BatchRecord(ms), FREQUENCY, {n: psd.copy() for n in INDICES}, np.zeros(1), {}, 0.0, NO_VALVE,
+                   bands)
 
 
 # --- the verdict primitives --------------------------------------------------------------------------------
@@ -65,9 +71,18 @@ def test_of_signs(signs, expected):
 @pytest.mark.parametrize("found, claimed, expected", [
     ([v.DEC, v.DEC], v.DEC, v.AGREES), ([v.DEC, v.FLAT], v.DEC, v.UNRESOLVED), ([v.DEC, v.INC], v.DEC, v.IN_PART),
     ([v.OTHER], v.DEC, v.DIFFERS), ([v.DEC], v.VALLEY, v.UNRESOLVED), ([v.HILL], v.VALLEY, v.DIFFERS),
-    ([v.UNDECIDED], v.INC, v.UNRESOLVED)])
+    ([v.UNDECIDED], v.INC, v.UNRESOLVED), ([v.DEC_EVERY], v.DEC, v.AGREES), ([v.INC_EVERY], v.INC, v.AGREES),
+    ([v.DEC_EVERY], v.VALLEY, v.DIFFERS), ([v.INC_EVERY], v.VALLEY, v.DIFFERS), ([v.INC], v.VALLEY, v.UNRESOLVED)])
 def test_of_shapes(found, claimed, expected):
+    """A trend decided at every step is that trend, and no valley; one with an undecided step may hide one."""
     assert v.of_shapes(found, claimed) == expected
+
+
+@pytest.mark.parametrize("signs, expected", [([1, 1, 1], v.AGREES), ([1, 1, -1], v.DIFFERS), ([1, 0, 1], v.UNRESOLVED),
+                                             ([-1, 0, 1], v.DIFFERS)])
+def test_a_superlative_needs_every_comparison(signs, expected):
+    """'The smallest of the four' holds only if it is below each of the three; one decided above: differs."""
+    assert v.of_all(signs, [1, 1, 1]) == expected
 
 
 def test_sizes_and_parts_combine():
@@ -83,44 +98,84 @@ def test_sizes_and_parts_combine():
 
 
 # --- harmonic rules --------------------------------------------------------------------------------------
-def test_shape_counts_changes_within_the_tolerance_as_none():
-    assert hp.shape([1.0, 0.995, 0.99], 0.001) == v.DEC
-    assert hp.shape([1.0, 0.995, 0.99], 0.02) == v.FLAT  # the same data, below a larger tolerance
+def test_shape_counts_changes_within_the_errors_as_none():
+    """Each point has its own relative error; a change between two points is decided beyond their sum."""
+    assert hp.shape([1.0, 0.995, 0.99], 0.001) == v.DEC_EVERY  # 0.5 % steps against 0.2 %
+    assert hp.shape([1.0, 0.995, 0.99], 0.01) == v.FLAT  # the same data, within larger errors
     assert hp.shape([1.0, 0.9, 0.905], 0.001) == v.VALLEY
-    assert hp.shape([1.0, 0.9, 0.905], 0.01) == v.DEC  # its rise is not resolved: a valley not resolved
+    assert hp.shape([1.0, 0.9, 0.905], 0.01) == v.DEC  # its rise is not decided: a valley not resolved
     assert hp.shape(np.linspace(1.0, 0.99, 50), 0.001) == v.DEC  # a fine grid: every step tiny, the fall not
     assert hp.shape([3.0, 1.0, 2.0, 1.0], 0.001) == v.OTHER
+    # per-point errors: the middle point's 0.5 % leaves its two 0.4 % steps open, the ends' 0.1 % decide the fall
+    assert hp.shape([1.0, 0.996, 0.992], [0.001, 0.001, 0.001]) == v.DEC_EVERY
+    assert hp.shape([1.0, 0.996, 0.992], [0.001, 0.005, 0.001]) == v.DEC
 
 
-def _table(value: float) -> dict:
-    peaks = ResonancePeaks(Peak(1.0, value), Peak(10.0, value), 3.0)
-    return {n: peaks for n in INDICES}
+@pytest.mark.parametrize("values, errors, expected", [
+    ((1.0, 0.99, 0.98, 0.97), 1e-4, v.DIFFERS),  # decided down at every step: no valley
+    ((1.0, 0.99, 0.98, 0.9801), 1e-4, v.UNRESOLVED),  # the last step undecided: a rise may hide there
+    ((1.0, 0.99, 0.98, 0.99), 1e-4, v.AGREES),  # a decided fall, then a decided rise
+    ((1.0, 0.99, 0.98, 0.97), 0.02, v.UNRESOLVED)])  # nothing decided: flat
+def test_a_monotone_trend_is_no_valley(values, errors, expected):
+    """The paper's 'first decreasing, then increasing' against a harmonic peak sequence."""
+    judgement = hp._trend([_peaks(x, errors) for x in values], [(INDICES[0], "high")], v.VALLEY, "test")
+    assert judgement.verdict == expected, judgement.text
+
+
+def _peaks(value: float, error: float = 0.0) -> hp.Peaks:
+    """A synthetic peak table: every index and band at ``value`` with relative error ``error``."""
+    keys = [(n, b) for n in INDICES for b in hp.BANDS]
+    return hp.Peaks({k: value for k in keys}, {k: error for k in keys})
 
 
 @pytest.mark.parametrize("ratio, expected", [(0.99, v.AGREES), (1.01, v.DIFFERS), (0.999, v.UNRESOLVED),
                                              (1.004, v.UNRESOLVED)])
-def test_peak_comparison_decides_beyond_the_tolerance(ratio, expected):
-    """Claimed smaller, tolerance 0.5 %: 1 % smaller agrees, 1 % larger differs, 0.1-0.4 % not resolved."""
-    judgement = hp._compare([("x", _table(ratio), _table(1.0))], [(INDICES[0], "low")], {(INDICES[0], "low"): -1},
-                            0.005, "test")
-    assert judgement.verdict == expected and judgement.tolerance.startswith("0.5 %")
+def test_peak_comparison_decides_beyond_the_two_errors(ratio, expected):
+    """Claimed smaller, errors 0.25 % each (0.5 % in all): 1 % smaller agrees, 1 % larger differs, 0.1-0.4 % not
+    resolved."""
+    judgement = hp._compare([("x", _peaks(ratio, 0.0025), _peaks(1.0, 0.0025))], [(INDICES[0], "low")],
+                            {(INDICES[0], "low"): -1}, "test")
+    assert judgement.verdict == expected and judgement.tolerance.startswith("the two peaks' errors summed, 0.5 %")
+
+
+def test_each_comparison_uses_the_errors_of_its_own_curves():
+    """Two pairs 0.2 % apart: the one whose curves have 0.01 % errors is decided, the one with 0.5 % is not; a
+    figure-wide largest error (0.5 %) would have left both open."""
+    key = (INDICES[0], "low")
+    sharp = hp._compare([("sharp", _peaks(0.998, 1e-4), _peaks(1.0, 1e-4))], [key], {key: -1}, "test")
+    blunt = hp._compare([("blunt", _peaks(0.998, 5e-3), _peaks(1.0, 1e-4))], [key], {key: -1}, "test")
+    assert sharp.verdict == v.AGREES and blunt.verdict == v.UNRESOLVED
 
 
 @pytest.mark.parametrize("values, expected", [((1.0, 0.97, 0.94), v.AGREES), ((1.0, 0.999, 0.998), v.UNRESOLVED),
                                               ((1.0, 1.03, 1.06), v.DIFFERS)])
-def test_harmonic_trend_decides_beyond_the_tolerance(values, expected):
-    """Claimed decreasing with a 1 % tolerance: a 6 % fall agrees, a 0.2 % fall is not resolved, a rise differs."""
-    judgement = hp._trend([_table(x) for x in values], [(INDICES[0], "low")], v.DEC, 0.01, "test")
+def test_harmonic_trend_decides_beyond_the_errors(values, expected):
+    """Claimed decreasing with 0.5 % errors (1 % between two points): a 6 % fall agrees, a 0.2 % fall is not
+    resolved, a rise differs."""
+    judgement = hp._trend([_peaks(x, 0.005) for x in values], [(INDICES[0], "low")], v.DEC, "test")
     assert judgement.verdict == expected
 
 
 # --- random-road rules ------------------------------------------------------------------------------------
 def test_road_shape_decides_by_paired_intervals():
     runs = [_run(level, noise=1e-3) for level in (1.0, 1.02, 1.04, 1.06)]
-    assert rc.road_shape(runs, INDICES[0]) == v.INC  # 2 % steps, decided although each interval is wide
+    assert rc.road_shape(runs, INDICES[0]) == v.INC_EVERY  # 2 % steps, decided although each interval is wide
     noisy = [_run(1.0, noise=0.3) for _ in range(3)]
     assert rc.road_shape(noisy, INDICES[0]) == v.UNDECIDED
     assert rc.road_shape([_run(x, noise=1e-3) for x in (1.1, 1.0, 1.1)], INDICES[0]) == v.VALLEY
+    rising = [_run(x, noise=1e-3) for x in (1.0, 1.02, 1.04, 1.04)]  # the last step within the paired noise
+    assert rc.road_shape(rising, INDICES[0]) == v.INC
+
+
+def test_a_road_sweep_rising_at_every_step_is_no_valley():
+    """Figure 13's 'first decreasing, then increasing' against a sweep decided up at every step: differs; with
+    its first step undecided a valley may hide there: not resolved."""
+    every = _sweep("Figure 13", "mu", (1.1, 1.2, 1.3, 1.4), [1.0, 1.02, 1.04, 1.06])
+    judged = rc._road_trend("Figure 13", INDICES[:1], v.VALLEY)(_road_data(every), DEFAULTS)
+    assert judged.verdict == v.DIFFERS and "increasing at every step" in judged.text, judged.text
+    open_start = _sweep("Figure 13", "mu", (1.1, 1.2, 1.3, 1.4), [1.0, 1.0, 1.04, 1.06])
+    assert rc._road_trend("Figure 13", INDICES[:1], v.VALLEY)(_road_data(open_start), DEFAULTS).verdict \
+        == v.UNRESOLVED
 
 
 def test_paired_change_interval_brackets_the_change_of_the_rms():
@@ -141,8 +196,8 @@ def _study(runs: dict) -> DesignStudy:
     return DesignStudy(c, None, {n: suspensions[n] for n in runs}, runs, none, none, None, c.road)
 
 
-def _data(study: DesignStudy, psd_tolerance: float = 0.1) -> Data:
-    return Data(None, None, {}, {"defaults": study}, Tolerances(1e-6, 0.003, psd_tolerance))
+def _data(study: DesignStudy) -> Data:
+    return Data(None, None, {}, {"defaults": study}, Tolerances(1e-6))
 
 
 PAPER_CHANGE = pn.TABLE4_OPT_VS_SA
@@ -183,18 +238,53 @@ def test_extreme_rule_is_paired(factor, expected):
     assert judgement.verdict == expected
 
 
-@pytest.mark.parametrize("low, high, expected", [(2.0, 0.5, v.AGREES), (0.5, 2.0, v.DIFFERS),
-                                                 (1.05, 0.95, v.UNRESOLVED), (2.0, 2.0, v.IN_PART)])
-def test_psd_bands_decide_beyond_the_tolerance(low, high, expected):
-    """Claimed higher below 1 Hz and lower above, tolerance 10 %: a 5 % difference is not resolved."""
-    runs = {o: _run(1.0) for o in OTHER_THREE}
-    runs[PAPER_DESIGN] = _run(1.0, psd_low=low, psd_high=high)
+def test_the_smallest_of_the_four_is_all_or_nothing():
+    """Below two of the three others and decidedly above the third: not the smallest, so it differs (never
+    'in part'); smallest in one index and not in the other: in part."""
+    runs = {o: _run(1.0, noise=1e-3) for o in OTHER_THREE}
+    runs[OTHER_THREE[0]] = _run(0.8, noise=1e-3)
+    runs[PAPER_DESIGN] = _run(0.9, noise=1e-3)
+    judged = rc._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS)
+    assert judged.verdict == v.DIFFERS and "2 of 3 decided as claimed" in judged.text, judged.text
+    runs[OTHER_THREE[0]] = _run({INDICES[0]: 1.0, INDICES[1]: 1.0, INDICES[2]: 0.8}, noise=1e-3)
+    assert rc._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS).verdict == v.IN_PART
+
+
+@pytest.mark.parametrize("low, high, noise, expected", [
+    (2.0, 0.5, 1e-3, v.AGREES), (0.5, 2.0, 1e-3, v.DIFFERS), (1.01, 0.99, 1e-3, v.AGREES),
+    (1.01, 0.99, 0.1, v.UNRESOLVED), (2.0, 2.0, 1e-3, v.IN_PART)])
+def test_psd_bands_decide_by_their_own_paired_intervals(low, high, noise, expected):
+    """Claimed higher below 1 Hz and lower above: a 1 % difference is decided when the batches' band powers
+    scatter by 0.1 % about the shared road, not when they scatter by 10 %."""
+    runs = {o: _run(1.0, noise=noise) for o in OTHER_THREE}
+    runs[PAPER_DESIGN] = _run(1.0, psd_low=low, psd_high=high, noise=noise)
     assert pb._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
 
 
+def test_band_edges_hold_on_a_float_frequency_grid():
+    """A Welch grid whose bins come out a hair off (0.0999999999999666 for 0.1): each bin goes to the band its
+    exact frequency k / T is in, [0.1, 1) Hz the bins 0.1 to 0.9, [1, 25) the bins 1.0 to 24.9."""
+    from fosusp_fmu.indices import psd
+    from fosusp_fmu.reproduce.runs import band_power, batch_band_powers
+
+    t = 5.0 + np.cumsum(np.full(20000, 1e-3))  # a time grid accumulated step by step, as a simulation's
+    f, p = psd(t, np.sin(2 * np.pi * 3.0 * t), 0.0, 10.0)
+    assert f[1] != 0.1 and f[10] != 1.0 and abs(f[10] - 1.0) < 1e-9  # the float grid is off
+    flat = np.ones_like(f)
+    df = f[1] - f[0]
+    assert band_power(f, flat, (0.1, 1.0)) == pytest.approx(9 * df, rel=1e-12)
+    assert band_power(f, flat, (1.0, 25.0)) == pytest.approx(240 * df, rel=1e-12)
+    shifted = f * (1.0 - 1e-9)  # every bin a hair below its exact frequency (1.0 below 1): nothing moves
+    assert band_power(shifted, flat, (0.1, 1.0)) == pytest.approx(9 * df, rel=1e-9)
+    powers = batch_band_powers(t, np.sin(2 * np.pi * 3.0 * t), 2, 10.0)  # a 3 Hz sine: all in the high band
+    assert np.all(powers[(1.0, 25.0)] > 1e3 * powers[(0.1, 1.0)])
+
+
 def test_the_papers_own_numbers_contradict_its_text():
+    """The Table 4 row against the text: labelled as the paper contradicting itself, outside the tallies."""
     judgement = pn._paper_consistency(None, DEFAULTS)
-    assert judgement.verdict == v.DIFFERS and "follow from its RMS values" in judgement.text
+    assert judgement.verdict == v.SELF_CONTRADICTION and "follow from its RMS values" in judgement.text
+    assert v.SELF_CONTRADICTION not in v.EVIDENCE
 
 
 # --- every optimised-design rule reads the paper's design -----------------------------------------------------
@@ -242,39 +332,14 @@ def test_exact_peak_tolerance_is_the_refinement_error_of_the_peaks():
     assert 0.0 <= exact_peak_tolerance(passive_figures(QUICK)) < 1e-4
 
 
-def test_psd_tolerance_is_the_welch_error_of_a_band_power_ratio():
-    """Two linear suspensions on one record whose PSDs are the exact ones: no error.  One scaled by 1.2 in one
-    band: the ratio is 20 % off.  Both scaled alike (the realisation's own departure from the road's spectrum,
-    which a ratio on one record cancels): no error again."""
-    from fosusp_fmu.analytical import linear_gains
-    from fosusp_fmu.reproduce.claims.psd_bands import psd_band_tolerance
-
-    road = DEFAULTS.road
-    f = np.linspace(0.0, 25.0, 501)
-
-    def triple(s, scale):
-        exact = {n: scale * np.abs(getattr(linear_gains(s, f), n)) ** 2 * road.psd(f) for n in INDICES}
-        return s, road, RoadRun(BatchRecord({n: COMMON for n in INDICES}), f, exact, np.zeros(1), {}, 0.0, NO_VALVE)
-
-    a, b, high = DEFAULTS.traditional, DEFAULTS.p_foib, np.where(f >= 1.0, 1.2, 1.0)
-    assert psd_band_tolerance([[triple(a, 1.0), triple(b, 1.0)]], pb.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
-    assert psd_band_tolerance([[triple(a, high), triple(b, 1.0)]], pb.PSD_BANDS) == pytest.approx(0.2, rel=1e-9)
-    assert psd_band_tolerance([[triple(a, high), triple(b, high)]], pb.PSD_BANDS) == pytest.approx(0.0, abs=1e-12)
-    assert psd_band_tolerance([[triple(a, high)], [triple(b, 1.0)]], pb.PSD_BANDS) == 0.0  # two records: no pair
-
-
-def test_each_figure_uses_its_own_averaging_tolerance(monkeypatch):
-    """Figure 9's measured 0.01 % decides the 0.1 % fall that the largest tolerance (0.3 %) leaves open."""
-    tol = Tolerances(1e-6, 0.003, 0.1, {"Figure 9": 1e-4})
-    assert tol.averaging("Figure 9") == 1e-4 and tol.averaging("Figure 8") == 0.003 and tol.averaging() == 0.003
-    assert tol.peak(False, True, figure="Figure 9") == pytest.approx(1e-4 + 1e-6, rel=1e-12)
-    sa = (1.05, 1.02, 1.0, 0.999)
-    monkeypatch.setattr(hp, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
-    monkeypatch.setattr(hp, "_sa_over", lambda column, figure, values: _tables(sa))
-    monkeypatch.setattr(hp, "_passive_at", lambda column, figure, lam: _table(1.0))
-    judged = hp._fig9_ba_high(Data(None, None, {}, {}, tol), DEFAULTS)
-    assert judged.verdict == v.AGREES and judged.tolerance.startswith("0.0101 %"), judged
-    assert hp._fig9_ba_high(_data(_study({})), DEFAULTS).verdict == v.UNRESOLVED
+def test_fig9_uses_each_curves_own_errors(monkeypatch):
+    """A 0.1 % fall at the end: decided with errors of 0.01 % per curve, not with 0.3 % (a figure-wide worst)."""
+    sa = (1.05, 1.0, 0.999)
+    for error, expected in ((1e-4, v.AGREES), (3e-3, v.UNRESOLVED)):
+        monkeypatch.setattr(hp, "_sa", lambda d, c, figure, source, e=error: [_peaks(x, e) for x in sa])
+        monkeypatch.setattr(hp, "_passive_at", lambda d, c, figure, lam: _peaks(1.0, 1e-9))
+        judged = hp._fig9_ba_high(_data(_study({})), DEFAULTS, hp.FMU)
+        assert judged.verdict == expected, judged.text
 
 
 def test_points_the_paper_does_not_use_are_ours():
@@ -303,7 +368,7 @@ def _road_data(*sweeps) -> Data:
     from fosusp_fmu.reproduce.random_road import RandomRoadStudy
 
     return Data(None, None, {"defaults": RandomRoadStudy(DEFAULTS, {s.figure: s for s in sweeps}, {})}, {},
-                Tolerances(1e-6, 0.003, 0.1))
+                Tolerances(1e-6))
 
 
 SA_VS_P = {"body_acceleration": 1.02 ** 2, "suspension_deflection": 0.98 ** 2, "wheel_dynamic_load": 0.98 ** 2}
@@ -373,17 +438,22 @@ def test_absolute_values_within_the_papers_rounding_and_the_fit_target():
     study = _study({"traditional": _run(1.0)})
     assert "(exact)" in trad(_data(study), DEFAULTS).text
     matched = DEFAULTS.__class__("matched", DEFAULTS.baseline, DEFAULTS.road)
-    assert trad(Data(None, None, {}, {"matched": study}, Tolerances(1e-6, 0.003, 0.1)), matched).verdict \
+    assert trad(Data(None, None, {}, {"matched": study}, Tolerances(1e-6)), matched).verdict \
         == v.FIT_TARGET
 
 
-@pytest.mark.parametrize("factor, expected", [(0.95, v.AGREES), (1.05, v.DIFFERS), (1.0, v.UNRESOLVED)])
-def test_the_gas_goal_is_judged_on_the_papers_design(factor, expected):
-    """BA and WDL of the paper's design against the unoptimised SA-FOIB and the traditional, paired."""
+@pytest.mark.parametrize("factor, reached", [(0.95, "reaches it"), (1.05, "does not reach it"),
+                                             (1.0, "does not reach it")])
+def test_the_gas_goal_is_a_stated_aim(factor, reached):
+    """The GA's goal is labelled a stated aim (no verdict, outside the tallies); the text says whether the paper's
+    own Table 4 (no: BA +8.3 %) and the paper's design in our model (paired) reach it."""
     runs = {o: _run(1.0) for o in ("traditional", "SA-FOIB")}
     runs[PAPER_DESIGN] = _run(factor ** 2, noise=1e-4 if factor != 1.0 else 1e-2)
     runs[OUR_OPTIMUM] = _run(0.5)  # very different, never read
-    assert rc._goal(_data(_study(runs)), DEFAULTS).verdict == expected
+    judged = rc._goal(_data(_study(runs)), DEFAULTS)
+    assert judged.verdict == v.STATED_AIM and v.STATED_AIM not in v.EVIDENCE
+    assert judged.text.startswith("the paper's own Table 4 does not reach it; the paper's design in our model "
+                                  + reached), judged.text
 
 
 def _ga_study(bests, noise: float):
@@ -402,67 +472,68 @@ def test_convergence_at_the_papers_generation_within_the_noise():
     keeps_going = [2.0 - 0.01 * k for k in range(gen + 5)]  # 0.04 gained after it, noise 0.001
     assert op._convergence(_data(_ga_study(keeps_going, 1e-3)), DEFAULTS).verdict == v.DIFFERS
     short = op._convergence(_data(_ga_study(settles[:8], 1e-3)), DEFAULTS)
-    assert short.verdict == v.NOT_REPRODUCIBLE and "fewer generations" in short.text
+    assert short.verdict == v.NOT_RUN and "not run to the paper's 18 generations" in short.text
 
 
 # --- harmonic rules built from several sequences -------------------------------------------------------------
-def _tables(values):
-    return [_table(x) for x in values]
+def _patch(monkeypatch, sa, reference=1.0, error=1e-3, reference_error=1e-9):
+    """The SA-FOIB peaks of every figure at ``sa`` (0.1 % errors), every P-FOIB at ``reference``."""
+    monkeypatch.setattr(hp, "_sa", lambda d, c, figure, source: [_peaks(x, error) for x in sa])
+    monkeypatch.setattr(hp, "_passive_at", lambda d, c, figure, lam: _peaks(reference, reference_error))
 
 
 @pytest.mark.parametrize("sa, expected", [
-    ((1.05, 1.02, 0.97, 0.95), v.AGREES),  # first larger, last smaller, no rise after the largest
-    ((1.05, 1.02, 1.0, 0.999), v.UNRESOLVED),  # the last not decidedly smaller (tolerance 0.3 %)
-    ((0.95, 1.02, 0.97, 0.99), v.IN_PART),  # first smaller and a rise after the largest; the last smaller
-    ((0.95, 0.97, 1.02, 1.05), v.DIFFERS)])  # first smaller, last larger
+    ((1.05, 0.99, 0.95), v.AGREES),  # first larger, last smaller, no rise after the largest
+    ((1.05, 1.02, 0.999), v.UNRESOLVED),  # the last not decidedly smaller (0.1 % against 0.1 %)
+    ((0.95, 1.02, 0.97), v.IN_PART),  # first smaller; the last smaller, no rise after the largest
+    ((0.95, 0.97, 1.05), v.DIFFERS)])  # first smaller, last larger
 def test_fig9_ba_high_peak_first_larger_then_smaller(monkeypatch, sa, expected):
-    """SA-FOIB over the P-FOIB of the same λmax (here all 1): ratios against the claimed larger-then-smaller."""
-    monkeypatch.setattr(hp, "_grid", lambda figure: np.linspace(0.01, 0.1, len(sa)))
-    monkeypatch.setattr(hp, "_sa_over", lambda column, figure, values: _tables(sa))
-    monkeypatch.setattr(hp, "_passive_at", lambda column, figure, lam: _table(1.0))
-    judgement = hp._fig9_ba_high(_data(_study({}), 0.1), DEFAULTS)
+    """SA-FOIB over the P-FOIB of the same λmax (here all 1) at the caption's three λmax."""
+    _patch(monkeypatch, sa)
+    judgement = hp._fig9_ba_high(_data(_study({})), DEFAULTS, hp.FMU)
     assert judgement.verdict == expected, judgement.text
 
 
 @pytest.mark.parametrize("sa, expected, crossing", [
-    ((0.95, 0.99, 1.03, 1.06), v.AGREES, "it exceeds 1 from λmin 0.0333"),  # rising, larger at the end
+    ((0.95, 0.99, 1.03, 1.06), v.AGREES, "it exceeds 1 from λmin 0.02"),  # rising, larger at the end
     ((0.95, 0.97, 0.98, 0.99), v.IN_PART, ""),  # rising, but smaller than the traditional at the end
     ((1.06, 1.03, 0.99, 0.95), v.DIFFERS, "")])
 def test_fig10_ba_high_peak_against_the_traditional(monkeypatch, sa, expected, crossing):
-    grid = np.linspace(0.0, 0.08, len(sa))
-    monkeypatch.setattr(hp, "_grid", lambda figure: grid)
-    monkeypatch.setattr(hp, "_sa_over", lambda column, figure, values: _tables(sa))
-    monkeypatch.setattr(hp, "_passive_at", lambda column, figure, lam: _table(1.0))
-    judgement = hp._fig10_ba_high_vs_traditional(_data(_study({})), DEFAULTS)
+    """At the caption's λmin 0, 0.01, 0.05, 0.08."""
+    _patch(monkeypatch, sa)
+    judgement = hp._fig10_ba_high_vs_traditional(_data(_study({})), DEFAULTS, hp.FMU)
     assert judgement.verdict == expected, judgement.text
     assert crossing in judgement.text
 
 
 def test_fig8_like_the_passive_compares_shapes(monkeypatch):
-    """The same shapes agree; one flat within its tolerance is not resolved; opposite shapes differ."""
-    tol = Tolerances(1e-4, 0.003, 0.1)
-    data = Data(None, None, {}, {}, tol)
-
+    """The same shapes agree; one flat within its errors is not resolved; opposite shapes differ."""
     def judged(sa, pf):
-        monkeypatch.setattr(hp, "_fig8", lambda d, c: _tables(sa))
-        monkeypatch.setattr(hp, "_fig3", lambda d, c: _tables(pf))
-        return hp._fig8_like_passive(data, DEFAULTS).verdict
+        monkeypatch.setattr(hp, "_sa", lambda d, c, figure, source: [_peaks(x, 0.0015) for x in sa])
+        monkeypatch.setattr(hp, "_fig3", lambda d, c: [_peaks(x, 1e-6) for x in pf])
+        return hp._fig8_like_passive(_data(_study({})), DEFAULTS, hp.FMU).verdict
 
     assert judged((1.0, 0.9, 0.8), (1.0, 0.95, 0.9)) == v.AGREES
-    assert judged((1.0, 0.999, 0.998), (1.0, 0.95, 0.9)) == v.UNRESOLVED  # 0.2 % within the 0.3 % tolerance
+    assert judged((1.0, 0.999, 0.998), (1.0, 0.95, 0.9)) == v.UNRESOLVED  # 0.2 % within 0.3 % (two 0.15 %)
     assert judged((0.8, 0.9, 1.0), (1.0, 0.95, 0.9)) == v.DIFFERS
 
 
-def test_averaging_tolerance_is_the_largest_error_at_the_peaks():
-    """An FMU sweep 1 % above the averaging solution everywhere: |averaging / FMU - 1| = 1 - 1/1.01."""
-    from fosusp_fmu.reproduce.harmonic import CurveSet, gains, peaks_of
+def test_a_fitted_fmu_peak_carries_its_own_errors():
+    """FMU gains 1 % above the averaging solution around a real averaging peak: the fitted peak is 1 % above
+    it (|averaging / FMU - 1| = 1 - 1/1.01) and its fit-and-grid error is far below that difference; an FMU
+    curve still rising at the last run has its vertex outside the runs: infinite error (never decides)."""
+    from fosusp_fmu.reproduce.harmonic import BANDS, PEAK_OFFSETS, PEAK_SPACING, fitted_peak, gains, peaks_of
     from fosusp_fmu.reproduce.settings import HARMONIC_FREQUENCIES
-    from fosusp_fmu.reproduce.claims.harmonic_peaks import averaging_peak_tolerance
-    from fosusp_fmu.studies.sweeps import FrequencyResponse
 
     s = DEFAULTS.sa_foib
-    f = np.geomspace(0.5, 20.0, 36)
-    fmu = FrequencyResponse(s, f, {n: 1.01 * g for n, g in gains(s, f).items()}, {})
-    analytical = gains(s)
-    curve = CurveSet("x", s, analytical, peaks_of(HARMONIC_FREQUENCIES, analytical), fmu)
-    assert averaging_peak_tolerance([curve]) == pytest.approx(1.0 - 1.0 / 1.01, rel=1e-9)
+    table = peaks_of(HARMONIC_FREQUENCIES, gains(s))
+    for n in INDICES:
+        for b in BANDS:
+            peak = getattr(table[n], b)
+            f = peak.frequency * np.exp(PEAK_SPACING * np.array(PEAK_OFFSETS))
+            a = gains(s, f)[n]
+            fit = fitted_peak(f, 1.01 * a, a, peak.value)
+            assert fit.averaging_error == pytest.approx(1.0 - 1.0 / 1.01, rel=1e-4)
+            assert 0.0 < fit.error < 1e-3
+    rising = fitted_peak(f, np.exp(np.linspace(0.0, 1.0, 5)), a, peak.value)
+    assert rising.error == float("inf")

@@ -54,8 +54,14 @@ def band_power(f: np.ndarray, p: np.ndarray, band: Band) -> float:
     frequencies a hair below an edge (0.0999999999999666) fall where their exact value does."""
     df = float(f[1] - f[0])
     k = np.rint(f / df).astype(int)
-    low, high = (int(np.ceil(edge / df - 1e-9)) for edge in band)
+    low, high = (_first_bin(edge / df) for edge in band)
     return float(np.sum(p[(k >= low) & (k < high)]) * df)
+
+
+def _first_bin(x: float) -> int:
+    """The first bin k >= x, x an edge in bins: an edge within 1e-6 bins of a bin is that bin."""
+    nearest = round(x)
+    return int(nearest) if abs(x - nearest) <= 1e-6 else int(np.ceil(x))
 
 
 def batch_band_powers(time: np.ndarray, x: np.ndarray, batches: int, segment: float,
