@@ -535,5 +535,5 @@ def test_a_fitted_fmu_peak_carries_its_own_errors():
             fit = fitted_peak(f, 1.01 * a, a, peak.value)
             assert fit.averaging_error == pytest.approx(1.0 - 1.0 / 1.01, rel=1e-4)
             assert 0.0 < fit.error < 1e-3
-    rising = fitted_peak(f, np.exp(np.linspace(0.0, 1.0, 5)), a, peak.value)
+    rising = fitted_peak(f, np.exp(np.linspace(0.0, 1.0, len(f))), a, peak.value)
     assert rising.error == float("inf")

@@ -30,7 +30,7 @@ FIGURES = ("fig02_pfoib_lambda", "fig03_pfoib_mu", "fig07_averaging_vs_fmu", "fi
            "fig08_safoib_mu", "fig09_safoib_lambda_max", "fig10_safoib_lambda_min", "fig11_peaks_lambda_max",
            "fig12_peaks_lambda_min", "fig13_rms_mu", "fig14_rms_lambda_max", "fig15_rms_lambda_min",
            "fig16_ga_convergence", "fig17_time_series", "fig18_psd")
-TABLES = ("tab_ours_parameter_match", "claims", "tab02_rms_lambda_max", "tab03_rms_lambda_min",
+TABLES = ("tab_ours_parameter_match", "tab_fmu_peaks", "claims", "tab02_rms_lambda_max", "tab03_rms_lambda_min",
           "tab04_four_suspensions", "tab04b_objective", "tab_time", "tab_check_intervals")
 DISCUSSED = [f"Figure {k}" for k in (2, 3, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18)] + \
             [f"Table {k}" for k in (2, 3, 4)]
@@ -160,13 +160,16 @@ def test_claims_table_is_complete(report):
 
 
 def _shapes(text: str):
-    return re.findall(r"\((decreasing|increasing|falls then rises|rises then falls|flat|non-monotone|undecided)\)",
-                      text)
+    return re.findall(r"\((decreasing at every step|increasing at every step|decreasing|increasing|falls then rises|"
+                      r"rises then falls|flat|non-monotone|undecided)\)", text)
 
 
-def _tolerance(text: str) -> float:
-    """The leading percentage of a tolerance cell, as a fraction."""
-    return float(re.match(r"([\d.e+-]+) %", text).group(1)) / 100.0
+def _tolerances(text: str):
+    """The smallest and largest tolerance of a tolerance cell ('..., A % to B % (...)' or '..., A % (...)'), as
+    fractions."""
+    found = re.search(r", ([\d.e+-]+) %(?: to ([\d.e+-]+) %)? \(", text)
+    low = float(found.group(1)) / 100.0
+    return low, (float(found.group(2)) / 100.0 if found.group(2) else low)
 
 
 def _expected(row, result):
@@ -178,13 +181,16 @@ def _expected(row, result):
         assert shapes, result
         return v.of_shapes(shapes, claimed)
     if rule == "comparison":
-        tolerance = _tolerance(row["tolerance"])
+        low, high = _tolerances(row["tolerance"])
         segments = re.findall(r"peak ratio ([\d., ]+) \[paper: (larger|smaller)\]", result)
         assert segments, result
         ratios = [(float(x), 1 if claim == "larger" else -1) for values, claim in segments for x in values.split(", ")]
-        if any(abs(abs(x - 1) - tolerance) <= 5e-5 for x, _ in ratios):  # printed to 4 decimals
+        # each ratio has its own tolerance between the cell's smallest and largest: decided beyond the largest,
+        # undecided within the smallest, open between (and within the printed 4 decimals of either)
+        if any(low - 5e-5 <= abs(x - 1) <= high + 5e-5 and low != high or abs(abs(x - 1) - high) <= 5e-5
+               for x, _ in ratios):
             return None
-        return v.of_signs([v.decide(x - 1.0, tolerance) for x, _ in ratios], [c for _, c in ratios])
+        return v.of_signs([v.decide(x - 1.0, high) for x, _ in ratios], [c for _, c in ratios])
     if rule == "road comparison" and "SA-FOIB decidedly" in result:
         counts = re.findall(r"(\d+) of (\d+) SA-FOIB decidedly \w+ the P-FOIB with their b_max, (\d+) decidedly",
                             result)
@@ -195,10 +201,13 @@ def _expected(row, result):
         parts = re.findall(r"([+-]\d+\.\d+) %(?: \[([+-]\d+\.\d+), ([+-]\d+\.\d+)\])? \(paper ([+-]\d+\.\d+) %\)",
                            result)
         assert parts, result
-        if "against traditional" in result and "against SA-FOIB" in result:  # the goal: two references
-            return v.of_signs([int(np.sign(float(x))) if not lo else (1 if float(lo) > 0 else -1 if float(hi) < 0
-                                                                        else 0) for x, lo, hi, _ in parts],
-                              [-1] * len(parts))
+        if "against traditional" in result and "against SA-FOIB" in result:  # the goal: a stated aim
+            reached = v.of_signs([int(np.sign(float(x))) if not lo else (1 if float(lo) > 0 else -1 if float(hi) < 0
+                                                                           else 0) for x, lo, hi, _ in parts],
+                                 [-1] * len(parts)) == v.AGREES
+            assert ("design in our model reaches it" if reached else "design in our model does not reach it") \
+                in result, result
+            return v.STATED_AIM
         signs, within = [], []
         for x, lo, hi, paper in parts:
             low, high = (float(lo), float(hi)) if lo else (float(x), float(x))
@@ -209,17 +218,20 @@ def _expected(row, result):
             within.append(distance <= half)
         return v.with_size(v.of_signs(signs, [1 if float(p) > 0 else -1 for *_, p in parts]), within)
     if rule == "averaging" and "largest" in result:
-        worst = [float(x) for x in re.findall(r"(\d+\.\d+) % at", result)]
+        worst = [float(x) for x in re.findall(r"(\d+\.?\d*(?:e[-+]?\d+)?) % (?:at|\()", result)]
+        assert worst, result
         return v.AGREES if max(worst) <= 100 * AVERAGING_TOLERANCE else v.DIFFERS
     if rule == "psd":
-        tolerance = _tolerance(row["tolerance"])
-        bands = re.findall(r"below 1 Hz ([\d.e+ →-]+), above ([\d.e+ →-]+?);?(?= [A-Z]|\s\()", result)
-        assert len(bands) == 3, result
-        low = [float(x) for b, _ in bands for x in b.split(" → ")]
-        high = [float(x) for _, b in bands for x in b.split(" → ")]
-        if any(abs(abs(x - 1) - tolerance) <= 5e-4 for x in low + high):
-            return None
-        return v.of_signs([v.decide(x - 1, tolerance) for x in low + high], [1] * len(low) + [-1] * len(high))
+        bands = re.findall(r"(0\.1-1|1-25) Hz ((?:[\d.]+ \[[\d.]+, [\d.]+\](?:, )?)+)", result)
+        assert len(bands) == 6, result
+        signs, wanted = [], []
+        for band, ratios in bands:
+            for lo, hi in re.findall(r"\[([\d.]+), ([\d.]+)\]", ratios):
+                if abs(float(lo) - 1) <= 5e-5 or abs(float(hi) - 1) <= 5e-5:  # printed to 4 decimals
+                    return None
+                signs.append(1 if float(lo) > 1 else -1 if float(hi) < 1 else 0)
+                wanted.append(1 if band == "0.1-1" else -1)
+        return v.of_signs(signs, wanted)
     if rule == "design":
         low, high = (float(x) for x in re.search(r"= [+-]\d+\.\d+ \[([+-]\d+\.\d+), ([+-]\d+\.\d+)\]",
                                                   result).groups())
@@ -236,15 +248,15 @@ def test_every_verdict_follows_from_the_data_by_the_stated_rule(report):
             assert verdict in cl.VERDICTS
             expected = _expected(r, result)
             assert expected is None or verdict == expected, (r["id"], result, verdict, expected)
-            if r["rule"] == "convergence" and "fewer generations" in result:
-                assert verdict == v.NOT_REPRODUCIBLE
+            if r["rule"] == "convergence" and "not run to the paper's" in result:
+                assert verdict == v.NOT_RUN
             if r["rule"] == "absolute":
                 assert (verdict == v.FIT_TARGET) == (r["paper_claim"].startswith("for the traditional")
                                                      and result is r["our_result_matched"])
-        # evidence wherever we do not agree (and where the FMU sweep disagrees with the averaging solution)
-        assert r["evidence"] or r["verdict"] == "agrees" or r["id"].startswith("O"), r["id"]
-        if r["evidence"] and r["verdict"] == "agrees":
-            assert "FMU sweep peaks" in r["evidence"], r["id"]
+        # evidence wherever we do not agree (and where the averaging peaks would give another verdict)
+        assert r["evidence"] or r["verdict"] in (v.AGREES,) + v.LABELS or r["id"].startswith("O"), r["id"]
+        if r["evidence"] and r["verdict"] in (v.AGREES,) + v.LABELS:
+            assert "on the averaging peaks" in r["evidence"], r["id"]
 
 
 def test_claims_csv_carries_what_a_reader_needs_to_audit_a_verdict(report):
@@ -261,12 +273,29 @@ def test_claims_csv_carries_what_a_reader_needs_to_audit_a_verdict(report):
     assert optimised and all(r["comparator"] == PAPERS_DESIGN_TEXT for r in optimised)
     ours = [r for r in rows if r["id"].startswith("O")]
     assert ours and all(r["comparator"] == OURS_TEXT for r in ours)
-    assert all(r["verdict"] == v.DIFFERS for r in rows if r["rule"] == "paper consistency")
-    tolerances = summary["tolerances"]
-    assert set(tolerances) == {"exact_peak", "averaging_peak", "averaging_peak_by_figure", "psd_band"}
-    assert set(tolerances["averaging_peak_by_figure"]) == {"Figure 7", "Figure 8", "Figure 9", "Figure 10"}
-    assert tolerances["averaging_peak"] == max(tolerances["averaging_peak_by_figure"].values())
-    assert all(tolerances[k] >= 0.0 for k in ("exact_peak", "averaging_peak", "psd_band"))
+    assert all(r["verdict"] == v.SELF_CONTRADICTION for r in rows if r["rule"] == "paper consistency")
+    assert summary["tolerances"] == {"exact_peak": pytest.approx(summary["tolerances"]["exact_peak"])}
+    # every SA-FOIB peak comparison reads fitted FMU peaks in both columns: none is left unjudged
+    for r in rows:
+        if r["rule"] in ("trend", "comparison", "comparison then", "trend comparison"):
+            assert r["verdict"] not in (v.NOT_RUN, v.NOT_REPRODUCIBLE), r["id"]
+            assert r["verdict_matched"] not in (v.NOT_RUN, v.NOT_REPRODUCIBLE), r["id"]
+
+
+def test_every_fitted_fmu_peak_is_in_its_csv_with_its_errors(report):
+    """tab_fmu_peaks.csv: one row per fitted peak of every column (defaults, matched and the family), the
+    four runs' frequencies and gains, the fit, its error and the averaging peak; the vertex lies inside
+    the runs and the printed averaging error follows from the two peaks."""
+    out, _ = report
+    rows = _dicts(out / "tab_fmu_peaks.csv")
+    assert len({(r["m1"], r["k1"]) for r in rows}) >= 3  # the defaults, the matched set and its family
+    for r in rows:
+        frequencies = [float(x) for x in r["run_frequencies_hz"].split()]
+        assert len(frequencies) == 4 and len(r["fmu_gains"].split()) == 4
+        assert frequencies[0] <= float(r["fmu_peak_frequency_hz"]) <= frequencies[-1]
+        assert 0.0 <= float(r["fit_error"]) < 1e-2
+        assert float(r["averaging_error_against_fmu"]) == pytest.approx(
+            abs(float(r["averaging_peak"]) / float(r["fmu_peak"]) - 1.0), rel=1e-9, abs=1e-15)
 
 
 def test_verdict_counts_in_the_report_are_those_of_the_table(report):
@@ -274,10 +303,13 @@ def test_verdict_counts_in_the_report_are_those_of_the_table(report):
     rows = [r for r in _dicts(out / "claims.csv") if not r["id"].startswith("O")]
     text = (out / "report.md").read_text()
     for key, column in (("verdict", "defaults"), ("verdict_matched", "matched")):
-        counts = {x: sum(r[key] == x for r in rows) for x in cl.VERDICTS}
+        counts = {x: sum(r[key] == x for r in rows) for x in v.EVIDENCE}
         listed = ", ".join(f"{n} {x}" for x, n in counts.items() if n)
-        assert f"In the {column} column {listed}" in text or f"in the {column} column\n{listed}" in text \
-            or f"in the {column} column {listed}" in text, (column, listed)
+        assert f"in the {column} column: {listed}" in text.replace("\n", " ").lower().replace("verdicts in", "in"), \
+            (column, listed)
+        for r in rows:  # every label is named outside the tallies
+            if r[key] in v.LABELS:
+                assert f"{r['id']} {r[key]} ({column})" in text, r["id"]
     every = {r["id"]: [r["verdict"], r["verdict_matched"]] for r in _dicts(out / "claims.csv")}
     assert summary["key_numbers"]["verdicts"] == every
 

@@ -83,17 +83,17 @@ def run(args) -> int:
         notes = {n: f"RMS {rms[main][n]:.4g} {INDEX_UNITS[n]}" +
                  (f", {base} {rms[base][n]:.4g} ({rms_change(rms, main, base)[n]:+.1f} %)" if base else "")
                  for n in INDICES}
-        curves = [plots.Curve(main, result.time, {n: series[n] for n in panels}, color="C0", width=0.8)]
+        # the baseline in a column of its own (shared y axes): on one panel it would hide under the main run
+        shown = {main: {n: series[n] for n in panels}}
         if base:
-            curves.insert(0, plots.Curve(f"{base} (passive, no inerter)", result.time,
-                                         {n: results[base][n] for n in INDICES if n in panels}, color="0.6",
-                                         width=0.8))
+            shown[f"{base} (passive, no inerter)"] = {n: results[base][n] for n in INDICES if n in panels}
+        labels = {n: f"{n} [{unit_of(fmu, n) or ('m' if n == ROAD_COLUMN else '-')}]" for n in panels}
+        shade = (0.0, args.transient, "start-up (not in the RMS)") if args.transient > 0 else None
         plots.index_figure(folder.path("timeseries.png"),
-                           [plots.Row(curves, "time [s]",
-                                      {n: f"{n} [{unit_of(fmu, n) or ('m' if n == ROAD_COLUMN else '-')}]"
-                                       for n in panels},
-                                      panel_notes=notes, shade=(0.0, args.transient, "start-up (not in the RMS)")
-                                      if args.transient > 0 else None)], title, vertical=True, names=panels)
+                           [plots.Row([plots.Curve(label, result.time, y, color="C0" if label == main else "0.4",
+                                                   width=0.8)], "time [s]", labels, title=label if base else "",
+                                      panel_notes=notes if label == main else {}, shade=shade)
+                            for label, y in shown.items()], title, vertical=True, names=panels)
         if args.road == "random":
             segment = min(20.0, duration - args.transient)
             spectra = {label: {n: psd(r.time, r[n], args.transient, segment) for n in INDICES}

@@ -82,10 +82,11 @@ def _draw(ax, curve: Curve, name: str) -> None:
 def index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool = False,
                  names: Sequence[str] = INDICES) -> Path:
     """Save a grid of panels, one column per name in ``names`` (default the three indices) and one row
-    per :class:`Row` (transposed if ``vertical``).
+    per :class:`Row` (transposed if ``vertical``: then several rows are columns side by side sharing each
+    index's y axis, so their amplitudes compare at a glance).
 
     The legend of each row is drawn once, outside its panels: right of the row (or, ``vertical``, right
-    of the column's first panel).  Returns ``path``.
+    of the column's first panel, or below the column when another column follows).  Returns ``path``.
     """
     with plt.rc_context({"axes.formatter.useoffset": False}):  # tick labels show the values themselves
         return _index_figure(path, rows, title, vertical, list(names))
@@ -100,13 +101,18 @@ def _scale(log: bool, values: Sequence[np.ndarray]) -> str:
     return "log" if data.size and data.max() >= LOG_SPAN * data.min() else "linear"
 
 
-def _legend(axes: Sequence, vertical: bool) -> None:
-    """One legend for the panels ``axes`` of a row (labels in drawing order, each once), outside them."""
+def _legend(axes: Sequence, vertical: bool, below: bool = False) -> None:
+    """One legend for the panels ``axes`` of a row (labels in drawing order, each once), outside them: right of
+    the row (``vertical``: of its first panel), or ``below`` its last panel (a column of panels with another
+    column right of it)."""
     handles: dict = {}
     for ax in axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, handle)
-    if handles:
+    if handles and below:
+        axes[-1].legend(list(handles.values()), list(handles), fontsize=7, loc="upper center", ncol=2,
+                        bbox_to_anchor=(0.5, -0.35), borderaxespad=0.0)
+    elif handles:
         anchor = axes[0] if vertical else axes[-1]
         anchor.legend(list(handles.values()), list(handles), fontsize=7, loc="upper left",
                       bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
@@ -115,9 +121,10 @@ def _legend(axes: Sequence, vertical: bool) -> None:
 def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, names: Sequence[str]) -> Path:
     n = len(rows)
     shape = (len(names), n) if vertical else (n, len(names))
-    size = (10.5 * n, 3.0 * len(names)) if vertical else (4.7 * len(names) + 3.0, 3.9 * n)
+    size = ((10.5 if n == 1 else 7.0) * n, 3.0 * len(names) + (1.2 if n > 1 else 0.0)) if vertical else \
+        (4.7 * len(names) + 3.0, 3.9 * n)
     fig, axes = plt.subplots(*shape, figsize=size, squeeze=False, sharex="col" if vertical else False,
-                             layout="constrained")
+                             sharey="row" if vertical and n > 1 else False, layout="constrained")
     for r, row in enumerate(rows):
         panels = []
         for i, name in enumerate(names):
@@ -141,7 +148,7 @@ def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, n
             panel = f"{short}: {row.title}" if row.title else full
             ax.set_title(f"{panel}: {row.panel_notes[name]}" if name in row.panel_notes else panel, fontsize=9)
             ax.grid(True, which="both", alpha=0.3)
-        _legend(panels, vertical)
+        _legend(panels, vertical, below=vertical and n > 1)
     fig.suptitle(textwrap.fill(title, int(11 * size[0])))
     return _save(fig, path)
 
@@ -155,13 +162,16 @@ def _save(fig, path: Path) -> Path:
 
 def convergence_figure(path: Path, series: Mapping[str, tuple], reference: Mapping[str, float], title: str) -> Path:
     """Best and mean objective per generation for several runs (``series[label] = (generation, best,
-    mean)``), with horizontal reference levels (``reference[label] = value``)."""
+    mean)``), with reference levels (``reference[label] = value``) stated in the panel rather than drawn,
+    so a level far from the runs' J does not squeeze them into a corner of the axis."""
     fig, ax = plt.subplots(1, 1, figsize=(10.0, 4.5), layout="constrained")
     for i, (label, (gens, best, mean)) in enumerate(series.items()):
         ax.plot(gens, best, "o-", color=f"C{i}", label=f"{label}: best")
         ax.plot(gens, mean, "s--", color=f"C{i}", alpha=0.6, label=f"{label}: mean (feasible)")
-    for i, (label, value) in enumerate(reference.items()):
-        ax.axhline(value, color=f"C{i + len(series)}", linestyle="-.", linewidth=1.0, label=label)
+    if reference:
+        ax.text(0.99, 0.97, "\n".join(f"{label}: J = {value:.4f}" for label, value in reference.items()),
+                transform=ax.transAxes, ha="right", va="top", fontsize=8,
+                bbox=dict(boxstyle="round", facecolor="white", edgecolor="0.7"))
     ax.set_xlabel("generation")
     ax.set_ylabel("J")
     ax.grid(True, alpha=0.3)

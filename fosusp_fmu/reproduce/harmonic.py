@@ -7,7 +7,7 @@ for the matched parameter column).  The FMU's first-harmonic steady state is set
 curves at the sweep frequencies (the numerical check the paper's Figure 7 makes).
 
 The claims about the SA-FOIB's peaks are decided by the model itself: :func:`fit_fmu_peaks` runs the FMU
-at five frequencies around each averaging peak of each curve a claim reads (in every model column) and
+at four frequencies around each averaging peak of each curve a claim reads (in every model column) and
 fits the peak (:class:`FittedPeak`), with the fit's error measured on the same frequencies.
 """
 from __future__ import annotations
@@ -218,9 +218,9 @@ PEAK_SPACING = 0.01
 """Spacing in ln f of the FMU runs around an averaging peak (1 %): on the averaging curves of the report the
 parabola through three such points is within about 1e-6 of the refined peak, also when the peak lies 1 %
 off the middle point (the FMU's peaks lie within a fraction of a percent of the averaging's)."""
-PEAK_OFFSETS = (-2, -1, 0, 1, 2)
-"""The runs around each averaging peak, in steps of :data:`PEAK_SPACING`: the inner three give the peak,
-the outer two with the middle one its grid check."""
+PEAK_OFFSETS = (-1, 0, 1, 2)
+"""The runs around each averaging peak, in steps of :data:`PEAK_SPACING`: the first three give the peak, the
+last three (shifted by one step) its grid check."""
 BANDS = ("low", "high")
 
 
@@ -230,11 +230,11 @@ class FittedPeak:
 
     ``gains``: the FMU's at ``frequencies`` (the averaging peak's frequency times exp(k x 1 %) for k in
     :data:`PEAK_OFFSETS`); ``value`` and ``frequency``: the vertex of the parabola in (ln f, ln |gain|)
-    through the inner three; ``error``: its measured error, the sum of the fit error (the same parabola
+    through the first three; ``error``: its measured error, the sum of the fit error (the same parabola
     through the averaging solution at the same frequencies, against the refined averaging peak) and the
-    grid error (the vertex through the outer two and the middle one against the inner fit, on the FMU's own
-    gains, so it also shows the FMU's scatter); infinite when the FMU's vertex lies outside the inner
-    three frequencies.  ``averaging``: the refined averaging peak.  The FMU's own step error is not in it:
+    grid error (the vertex through the last three runs, a step higher, against it, on the FMU's own gains,
+    so it also shows the FMU's scatter); infinite when the FMU's vertex lies outside the first three
+    frequencies.  ``averaging``: the refined averaging peak.  The FMU's own step error is not in it:
     every run has the same step, and :mod:`fosusp_fmu.studies.sweeps` bounds that error (1 % at
     f h = 0.035; the peaks lie below 12 Hz, f h below 0.006 at its 0.5 ms step)."""
 
@@ -267,7 +267,7 @@ def parabola_peak(f: Sequence[float], g: Sequence[float]) -> Tuple[float, float,
     return float(np.exp(xv)), float(np.exp(np.polyval([a, b, c], xv))), bool(x[0] <= xv <= x[-1])
 
 
-INNER, OUTER = [1, 2, 3], [0, 2, 4]
+INNER, OUTER = [0, 1, 2], [1, 2, 3]
 """Positions in :data:`PEAK_OFFSETS` of the fit's three runs and of its grid check's."""
 
 
@@ -289,7 +289,7 @@ def _peak_frequencies(table: PeakTable) -> Dict[Tuple[str, str], Optional[Tuple[
 
 
 def fit_fmu_peaks(suspensions: Iterable[Suspension], runs: Runs) -> Dict[Suspension, PeakFits]:
-    """The fitted FMU peaks of each switching suspension, all runs as one batch (5 per index and band)."""
+    """The fitted FMU peaks of each switching suspension, all runs as one batch (4 per index and band)."""
     tables = {s: peaks_of(HARMONIC_FREQUENCIES, gains(s)) for s in dict.fromkeys(suspensions)}
     plan = {s: _peak_frequencies(t) for s, t in tables.items()}
     points = [(s, f) for s, freqs in plan.items() for fs in freqs.values() if fs is not None for f in fs]

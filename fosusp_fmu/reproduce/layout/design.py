@@ -46,9 +46,9 @@ def design_section(r: Report, studies: Dict[str, DesignStudy], settings: Setting
         "damper is the traditional suspension with the damping that minimises the exact J.")
     series = {f"{name} column": ([h.generation for h in s.ga.history], [h.best[0] for h in s.ga.history],
                                  [h.mean[0] for h in s.ga.history]) for name, s in studies.items()}
-    text = (f"Figure 16: GA convergence, best and mean J per generation; dash-dot: our objective applied to the "
-            f"paper's Table 4 RMS values, J = {r.n(PAPER_J, '.4f')} (not the paper's own fitness value, which it "
-            "does not print).")
+    text = (f"Figure 16: GA convergence, best and mean J per generation; stated in the panel: our objective applied "
+            f"to the paper's Table 4 RMS values, J = {r.n(PAPER_J, '.4f')} (not the paper's own fitness value, which "
+            "it does not print).")
     r.figure("fig16_ga_convergence", partial(plots.convergence_figure, series=series,
                                              reference={"our J of the paper's Table 4 values": PAPER_J},
                                              title=text), text,
@@ -117,30 +117,32 @@ def _verdict_on_retuned(r: Report, s: DesignStudy) -> str:
 
 
 def _time_and_psd(r: Report, studies: Dict[str, DesignStudy], settings: Settings) -> None:
-    curves, rows, psd_curves, psd_rows = [], [], [], []
-    for i, (name, s) in enumerate(studies.items()):
-        style = "line" if i == 0 else "dashed"
+    """Figures 17-18 with one column of panels per model column, so each panel holds four suspensions (and,
+    in Figure 18, the exact PSDs of the linear ones dotted in their colours)."""
+    rows, psd_rows, time_panels, psd_panels = [], [], [], []
+    for name, s in studies.items():
+        curves, psd_curves = [], []
         for k, row in enumerate(FIGURE_FOUR):
             run = s.runs[row]
-            curves.append(Curve(f"{name}: {row}", run.excerpt_time, run.excerpt, style=style, color=f"C{k}", width=0.9))
+            curves.append(Curve(row, run.excerpt_time, run.excerpt, color=f"C{k}", width=0.9))
             rows += [(name, row, t, *(run.excerpt[n][j] for n in INDICES)) for j, t in enumerate(run.excerpt_time)]
             f = run.psd_frequency[1:]
-            psd_curves.append(Curve(f"{name}: {row}", f, {n: run.psd[n][1:] for n in INDICES}, style=style,
-                                    color=f"C{k}", width=0.9))
+            psd_curves.append(Curve(row, f, {n: run.psd[n][1:] for n in INDICES}, color=f"C{k}", width=0.9))
             psd_rows += [(name, row, "fmu_welch", fk, *(run.psd[n][1:][j] for n in INDICES)) for j, fk in enumerate(f)]
             susp = s.suspensions[row]
-            if susp.is_linear and i == 0:
+            if susp.is_linear:
                 road_psd = s.column.road.psd(f)
                 exact = {n: np.abs(getattr(linear_gains(susp, f), n)) ** 2 * road_psd for n in INDICES}
-                psd_curves.append(Curve(None, f, exact, style="dotted", color=f"C{k}", width=1.0))
+                psd_curves.append(Curve(f"{row} (exact)", f, exact, style="dotted", color=f"C{k}", width=1.0))
                 psd_rows += [(name, row, "exact", fk, *(exact[n][j] for n in INDICES)) for j, fk in enumerate(f)]
+        time_panels.append(Row(curves, "time [s]", TIME_LABELS, title=f"{name} column"))
+        psd_panels.append(Row(psd_curves, "frequency [Hz]", PSD_LABELS, logx=True, logy=True, title=f"{name} column"))
     text = (f"Figure 17: {r.n(EXCERPT, 'g')} s of the four suspensions' time series, the paper's design as the optimised "
-            "one (solid: defaults, dashed: matched).")
-    r.figure("fig17_time_series", partial(plots.index_figure, rows=[Row(curves, "time [s]", TIME_LABELS)], title=text,
-                                          vertical=True), text, ("column", "suspension", "time_s", *INDICES), rows)
+            "one; one column of panels per model column.")
+    r.figure("fig17_time_series", partial(plots.index_figure, rows=time_panels, title=text, vertical=True), text,
+             ("column", "suspension", "time_s", *INDICES), rows)
     text = (f"Figure 18: PSD of the four suspensions (the paper's design as the optimised one) on logarithmic axes, "
-            f"Welch, {r.n(settings.psd_segment, 'g')} s "
-            "segments (solid: defaults, dashed: matched, dotted: exact for the linear ones, defaults).")
-    r.figure("fig18_psd", partial(plots.index_figure, rows=[Row(psd_curves, "frequency [Hz]", PSD_LABELS, logx=True,
-                                                                logy=True)], title=text, vertical=True), text,
+            f"Welch, {r.n(settings.psd_segment, 'g')} s segments, one column of panels per model column (dotted: "
+            "exact, for the linear ones).")
+    r.figure("fig18_psd", partial(plots.index_figure, rows=psd_panels, title=text, vertical=True), text,
              ("column", "suspension", "source", "frequency_hz", *INDICES), psd_rows)

@@ -21,8 +21,10 @@ SWEEP_HEADER = ("curve", "source", "frequency_hz", *(f"{n}_gain" for n in INDICE
 
 
 def _curves(cs: CurveSet, color: str, style: str = "line") -> List[Curve]:
-    """The analytical curve of a suspension and, for a switching one, its FMU sweep as markers."""
-    out = [Curve(cs.label, HARMONIC_FREQUENCIES, cs.analytical, style=style, color=color)]
+    """The analytical curve of a suspension, labelled as exact or averaging, and, for a switching one, its FMU
+    sweep as markers."""
+    method = "exact" if cs.suspension.is_linear else "averaging"
+    out = [Curve(f"{cs.label} ({method})", HARMONIC_FREQUENCIES, cs.analytical, style=style, color=color)]
     if cs.fmu is not None:
         out.append(Curve(f"{cs.label} FMU", cs.fmu.frequency, {n: np.abs(cs.fmu.first_harmonic[n]) for n in INDICES},
                          style="markers", color=color))
