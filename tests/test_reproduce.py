@@ -30,8 +30,9 @@ FIGURES = ("fig02_pfoib_lambda", "fig03_pfoib_mu", "fig07_averaging_vs_fmu", "fi
            "fig08_safoib_mu", "fig09_safoib_lambda_max", "fig10_safoib_lambda_min", "fig11_peaks_lambda_max",
            "fig12_peaks_lambda_min", "fig13_rms_mu", "fig14_rms_lambda_max", "fig15_rms_lambda_min",
            "fig16_ga_convergence", "fig17_time_series", "fig18_psd")
-TABLES = ("tab_ours_parameter_match", "tab_fmu_peaks", "claims", "tab02_rms_lambda_max", "tab03_rms_lambda_min",
-          "tab04_four_suspensions", "tab04b_objective", "tab_time", "tab_check_intervals")
+TABLES = ("tab_ours_parameter_match", "tab_ours_slow_flow", "tab_fmu_peaks", "tab_paired_intervals", "claims",
+          "tab02_rms_lambda_max", "tab03_rms_lambda_min", "tab04_four_suspensions", "tab04b_objective", "tab_time",
+          "tab_check_intervals")
 DISCUSSED = [f"Figure {k}" for k in (2, 3, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18)] + \
             [f"Table {k}" for k in (2, 3, 4)]
 """Every figure and table the paper's text discusses (Figures 1 and 4-6 are drawings of the hardware)."""
@@ -296,6 +297,33 @@ def test_every_fitted_fmu_peak_is_in_its_csv_with_its_errors(report):
         assert 0.0 <= float(r["fit_error"]) < 1e-2
         assert float(r["averaging_error_against_fmu"]) == pytest.approx(
             abs(float(r["averaging_peak"]) / float(r["fmu_peak"]) - 1.0), rel=1e-9, abs=1e-15)
+
+
+ROAD_FIGURES = {"Figure 13": "fig13_rms_mu", "Figure 14": "fig14_rms_lambda_max", "Figure 15": "fig15_rms_lambda_min"}
+
+
+def test_every_number_a_claim_rests_on_is_in_a_csv(report):
+    """The RMS values a road-trend row prints are the figure's CSV values (4 significant figures), every step
+    its verdict reads has its paired interval in tab_paired_intervals.csv, and every SA-FOIB peak a harmonic
+    row of Figures 8-10 prints is a fitted FMU peak of tab_fmu_peaks.csv."""
+    out, _ = report
+    rows = _dicts(out / "claims.csv")
+    paired = _dicts(out / "tab_paired_intervals.csv")
+    fitted = {f"{float(r['fmu_peak']):.4g}" for r in _dicts(out / "tab_fmu_peaks.csv")}
+    for r in rows:
+        for column, result in (("defaults", r["our_result"]), ("matched", r["our_result_matched"])):
+            figure = next((f for f in ROAD_FIGURES if r["paper_place"].startswith(f)), None)
+            if r["rule"] == "road trend":
+                values = {f"{float(x['sa_foib_rms']):.4g}" for x in _dicts(out / f"{ROAD_FIGURES[figure]}.csv")
+                          if x["column"] == column}
+                printed = [x for chain in re.findall(r"RMS ([\d.e+ →-]+) \(", result) for x in chain.split(" → ")]
+                assert printed and set(printed) <= values, (r["id"], column, set(printed) - values)
+                steps = [x for x in paired if x["column"] == column and x["study"] == figure]
+                assert steps and all(float(x["ms_difference_low"]) <= float(x["ms_difference"])
+                                     <= float(x["ms_difference_high"]) for x in steps)
+            if r["rule"] == "trend" and r["paper_place"].startswith(("Figure 8", "Figures 9", "Figures 10")):
+                printed = [x for chain in re.findall(r"peak ([\d.e+ →-]+) \(", result) for x in chain.split(" → ")]
+                assert printed and set(printed) <= fitted, (r["id"], column, set(printed) - fitted)
 
 
 def test_verdict_counts_in_the_report_are_those_of_the_table(report):

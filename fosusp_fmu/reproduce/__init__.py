@@ -112,7 +112,7 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
 
     def lay_out() -> None:
         layout.introduction(report, settings, match, columns)
-        layout.claims_section(report, claims, tolerances, fits)
+        layout.claims_section(report, claims, tolerances, fits, road, design)
         layout.harmonic_section(report, harmonic, settings)
         layout.random_road_section(report, road, settings)
         layout.design_section(report, design, settings)

@@ -3,6 +3,7 @@ road), the labels kept outside the tallies, the rules in words, the measured err
 peaks in tab_fmu_peaks.csv), the paper's contradictions of itself and the claims table."""
 from __future__ import annotations
 
+from itertools import combinations
 from typing import Dict, Mapping, Sequence
 
 from ...design.report import PAPER_TABLE_4
@@ -13,14 +14,42 @@ from ..claims.judgement import Tolerances
 from ..claims.psd_bands import HIGH_BAND, LOW_BAND
 from ..claims.road_comparisons import NEAR
 from ..claims.table import COLUMNS, RULES_TEXT, Claim
+from ..design import DesignStudy
 from ..harmonic import PeakFits
+from ..random_road import RandomRoadStudy
 from ..report import Report
+from ...indices import INDICES
 from .common import pct
 
 FIT_HEADER = ("lambda_max", "lambda_min", "mu", "m1", "m2", "k1", "kt", "c", "index", "band", "run_frequencies_hz",
               "fmu_gains", "fmu_peak_frequency_hz", "fmu_peak", "fit_error", "averaging_peak",
               "averaging_error_against_fmu")
 """Columns of tab_fmu_peaks.csv: one row per fitted FMU peak (suspension, index, band)."""
+PAIRED_HEADER = ("column", "study", "parameter", "a", "b", "index", "ms_difference", "ms_difference_low",
+                 "ms_difference_high", "rms_change", "rms_change_low", "rms_change_high", "sign")
+"""Columns of tab_paired_intervals.csv: every pair of runs of a sweep (Figures 13-15) or of the compared
+suspensions (Table 4) in a column, per index: the paired interval of a's mean square minus b's, the relative
+change of a's RMS against b's with its interval, and the decided sign (0: the interval contains zero)."""
+
+
+def _paired_rows(road: Mapping[str, RandomRoadStudy], design: Mapping[str, DesignStudy]) -> list:
+    """The paired intervals every random-road verdict is decided by (the decided comparisons are among them)."""
+    rows = []
+    for name, study in road.items():
+        for figure, sweep in study.sweeps.items():
+            for i, j in combinations(range(len(sweep.runs)), 2):
+                for n in INDICES:
+                    a, b = sweep.runs[j].record, sweep.runs[i].record
+                    d, c = a.above(b, n), a.change(b, n)
+                    rows.append((name, figure, sweep.parameter, sweep.values[j], sweep.values[i], n, *d.as_list(),
+                                 *c.as_list(), d.sign()))
+    for name, study in design.items():
+        for a_name, b_name in combinations(list(study.runs), 2):
+            for n in INDICES:
+                a, b = study.runs[a_name].record, study.runs[b_name].record
+                d, c = a.above(b, n), a.change(b, n)
+                rows.append((name, "Table 4", "suspension", a_name, b_name, n, *d.as_list(), *c.as_list(), d.sign()))
+    return rows
 
 
 def _fit_rows(fits: Mapping[Suspension, PeakFits]) -> list:
@@ -43,7 +72,8 @@ def _holding(papers: Sequence[Claim], column: str, road: str) -> str:
 
 
 def claims_section(r: Report, claims: Sequence[Claim], tolerances: Tolerances,
-                   fits: Mapping[Suspension, PeakFits]) -> None:
+                   fits: Mapping[Suspension, PeakFits], road: Mapping[str, RandomRoadStudy],
+                   design: Mapping[str, DesignStudy]) -> None:
     r.heading("The paper's claims against our data")
     papers = [c for c in claims if not c.ours]
     counts = {x: sum(c.verdict == x for c in papers) for x in v.EVIDENCE}
@@ -78,6 +108,7 @@ def claims_section(r: Report, claims: Sequence[Claim], tolerances: Tolerances,
     r.lines += [RULES_TEXT.strip(), ""]
     rows = _fit_rows(fits)
     r.tables.append(r.csv("tab_fmu_peaks", FIT_HEADER, rows))
+    r.tables.append(r.csv("tab_paired_intervals", PAIRED_HEADER, _paired_rows(road, design)))
     errors = [row[14] for row in rows if row[14] != float("inf")]
     averaging = [row[16] for row in rows]
     r.paragraph(
@@ -87,7 +118,9 @@ def claims_section(r: Report, claims: Sequence[Claim], tolerances: Tolerances,
         f"{r.n(len(rows), 'd')} fitted peaks of every model column (the averaging solution against the FMU at",
         f"the same peaks: {r.n(100 * min(averaging), '.2g')} to {r.n(100 * max(averaging), '.2g')} %); every run,",
         "fit and error is in [tab_fmu_peaks.csv](tab_fmu_peaks.csv). Random-road differences and band-power",
-        f"ratios by their paired intervals; the averaging claim's criterion {r.n(100 * AVERAGING_TOLERANCE, 'g')} %;",
+        "ratios by their paired intervals (every pair of runs of Figures 13-15 and Table 4 with its interval is in",
+        "[tab_paired_intervals.csv](tab_paired_intervals.csv); the band-power ratios are in the claims table);",
+        f"the averaging claim's criterion {r.n(100 * AVERAGING_TOLERANCE, 'g')} %;",
         f"'near' ± {r.n(NEAR, 'g')} in μ; PSD bands [{r.n(LOW_BAND[0], 'g')}, {r.n(LOW_BAND[1], 'g')}) Hz and",
         f"[{r.n(HIGH_BAND[0], 'g')}, {r.n(HIGH_BAND[1], 'g')}) Hz by the exact frequencies of the PSD bins.")
     sa, pf = PAPER_TABLE_4["SA-FOIB"], PAPER_TABLE_4["P-FOIB"]

@@ -29,7 +29,8 @@ def ours_section(r: Report, match: ParameterMatch, h: HarmonicStudies) -> None:
              ("time_s", *(f"fmu_{n}" for n in INDICES), *(f"slow_flow_amplitude_{n}" for n in INDICES)),
              [(t, *(a.fmu_time_series[n][k] for n in INDICES), *(a.slow_flow_envelope[n][k] for n in INDICES))
               for k, t in enumerate(a.slow_flow_time)])
-    r.paragraph(f"The slow flow's slowest decay rate is {r.n(a.decay_rate, '.3g')} 1/s.")
+    r.table("tab_ours_slow_flow", "The slow flow's slowest decay rate (the averaged equations' slowest mode).",
+            (("frequency_hz", "g"), ("decay_rate_per_s", ".3g")), [(a.slow_flow_frequency, a.decay_rate)])
 
 
 def parameter_match_section(r: Report, match: ParameterMatch) -> None:
