@@ -520,8 +520,9 @@ def test_fig8_like_the_passive_compares_shapes(monkeypatch):
 
 def test_a_fitted_fmu_peak_carries_its_own_errors():
     """FMU gains 1 % above the averaging solution around a real averaging peak: the fitted peak is 1 % above
-    it (|averaging / FMU - 1| = 1 - 1/1.01) and its fit-and-grid error is far below that difference; an FMU
-    curve still rising at the last run has its vertex outside the runs: infinite error (never decides)."""
+    it (|averaging / FMU - 1| = 1 - 1/1.01) and its fit error is far below that difference; a half-step run
+    0.2 % off adds a 0.2 % step error; an FMU curve still rising at the last run has its vertex outside the
+    runs: infinite error (never decides)."""
     from fosusp_fmu.reproduce.harmonic import BANDS, PEAK_OFFSETS, PEAK_SPACING, fitted_peak, gains, peaks_of
     from fosusp_fmu.reproduce.settings import HARMONIC_FREQUENCIES
 
@@ -532,8 +533,10 @@ def test_a_fitted_fmu_peak_carries_its_own_errors():
             peak = getattr(table[n], b)
             f = peak.frequency * np.exp(PEAK_SPACING * np.array(PEAK_OFFSETS))
             a = gains(s, f)[n]
-            fit = fitted_peak(f, 1.01 * a, a, peak.value)
+            fit = fitted_peak(f, 1.01 * a, 1.01 * a[1], a, peak.value)
             assert fit.averaging_error == pytest.approx(1.0 - 1.0 / 1.01, rel=1e-4)
-            assert 0.0 < fit.error < 1e-3
-    rising = fitted_peak(f, np.exp(np.linspace(0.0, 1.0, len(f))), a, peak.value)
+            assert 0.0 < fit.error < 1e-5 and fit.step_error == 0.0
+            assert fitted_peak(f, 1.01 * a, 1.01 * a[1] * 1.002, a, peak.value).step_error == pytest.approx(
+                1.0 - 1.0 / 1.002, rel=1e-9)
+    rising = fitted_peak(f, np.exp(np.linspace(0.0, 1.0, len(f))), 1.0, a, peak.value)
     assert rising.error == float("inf")

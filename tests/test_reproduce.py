@@ -285,16 +285,18 @@ def test_claims_csv_carries_what_a_reader_needs_to_audit_a_verdict(report):
 
 def test_every_fitted_fmu_peak_is_in_its_csv_with_its_errors(report):
     """tab_fmu_peaks.csv: one row per fitted peak of every column (defaults, matched and the family), the
-    four runs' frequencies and gains, the fit, its error and the averaging peak; the vertex lies inside
-    the runs and the printed averaging error follows from the two peaks."""
+    three runs' frequencies and gains, the half-step run, the fit, its errors and the averaging peak; the
+    vertex lies inside the runs, the error is the sum of the fit and step errors, and the printed averaging
+    error follows from the two peaks."""
     out, _ = report
     rows = _dicts(out / "tab_fmu_peaks.csv")
     assert len({(r["m1"], r["k1"]) for r in rows}) >= 3  # the defaults, the matched set and its family
     for r in rows:
         frequencies = [float(x) for x in r["run_frequencies_hz"].split()]
-        assert len(frequencies) == 4 and len(r["fmu_gains"].split()) == 4
+        assert len(frequencies) == 3 and len(r["fmu_gains"].split()) == 3
         assert frequencies[0] <= float(r["fmu_peak_frequency_hz"]) <= frequencies[-1]
-        assert 0.0 <= float(r["fit_error"]) < 1e-2
+        assert 0.0 <= float(r["fit_error"]) < 1e-3 and 0.0 <= float(r["step_error"]) < 1e-2
+        assert float(r["error"]) == pytest.approx(float(r["fit_error"]) + float(r["step_error"]), rel=1e-12)
         assert float(r["averaging_error_against_fmu"]) == pytest.approx(
             abs(float(r["averaging_peak"]) / float(r["fmu_peak"]) - 1.0), rel=1e-9, abs=1e-15)
 

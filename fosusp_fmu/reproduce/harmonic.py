@@ -7,8 +7,9 @@ for the matched parameter column).  The FMU's first-harmonic steady state is set
 curves at the sweep frequencies (the numerical check the paper's Figure 7 makes).
 
 The claims about the SA-FOIB's peaks are decided by the model itself: :func:`fit_fmu_peaks` runs the FMU
-at four frequencies around each averaging peak of each curve a claim reads (in every model column) and
-fits the peak (:class:`FittedPeak`), with the fit's error measured on the same frequencies.
+at three frequencies around each averaging peak of each curve a claim reads (in every model column) and
+fits the peak (:class:`FittedPeak`), with the fit's error measured on the same frequencies and the FMU's
+step error by one more run at half the step.
 """
 from __future__ import annotations
 
@@ -215,12 +216,11 @@ def averaging_check(settings: Settings, runs: Runs) -> AveragingCheck:
 
 
 PEAK_SPACING = 0.01
-"""Spacing in ln f of the FMU runs around an averaging peak (1 %): on the averaging curves of the report the
-parabola through three such points is within about 1e-6 of the refined peak, also when the peak lies 1 %
-off the middle point (the FMU's peaks lie within a fraction of a percent of the averaging's)."""
-PEAK_OFFSETS = (-1, 0, 1, 2)
-"""The runs around each averaging peak, in steps of :data:`PEAK_SPACING`: the first three give the peak, the
-last three (shifted by one step) its grid check."""
+"""Spacing in ln f of the three FMU runs around an averaging peak (1 %): on the averaging curves of the
+report the parabola through three such points is within about 1e-6 of the refined peak, also when the
+peak lies 1 % off the middle point (the FMU's peaks lie within a fraction of a percent of the averaging's)."""
+PEAK_OFFSETS = (-1, 0, 1)
+"""The runs around each averaging peak, in steps of :data:`PEAK_SPACING`."""
 BANDS = ("low", "high")
 
 
@@ -228,22 +228,28 @@ BANDS = ("low", "high")
 class FittedPeak:
     """One resonance peak of the FMU's first harmonic, fitted, beside the averaging solution's.
 
-    ``gains``: the FMU's at ``frequencies`` (the averaging peak's frequency times exp(k x 1 %) for k in
-    :data:`PEAK_OFFSETS`); ``value`` and ``frequency``: the vertex of the parabola in (ln f, ln |gain|)
-    through the first three; ``error``: its measured error, the sum of the fit error (the same parabola
-    through the averaging solution at the same frequencies, against the refined averaging peak) and the
-    grid error (the vertex through the last three runs, a step higher, against it, on the FMU's own gains,
-    so it also shows the FMU's scatter); infinite when the FMU's vertex lies outside the first three
-    frequencies.  ``averaging``: the refined averaging peak.  The FMU's own step error is not in it:
-    every run has the same step, and :mod:`fosusp_fmu.studies.sweeps` bounds that error (1 % at
-    f h = 0.035; the peaks lie below 12 Hz, f h below 0.006 at its 0.5 ms step)."""
+    ``gains``: the FMU's at ``frequencies`` (the averaging peak's frequency and 1 % below and above);
+    ``value`` and ``frequency``: the vertex of the parabola in (ln f, ln |gain|) through them;
+    ``half_step_gain``: the FMU's gain at the middle frequency with half the communication step.
+    ``error`` is the sum of the fit error (the same parabola through the averaging solution at the same
+    frequencies, against the refined averaging peak) and the step error (the middle gain against the
+    half-step one: the FMU's own numerical error, which depends on the parameters, so it does not cancel
+    between two curves); infinite when the vertex lies outside the three frequencies.  ``averaging``:
+    the refined averaging peak."""
 
     frequencies: Tuple[float, ...]
     gains: Tuple[float, ...]
+    half_step_gain: float
     frequency: float
     value: float
-    error: float
+    fit_error: float
+    step_error: float
     averaging: float
+
+    @property
+    def error(self) -> float:
+        """The peak's relative error: fit and step error (infinite when the vertex is not inside the runs)."""
+        return self.fit_error + self.step_error
 
     @property
     def averaging_error(self) -> float:
@@ -267,19 +273,17 @@ def parabola_peak(f: Sequence[float], g: Sequence[float]) -> Tuple[float, float,
     return float(np.exp(xv)), float(np.exp(np.polyval([a, b, c], xv))), bool(x[0] <= xv <= x[-1])
 
 
-INNER, OUTER = [0, 1, 2], [1, 2, 3]
-"""Positions in :data:`PEAK_OFFSETS` of the fit's three runs and of its grid check's."""
-
-
-def fitted_peak(frequencies: Sequence[float], fmu: Sequence[float], averaging_gains: Sequence[float],
-                averaging: float) -> FittedPeak:
-    """The :class:`FittedPeak` of the FMU's gains and the averaging solution's at the same frequencies."""
+def fitted_peak(frequencies: Sequence[float], fmu: Sequence[float], half_step_gain: float,
+                averaging_gains: Sequence[float], averaging: float) -> FittedPeak:
+    """The :class:`FittedPeak` of the FMU's gains (and its half-step gain at the middle frequency) and the
+    averaging solution's at the same frequencies."""
     f, g, a = (np.asarray(x, dtype=float) for x in (frequencies, fmu, averaging_gains))
-    frequency, value, inside = parabola_peak(f[INNER], g[INNER])
-    _, coarse, _ = parabola_peak(f[OUTER], g[OUTER])
-    _, resampled, _ = parabola_peak(f[INNER], a[INNER])
-    error = abs(resampled / averaging - 1.0) + abs(coarse / value - 1.0) if inside else float("inf")
-    return FittedPeak(tuple(float(x) for x in f), tuple(float(x) for x in g), frequency, value, error, averaging)
+    frequency, value, inside = parabola_peak(f, g)
+    _, resampled, _ = parabola_peak(f, a)
+    fit_error = abs(resampled / averaging - 1.0) if inside else float("inf")
+    step_error = abs(g[len(g) // 2] / half_step_gain - 1.0)
+    return FittedPeak(tuple(float(x) for x in f), tuple(float(x) for x in g), float(half_step_gain), frequency,
+                      value, fit_error, step_error, averaging)
 
 
 def _peak_frequencies(table: PeakTable) -> Dict[Tuple[str, str], Optional[Tuple[float, ...]]]:
@@ -289,14 +293,17 @@ def _peak_frequencies(table: PeakTable) -> Dict[Tuple[str, str], Optional[Tuple[
 
 
 def fit_fmu_peaks(suspensions: Iterable[Suspension], runs: Runs) -> Dict[Suspension, PeakFits]:
-    """The fitted FMU peaks of each switching suspension, all runs as one batch (4 per index and band)."""
+    """The fitted FMU peaks of each switching suspension, all runs as one batch: per index and band three at
+    the FMU's step and one at half of it."""
     tables = {s: peaks_of(HARMONIC_FREQUENCIES, gains(s)) for s in dict.fromkeys(suspensions)}
     plan = {s: _peak_frequencies(t) for s, t in tables.items()}
-    points = [(s, f) for s, freqs in plan.items() for fs in freqs.values() if fs is not None for f in fs]
+    points = [(s, f, step) for s, freqs in plan.items() for fs in freqs.values() if fs is not None
+              for f, step in [(f, HARMONIC_STEP) for f in fs] + [(fs[1], HARMONIC_STEP / 2)]]
     states = dict(zip(points, runs.harmonic_points(points)))
     return {s: {(n, b): None if fs is None else
-                fitted_peak(fs, [abs(states[(s, f)].first_harmonic[n]) for f in fs], gains(s, np.array(fs))[n],
-                            getattr(tables[s][n], b).value)
+                fitted_peak(fs, [abs(states[(s, f, HARMONIC_STEP)].first_harmonic[n]) for f in fs],
+                            abs(states[(s, fs[1], HARMONIC_STEP / 2)].first_harmonic[n]),
+                            gains(s, np.array(fs))[n], getattr(tables[s][n], b).value)
                 for (n, b), fs in freqs.items()} for s, freqs in plan.items()}
 
 

@@ -121,7 +121,7 @@ class Runs:
     psd_segment: float
     road_runs: Dict[Tuple[Suspension, RandomRoad, float, int], RoadRun] = field(default_factory=dict)
     sweeps: Dict[Tuple[Suspension, Tuple[float, ...]], FrequencyResponse] = field(default_factory=dict)
-    points: Dict[Tuple[Suspension, float], SteadyState] = field(default_factory=dict)
+    points: Dict[Tuple[Suspension, float, float], SteadyState] = field(default_factory=dict)
 
     def road(self, suspensions: Sequence[Suspension], road: RandomRoad, batches: int,
              batch_length: float) -> List[RoadRun]:
@@ -151,11 +151,11 @@ class Runs:
                     {n: np.array([m.half_peak_to_peak[n] for m in mine]) for n in INDICES})
         return [self.sweeps[(s, grid)] for s in suspensions]
 
-    def harmonic_points(self, pairs: Sequence[Tuple[Suspension, float]]) -> List[SteadyState]:
-        """First-harmonic FMU steady states of (suspension, frequency) pairs, as one batch of runs."""
-        missing = [p for p in dict.fromkeys(pairs) if p not in self.points]
+    def harmonic_points(self, points: Sequence[Tuple[Suspension, float, float]]) -> List[SteadyState]:
+        """First-harmonic FMU steady states of (suspension, frequency, communication step) points, as one batch."""
+        missing = [p for p in dict.fromkeys(points) if p not in self.points]
         if missing:
-            states = run_many([harmonic_task(s, f, HARMONIC_AMPLITUDE) for s, f in missing], workers=self.workers,
-                              progress=self.progress, description="FMU runs at the peaks")
+            states = run_many([harmonic_task(s, f, HARMONIC_AMPLITUDE, step) for s, f, step in missing],
+                              workers=self.workers, progress=self.progress, description="FMU runs at the peaks")
             self.points.update(zip(missing, states))
-        return [self.points[p] for p in pairs]
+        return [self.points[p] for p in points]

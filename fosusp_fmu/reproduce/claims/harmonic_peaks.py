@@ -23,8 +23,8 @@ The errors are measured on the run's own data (:func:`exact_peak_tolerance`,
 * **FMU peaks** (switching suspensions, every model column): the parabola through the FMU's gains at
   the averaging peak's frequency and 1 % below and above it; its error is the sum of its fit error (the
   same parabola through the averaging solution at the same three frequencies, against the refined
-  averaging peak) and its grid error (the parabola through the FMU's gains a step higher, at the
-  peak's frequency and 1 % and 2 % above it, against it).
+  averaging peak) and its step error (the FMU's gain at the middle frequency against the same run at
+  half the communication step).
 """
 from __future__ import annotations
 

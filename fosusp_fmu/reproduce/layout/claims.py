@@ -22,8 +22,8 @@ from ...indices import INDICES
 from .common import pct
 
 FIT_HEADER = ("lambda_max", "lambda_min", "mu", "m1", "m2", "k1", "kt", "c", "index", "band", "run_frequencies_hz",
-              "fmu_gains", "fmu_peak_frequency_hz", "fmu_peak", "fit_error", "averaging_peak",
-              "averaging_error_against_fmu")
+              "fmu_gains", "fmu_gain_half_step", "fmu_peak_frequency_hz", "fmu_peak", "fit_error", "step_error", "error",
+              "averaging_peak", "averaging_error_against_fmu")
 """Columns of tab_fmu_peaks.csv: one row per fitted FMU peak (suspension, index, band)."""
 PAIRED_HEADER = ("column", "study", "parameter", "a", "b", "index", "ms_difference", "ms_difference_low",
                  "ms_difference_high", "rms_change", "rms_change_low", "rms_change_high", "sign")
@@ -59,7 +59,8 @@ def _fit_rows(fits: Mapping[Suspension, PeakFits]) -> list:
             if p is not None:
                 rows.append((s.lambda_max, s.lambda_min, s.mu, s.m1, s.m2, s.k1, s.kt, s.c, n, b,
                              " ".join(f"{f:.6g}" for f in p.frequencies), " ".join(f"{g:.8g}" for g in p.gains),
-                             p.frequency, p.value, p.error, p.averaging, p.averaging_error))
+                             p.half_step_gain, p.frequency, p.value, p.fit_error, p.step_error, p.error, p.averaging,
+                             p.averaging_error))
     return rows
 
 
@@ -109,12 +110,15 @@ def claims_section(r: Report, claims: Sequence[Claim], tolerances: Tolerances,
     rows = _fit_rows(fits)
     r.tables.append(r.csv("tab_fmu_peaks", FIT_HEADER, rows))
     r.tables.append(r.csv("tab_paired_intervals", PAIRED_HEADER, _paired_rows(road, design)))
-    errors = [row[14] for row in rows if row[14] != float("inf")]
-    averaging = [row[16] for row in rows]
+    column = {name: k for k, name in enumerate(FIT_HEADER)}
+    fit, step = ([row[column[name]] for row in rows if row[column[name]] != float("inf")]
+                 for name in ("fit_error", "step_error"))
+    averaging = [row[column["averaging_error_against_fmu"]] for row in rows]
     r.paragraph(
         "Errors, measured on this run: exact peaks", f"{r.n(100 * tolerances.exact_peak, '.2g')} % (the",
         "refined peaks on our frequency grid against a grid four times as fine); FMU peaks: each its own fit",
-        f"error, {r.n(100 * min(errors), '.2g')} to {r.n(100 * max(errors), '.2g')} % over the",
+        f"error ({r.n(100 * min(fit), '.2g')} to {r.n(100 * max(fit), '.2g')} %) plus its step error",
+        f"({r.n(100 * min(step), '.2g')} to {r.n(100 * max(step), '.2g')} %) over the",
         f"{r.n(len(rows), 'd')} fitted peaks of every model column (the averaging solution against the FMU at",
         f"the same peaks: {r.n(100 * min(averaging), '.2g')} to {r.n(100 * max(averaging), '.2g')} %); every run,",
         "fit and error is in [tab_fmu_peaks.csv](tab_fmu_peaks.csv). Random-road differences and band-power",
