@@ -514,6 +514,7 @@ def test_fig8_like_the_passive_compares_shapes(monkeypatch):
         return hp._fig8_like_passive(_data(_study({})), DEFAULTS, hp.FMU).verdict
 
     assert judged((1.0, 0.9, 0.8), (1.0, 0.95, 0.9)) == v.AGREES
+    assert judged((1.0, 0.9, 0.899), (1.0, 0.95, 0.9)) == v.AGREES  # decreasing, one step undecided: the same trend
     assert judged((1.0, 0.999, 0.998), (1.0, 0.95, 0.9)) == v.UNRESOLVED  # 0.2 % within 0.3 % (two 0.15 %)
     assert judged((0.8, 0.9, 1.0), (1.0, 0.95, 0.9)) == v.DIFFERS
 

@@ -164,11 +164,12 @@ ROAD_VALUES = {"mu": (1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 1.9, 2.0),
 """Swept values of Figures 13-15 (Tables 2-3): λmax and λmin include the values of Figures 9-10."""
 
 FULL = Settings(
-    name="full", harmonic_frequencies=tuple(np.geomspace(0.5, 20.0, 36)),
+    name="full", harmonic_frequencies=tuple(np.geomspace(0.5, 20.0, 24)),
     mu_values=(1.2, 1.4, 1.6, 1.8, 2.0), lambda_values=(0.0, 0.05, 0.1, 0.2, 0.3),
     road_values=ROAD_VALUES, batches=10, batch_length=10.0, psd_segment=10.0,
     ga_population=16, ga_generations=8, ga_batches=4, ga_batch_length=10.0)
-"""The report's resolution: 36 sweep frequencies, 100 s records in 10 batches, a GA of 16 x 8 on 40 s.
+"""The report's resolution: 24 sweep frequencies (the FMU markers of Figures 7-10; the claims read the FMU's
+runs at the peaks), 100 s records in 10 batches, a GA of 16 x 8 on 40 s.
 
 Measured with the first FMU core (benchmarks/results/reproduce_full.md): 654 s of CPU in all, 694 s wall
 on 2 CPUs shared with other jobs (load average 2.4-3.7); on an idle machine about half the CPU time, and a

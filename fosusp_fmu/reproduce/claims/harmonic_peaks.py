@@ -330,7 +330,7 @@ def _fig8_like_passive(d: Data, c: ModelColumn, source: str) -> Optional[Judgeme
     signs, parts = [], []
     for n, b in ALL_BANDS:
         a, p = shape(_seq(sa, n, b), _errors(sa, n, b)), shape(_seq(pf, n, b), _errors(pf, n, b))
-        same = v.of_shapes([a], p) if p != FLAT else v.UNRESOLVED
+        same = v.of_shapes([a], v.trend_of(p)) if p != FLAT else v.UNRESOLVED
         signs.append({v.AGREES: 1, v.UNRESOLVED: 0}.get(same, -1))
         parts.append(f"{SHORT[n]} {b}: SA-FOIB {a}, P-FOIB {p}")
     errors = [e for n, b in ALL_BANDS for e in _errors(sa, n, b)]

@@ -42,6 +42,11 @@ DEC, INC, VALLEY, HILL, FLAT, OTHER, UNDECIDED = ("decreasing", "increasing", "f
 DEC_EVERY, INC_EVERY = "decreasing at every step", "increasing at every step"
 SATISFIES = {DEC: {DEC, DEC_EVERY}, INC: {INC, INC_EVERY}}
 """Shapes that are a claimed one (a trend decided at every step is that trend); any other claim: itself."""
+
+
+def trend_of(shape: str) -> str:
+    """The trend a shape is (a trend decided at every step is that trend), to set two shapes side by side."""
+    return {DEC_EVERY: DEC, INC_EVERY: INC}.get(shape, shape)
 COMPATIBLE = {DEC: {FLAT, UNDECIDED}, INC: {FLAT, UNDECIDED},
               VALLEY: {FLAT, UNDECIDED, DEC, INC}, HILL: {FLAT, UNDECIDED, DEC, INC}}
 """Shapes that leave a claimed shape not resolved (not contradicted): the claimed shape with some of its

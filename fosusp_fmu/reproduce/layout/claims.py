@@ -4,7 +4,7 @@ peaks in tab_fmu_peaks.csv), the paper's contradictions of itself and the claims
 from __future__ import annotations
 
 from itertools import combinations
-from typing import Dict, Mapping, Sequence
+from typing import Dict, Mapping, Sequence, Tuple
 
 from ...design.report import PAPER_TABLE_4
 from ...suspension import Suspension
@@ -64,8 +64,9 @@ def _fit_rows(fits: Mapping[Suspension, PeakFits]) -> list:
     return rows
 
 
-def _holding(papers: Sequence[Claim], column: str, road: str) -> str:
-    """How many of a column's verdicts (labels excluded) hold on its variants, in words."""
+def _holding(papers: Sequence[Claim], column: str, road: str) -> Tuple[int, int, int]:
+    """(over the matched family, on the second road, judged): how many of a column's verdicts (labels
+    excluded) hold on its variants."""
     judged = [c for c in papers if getattr(c, column) in v.EVIDENCE]
     family = sum(c.holds_across_matched_family == "yes" for c in judged)
     second = sum(f"{road}: yes" in c.holds_on_second_road for c in judged)
@@ -86,7 +87,7 @@ def claims_section(r: Report, claims: Sequence[Claim], tolerances: Tolerances,
     labelled = "; ".join(f"{c.id} {label} ({which})" for c in papers for which, label in
                          (("defaults", c.verdict), ("matched", c.verdict_matched)) if label in v.LABELS)
     flips = [c.id for c in papers if c.holds_across_matched_family.startswith("no")]
-    road = [c.id for c in papers if "no (" in c.holds_on_second_road]
+    second_road = [c.id for c in papers if "no (" in c.holds_on_second_road]
     _, second_defaults, judged_defaults = _holding(papers, "verdict", "defaults")
     family_matched, second_matched, judged_matched = _holding(papers, "verdict_matched", "matched")
     r.paragraph(
@@ -103,7 +104,7 @@ def claims_section(r: Report, claims: Sequence[Claim], tolerances: Tolerances,
             c.id for c in papers if c.verdict_matched == "agrees" != c.verdict) or "none") + "; only with the",
         "defaults: " + (", ".join(c.id for c in papers if c.verdict == "agrees" != c.verdict_matched) or "none") + ".",
         "Verdicts that change over the family of matched parameter sets: " + (", ".join(flips) or "none") + ";",
-        "on a second road realisation: " + (", ".join(road) or "none") + " (the columns",
+        "on a second road realisation: " + (", ".join(second_road) or "none") + " (the columns",
         "holds_across_matched_family and holds_on_second_road say to what).",
         "Every verdict is computed from the study data by these rules:")
     r.lines += [RULES_TEXT.strip(), ""]
