@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from fosusp_fmu.design.problem import PAPER_OPTIMUM
-from fosusp_fmu.indices import INDICES, Peak, ResonancePeaks
+from fosusp_fmu.indices import INDICES
 from fosusp_fmu.reproduce.claims import harmonic_peaks as hp
 from fosusp_fmu.reproduce.claims import optimisation as op
 from fosusp_fmu.reproduce.claims import printed_numbers as pn
@@ -234,7 +234,7 @@ def test_extreme_rule_is_paired(factor, expected):
     """The design below each of the three others by 10 %: agrees; above: differs; equal: not resolved."""
     runs = {o: _run(1.0, noise=1e-3) for o in OTHER_THREE}
     runs[PAPER_DESIGN] = _run(factor, noise=1e-3)
-    judgement = rc._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS)
+    judgement = rc._extreme(PAPER_DESIGN, {n: -1 for n in INDICES[1:]})(_data(_study(runs)), DEFAULTS)
     assert judgement.verdict == expected
 
 
@@ -244,20 +244,31 @@ def test_the_smallest_of_the_four_is_all_or_nothing():
     runs = {o: _run(1.0, noise=1e-3) for o in OTHER_THREE}
     runs[OTHER_THREE[0]] = _run(0.8, noise=1e-3)
     runs[PAPER_DESIGN] = _run(0.9, noise=1e-3)
-    judged = rc._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS)
+    judged = rc._extreme(PAPER_DESIGN, {n: -1 for n in INDICES[1:]})(_data(_study(runs)), DEFAULTS)
     assert judged.verdict == v.DIFFERS and "2 of 3 decided as claimed" in judged.text, judged.text
     runs[OTHER_THREE[0]] = _run({INDICES[0]: 1.0, INDICES[1]: 1.0, INDICES[2]: 0.8}, noise=1e-3)
-    assert rc._extreme(PAPER_DESIGN, INDICES[1:], -1)(_data(_study(runs)), DEFAULTS).verdict == v.IN_PART
+    assert rc._extreme(PAPER_DESIGN, {n: -1 for n in INDICES[1:]})(_data(_study(runs)), DEFAULTS).verdict == v.IN_PART
+    # three superlatives, one held, one open, one against: in part (each index a part of the one claim)
+    runs = {o: _run(1.0, noise=1e-3) for o in OTHER_THREE}
+    runs[PAPER_DESIGN] = _run({INDICES[0]: 0.9, INDICES[1]: 1.0, INDICES[2]: 0.9}, noise=1e-3)
+    mixed = rc._extreme(PAPER_DESIGN, {INDICES[0]: 1, INDICES[1]: -1, INDICES[2]: -1})(_data(_study(runs)), DEFAULTS)
+    assert mixed.verdict == v.IN_PART, mixed.text
 
 
-@pytest.mark.parametrize("low, high, noise, expected", [
-    (2.0, 0.5, 1e-3, v.AGREES), (0.5, 2.0, 1e-3, v.DIFFERS), (1.01, 0.99, 1e-3, v.AGREES),
-    (1.01, 0.99, 0.1, v.UNRESOLVED), (2.0, 2.0, 1e-3, v.IN_PART)])
-def test_psd_bands_decide_by_their_own_paired_intervals(low, high, noise, expected):
-    """Claimed higher below 1 Hz and lower above: a 1 % difference is decided when the batches' band powers
-    scatter by 0.1 % about the shared road, not when they scatter by 10 %."""
-    runs = {o: _run(1.0, noise=noise) for o in OTHER_THREE}
-    runs[PAPER_DESIGN] = _run(1.0, psd_low=low, psd_high=high, noise=noise)
+ALTERNATING = np.resize([1.0, -1.0], COMMON.size)
+
+
+@pytest.mark.parametrize("low, high, wobble, expected", [
+    (2.0, 0.5, 0.0, v.AGREES), (0.5, 2.0, 0.0, v.DIFFERS), (1.01, 0.99, 0.0, v.AGREES),
+    (1.01, 0.99, 0.1, v.UNRESOLVED), (2.0, 2.0, 0.0, v.IN_PART)])
+def test_psd_bands_decide_by_their_own_paired_intervals(low, high, wobble, expected):
+    """Claimed higher below 1 Hz and lower above: a 1 % difference is decided when the design's batch band
+    powers follow the shared road (0.01 % noise), not when they swing by ± 10 % about it batch by batch."""
+    runs = {o: _run(1.0) for o in OTHER_THREE}
+    design = _run(1.0, psd_low=low, psd_high=high)
+    for (n, band), p in design.band_powers.items():
+        design.band_powers[(n, band)] = p * (1.0 + wobble * ALTERNATING)
+    runs[PAPER_DESIGN] = design
     assert pb._psd_bands(PAPER_DESIGN)(_data(_study(runs)), DEFAULTS).verdict == expected
 
 
@@ -381,11 +392,12 @@ SA_VS_P = {"body_acceleration": 1.02 ** 2, "suspension_deflection": 0.98 ** 2, "
 def test_sa_foib_against_p_foib_is_paired(levels, expected):
     """2 % apart on a road whose batch-to-batch spread is 30 %: no single run's interval separates them,
     the paired one does.  λmax = 0.3 is ours (beyond the paper's captions) and is left out even when it
-    points the other way; λmin = λmax (Figure 15's last point) is the P-FOIB itself and is skipped."""
+    points the other way; λmin = λmax (Figure 15's last point) is the P-FOIB itself and is skipped.  No
+    independent noise: equal levels give exactly equal batches (not resolved whatever the draws)."""
     fig14 = _sweep("Figure 14", "lambda_max", (0.05, 0.1, 0.2, 0.3), [levels] * 3 + [{n: 1.0 / x for n, x in
                                                                                       SA_VS_P.items()}],
-                   passive_levels=[1.0] * 4)
-    fig15 = _sweep("Figure 15", "lambda_min", (0.0, 0.05, 0.1), [levels] * 3, passive_levels=[1.0] * 3)
+                   passive_levels=[1.0] * 4, noise=0.0)
+    fig15 = _sweep("Figure 15", "lambda_min", (0.0, 0.05, 0.1), [levels] * 3, passive_levels=[1.0] * 3, noise=0.0)
     judgement = rc._versus_passive(_road_data(fig14, fig15), DEFAULTS)
     assert judgement.verdict == expected, judgement.text
     assert "without our points λmax 0.3" in judgement.text

@@ -453,7 +453,8 @@ CLAIMS = [
     Statement("C17", "Figures 9 and 11",
               "while the high-frequency resonance peaks of the suspension dynamic deflection and "
               "wheel dynamic load are smaller", "comparison",
-              _sa_against("Figure 9", lambda d, c, x: _passive_at(d, c, "Figure 9", x), HIGH3[1:], {k: -1 for k in HIGH3})),
+              _sa_against("Figure 9", lambda d, c, x: _passive_at(d, c, "Figure 9", x), HIGH3[1:],
+                          {k: -1 for k in HIGH3})),
     Statement("C18", "Figures 9 and 11",
               "the high-frequency resonance peak of the vehicle body acceleration is first larger "
               "and then gradually smaller", "comparison then", _model(_fig9_ba_high)),

@@ -7,7 +7,8 @@ suspensions on the random road, each judged on paired runs.
   both ends are decidedly above (below) it, decreasing (increasing) when its last value is decidedly below
   (above) its first and no step is decided the other way (at every step when every step is decided so:
   no valley), undecided when no difference along it is decided.  A superlative ("the smallest of the
-  four") holds only when every comparison it makes holds: one decided against makes it differ.  A minimum is near the paper's fractional order when it lies inside the sweep and a sweep
+  four") holds only when every comparison it makes holds: one decided against makes it differ.  A
+  minimum is near the paper's fractional order when it lies inside the sweep and a sweep
   value within the stated distance of the paper's order is not decidedly above it.
 
 The tolerance is no number typed in: a difference is decided when its paired interval (the batch-means
@@ -16,7 +17,7 @@ excludes zero; the only stated distance is :data:`NEAR`.
 """
 from __future__ import annotations
 
-from typing import List, Optional, Sequence
+from typing import List, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -135,29 +136,22 @@ def _versus_passive(d: Data, column: ModelColumn) -> Judgement:
 
 
 # --- the optimised design against the other suspensions (Table 4, Conclusions (3)) ----------------------
-def _extreme(design: str, series: Sequence[str], sign: int) -> Rule:
-    """``design`` against each of the three other suspensions, paired: the smallest (sign -1) or largest (+1)
-    of the four in each index, a superlative per index (:func:`.verdicts.of_all`)."""
+def _extreme(design: str, claimed: Mapping[str, int]) -> Rule:
+    """``design`` against each of the three other suspensions, paired: in each index the smallest (claimed -1)
+    or the largest (+1) of the four, a superlative per index (:func:`.verdicts.of_all`), the indices' verdicts
+    combined as parts of one claim."""
     def rule(d: Data, column: ModelColumn) -> Optional[Judgement]:
         study = d.design[column.name]
         if design not in study.runs:
             return None
         opt = study.runs[design].record
-        signs = {n: [opt.above(study.runs[o].record, n).sign() for o in OTHER_THREE] for n in series}
+        signs = {n: [opt.above(study.runs[o].record, n).sign() for o in OTHER_THREE] for n in claimed}
         text = "; ".join(f"{SHORT[n]} of {design} {opt.rms(n).value:.4g} against " + ", ".join(
             f"{o} {study.runs[o].record.rms(n).value:.4g}" for o in OTHER_THREE)
-            + f" ({sum(x == sign for x in signs[n])} of {len(OTHER_THREE)} decided as claimed)" for n in series)
-        verdict = v.combine([v.of_all(signs[n], [sign] * len(OTHER_THREE)) for n in series])
+            + f" ({sum(x == sign for x in signs[n])} of {len(OTHER_THREE)} decided as claimed)"
+            for n, sign in claimed.items())
+        verdict = v.combine([v.of_all(signs[n], [sign] * len(OTHER_THREE)) for n, sign in claimed.items()])
         return Judgement(text, verdict, PAIRED_TEXT)
-    return rule
-
-
-def _both(first: Rule, second: Rule) -> Rule:
-    def rule(d: Data, column: ModelColumn) -> Optional[Judgement]:
-        a, b = first(d, column), second(d, column)
-        if a is None or b is None:
-            return None
-        return Judgement(f"{a.text}; {b.text}", v.combine([a.verdict, b.verdict]), a.tolerance)
     return rule
 
 
@@ -208,10 +202,10 @@ CLAIMS = [
               "road comparison", _versus_passive),
     Statement("C43", "Table 4; Conclusions (3)",
               "it obtains the smallest suspension dynamic deflection and wheel dynamic load "
-              "among the four suspensions", "road comparison", paper_design(_extreme(PAPER_DESIGN, SDD_WDL, -1))),
+              "among the four suspensions", "road comparison", paper_design(_extreme(PAPER_DESIGN, {n: -1 for n in SDD_WDL}))),
     Statement("C44", "Conclusions (3)",
               "[the optimised SA-FOIB has smaller SDD and WDL] while the vehicle body acceleration is "
-              "larger", "road comparison", paper_design(_extreme(PAPER_DESIGN, INDICES[:1], 1))),
+              "larger", "road comparison", paper_design(_extreme(PAPER_DESIGN, {INDICES[0]: 1}))),
     Statement("C45", "Structural parameters optimization",
               "the goal of structural parameters optimization of the SA-FOIB "
               "suspension is to reduce the vehicle body acceleration and wheel dynamic load", "road change",
@@ -219,6 +213,6 @@ CLAIMS = [
     Statement("O2", "Ours (Conclusions (3))",
               "(ours) smallest deflection and wheel load of the four, larger body acceleration, "
               "with our GA optimum", "road comparison",
-              our_optimum(_both(_extreme(OUR_OPTIMUM, INDICES[1:], -1), _extreme(OUR_OPTIMUM, INDICES[:1], 1)))),
+              our_optimum(_extreme(OUR_OPTIMUM, {**{n: -1 for n in SDD_WDL}, INDICES[0]: 1}))),
 ]
 """The paper's statements judged on paired random-road runs, and our GA optimum's row of the same kind."""

@@ -22,8 +22,8 @@ from ...indices import INDICES
 from .common import pct
 
 FIT_HEADER = ("lambda_max", "lambda_min", "mu", "m1", "m2", "k1", "kt", "c", "index", "band", "run_frequencies_hz",
-              "fmu_gains", "fmu_gain_half_step", "fmu_peak_frequency_hz", "fmu_peak", "fit_error", "step_error", "error",
-              "averaging_peak", "averaging_error_against_fmu")
+              "fmu_gains", "fmu_gain_half_step", "fmu_peak_frequency_hz", "fmu_peak", "fit_error", "step_error",
+              "error", "averaging_peak", "averaging_error_against_fmu")
 """Columns of tab_fmu_peaks.csv: one row per fitted FMU peak (suspension, index, band)."""
 PAIRED_HEADER = ("column", "study", "parameter", "a", "b", "index", "ms_difference", "ms_difference_low",
                  "ms_difference_high", "rms_change", "rms_change_low", "rms_change_high", "sign")
