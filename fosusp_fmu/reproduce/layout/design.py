@@ -27,6 +27,10 @@ PAPER_ROW = {"traditional": "traditional", "P-FOIB": "P-FOIB", "SA-FOIB": "SA-FO
 PAPER_J = paper_objective(PAPER_TABLE_4["GA optimum"], PAPER_TABLE_4["traditional"])
 FIGURE_FOUR = ("traditional", "P-FOIB", "SA-FOIB", PAPER_DESIGN)
 """The four suspensions of Figures 17-18: the paper's design stands for its optimised SA-FOIB."""
+FOUR_LOOKS = {"traditional": dict(color="0.55", width=2.6), "P-FOIB": dict(style="dashed", color="C1", width=1.1),
+              "SA-FOIB": dict(style="dotted", color="C2", width=1.5), PAPER_DESIGN: dict(color="C3", width=0.9)}
+"""How Figure 17 draws each of the four, so nearly equal records stay apart: a broad grey traditional under
+the others, dashed, dotted and thin solid."""
 
 
 def design_section(r: Report, studies: Dict[str, DesignStudy], settings: Settings) -> None:
@@ -124,7 +128,7 @@ def _time_and_psd(r: Report, studies: Dict[str, DesignStudy], settings: Settings
         curves, psd_curves = [], []
         for k, row in enumerate(FIGURE_FOUR):
             run = s.runs[row]
-            curves.append(Curve(row, run.excerpt_time, run.excerpt, color=f"C{k}", width=0.9))
+            curves.append(Curve(row, run.excerpt_time, run.excerpt, **FOUR_LOOKS[row]))
             rows += [(name, row, t, *(run.excerpt[n][j] for n in INDICES)) for j, t in enumerate(run.excerpt_time)]
             f = run.psd_frequency[1:]
             psd_curves.append(Curve(row, f, {n: run.psd[n][1:] for n in INDICES}, color=f"C{k}", width=0.9))

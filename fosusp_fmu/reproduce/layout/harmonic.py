@@ -46,8 +46,11 @@ def _harmonic_figure(r: Report, fig: HarmonicFigure, name: str) -> None:
     curves += [c for i, cs in enumerate(fig.references) for c in _curves(cs, f"C{i + len(fig.curves)}", style="dashed")]
     fixed = fixed_parameters(r, caption)
     swept = f"{SYMBOL[fig.parameter]} = {r.ns(fig.values)} " if fig.values else ""
+    methods = "; lines: the averaging solution, markers: the FMU's first harmonic" if any(
+        cs.fmu is not None for cs in fig.curves) else "; lines: the exact response"
     text = (f"{fig.figure}: {caption.text.split(' (')[0]}; {swept}at {fixed}"
-            + (f"; dashed: P-FOIB λ = {r.ns(caption.passive_references)}" if fig.references else "") + ".")
+            + (f"; dashed: P-FOIB λ = {r.ns(caption.passive_references)} (exact)" if fig.references else "")
+            + methods + ".")
     row = Row(curves, "frequency [Hz]", GAIN_LABELS, logx=True, logy=True)
     r.figure(name, partial(plots.index_figure, rows=[row], title=text), text, SWEEP_HEADER,
              [row for cs in fig.curves + fig.references for row in _rows(cs)])
