@@ -13,7 +13,6 @@ from ...design.report import PAPER_TABLE_4
 from ...indices import INDICES
 from ...reporting import plots
 from ...reporting.plots import Curve, Row
-from ..claims.judgement import rms_change
 from ..design import COMPARED, PAPER_DESIGN, PAPERS_FOUR, RETUNED, DesignStudy
 from ..random_road import exact_rms
 from ..report import Report
@@ -97,14 +96,17 @@ def design_section(r: Report, studies: Dict[str, DesignStudy], settings: Setting
 
 def _damper_and_inerter(r: Report, name: str, s: DesignStudy) -> str:
     """How much of the paper's design's change against the traditional suspension the retuned damper makes
-    alone, and how much the switched fractional inerter adds on top of it."""
+    alone, and how much the switched fractional inerter adds on top of it: all three from the FMU runs on
+    one record (paired), so the parts compose (an exact change beside FMU ones would not)."""
     def changes(a: str, b: str) -> str:
-        return ", ".join(f"{SHORT[n]} {r.n(100 * rms_change(s, a, b, n)[0].value, '+.1f')} %" for n in INDICES)
+        return ", ".join(f"{SHORT[n]} {r.n(100 * s.runs[a].record.change(s.runs[b].record, n).value, '+.1f')} %"
+                         for n in INDICES)
 
     return (f"**What the design changes ({name} column).** Against the traditional suspension the retuned damper "
-            f"alone (c = {r.n(s.suspensions[RETUNED].c, '.0f')} N s/m, no inerter) gives {changes(RETUNED, 'traditional')} "
-            f"(exact); the paper's design gives {changes(PAPER_DESIGN, 'traditional')}, of which its switched inerter "
-            f"adds {changes(PAPER_DESIGN, RETUNED)} on top of the retuned damper (paired). Against the unoptimised "
+            f"alone (c = {r.n(s.suspensions[RETUNED].c, '.0f')} N s/m, no inerter) gives {changes(RETUNED, 'traditional')}; "
+            f"the paper's design gives {changes(PAPER_DESIGN, 'traditional')}, of which its switched inerter "
+            f"adds {changes(PAPER_DESIGN, RETUNED)} on top of the retuned damper (all three paired, FMU runs on one "
+            "record, in tab_paired_intervals.csv). Against the unoptimised "
             f"SA-FOIB the paper's design gives {changes(PAPER_DESIGN, 'SA-FOIB')}; the paper prints "
             + ", ".join(f"{SHORT[n]} {r.n(pct(getattr(PAPER_TABLE_4['GA optimum'], n), getattr(PAPER_TABLE_4['SA-FOIB'], n)), '+.1f')} %"
                         for n in INDICES) + ".")
