@@ -86,15 +86,15 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
     clock = StudyClock()
     match = clock.run("parameter match (ours)", match_parameters, progress)
     columns = {"defaults": DEFAULTS, "matched": match.column}
-    harmonic = clock.run("Figures 2-3, 7-12 (harmonic)", lambda: harmonic_studies(settings, runs), progress)
+    family = [m.column(f"matched: {m.name}") for m in match.family]
+    fits = clock.run("FMU peaks (every column)", lambda: fit_fmu_peaks(
+        [s for c in list(columns.values()) + family for s in peak_cases(c, settings)], runs), progress)
+    harmonic = clock.run("Figures 2-3, 7-12 (harmonic)", lambda: harmonic_studies(settings, runs, fits), progress)
     road = {name: clock.run(f"Figures 13-15, Tables 2-3 ({name})", lambda c=c: random_road_study(c, settings, runs),
                             progress) for name, c in columns.items()}
     design = {name: clock.run(f"Figures 16-18, Table 4 ({name})",
                               lambda c=c: design_study(c, settings, runs, workers, progress), progress)
               for name, c in columns.items()}
-    family = [m.column(f"matched: {m.name}") for m in match.family]
-    fits = clock.run("FMU peaks (every column)", lambda: fit_fmu_peaks(
-        [s for c in list(columns.values()) + family for s in peak_cases(c, settings)], runs), progress)
     second_road = {name: replace(c, name=f"{name}, second road", road=replace(c.road, seed=SECOND_ROAD_SEED))
                    for name, c in columns.items()}
     for c in family + list(second_road.values()):

@@ -14,7 +14,7 @@ step error by one more run at half the step.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -72,7 +72,6 @@ class CurveSet:
     analytical: Dict[str, np.ndarray]
     peaks: PeakTable
     fmu: Optional[FrequencyResponse] = None
-    fmu_peaks: Optional[PeakTable] = None
 
 
 @dataclass(frozen=True)
@@ -88,8 +87,8 @@ class HarmonicFigure:
 
 @dataclass(frozen=True)
 class PeakFigure:
-    """Figure 11 or 12: peaks against a parameter, SA-FOIB (averaging, fine; FMU at the caption values)
-    beside the P-FOIB references."""
+    """Figure 11 or 12: peaks against a parameter, SA-FOIB (averaging, fine; the FMU's fitted peaks at the
+    caption values) beside the P-FOIB references."""
 
     figure: str
     parameter: str
@@ -97,7 +96,7 @@ class PeakFigure:
     switching: List[PeakTable]
     passive: Dict[str, List[PeakTable]]
     fmu_values: Tuple[float, ...]
-    fmu: List[PeakTable]
+    fmu: List["PeakFits"]
 
 
 @dataclass(frozen=True)
@@ -131,8 +130,7 @@ def _label(parameter: str, value: float, passive: bool) -> str:
 
 def _curve(s: Suspension, label: str, fmu: Optional[FrequencyResponse] = None) -> CurveSet:
     analytical = gains(s)
-    fmu_peaks = peaks_of(fmu.frequency, {n: np.abs(fmu.first_harmonic[n]) for n in INDICES}) if fmu else None
-    return CurveSet(label, s, analytical, peaks_of(HARMONIC_FREQUENCIES, analytical), fmu, fmu_peaks)
+    return CurveSet(label, s, analytical, peaks_of(HARMONIC_FREQUENCIES, analytical), fmu)
 
 
 def _base(figure: str) -> Suspension:
@@ -167,8 +165,9 @@ def switching_figures(settings: Settings, runs: Runs) -> List[HarmonicFigure]:
     return figures
 
 
-def peak_figures(switching: Sequence[HarmonicFigure]) -> List[PeakFigure]:
-    """Figures 11 (against λmax) and 12 (against λmin), each over its caption's range of Figures 9-10."""
+def peak_figures(switching: Sequence[HarmonicFigure], fits: Mapping[Suspension, "PeakFits"]) -> List[PeakFigure]:
+    """Figures 11 (against λmax) and 12 (against λmin), each over its caption's range of Figures 9-10, with the
+    fitted FMU peaks (``fits``, :func:`fit_fmu_peaks`) of the figures' curves."""
     out = []
     for figure, source in (("Figure 11", "Figure 9"), ("Figure 12", "Figure 10")):
         caption, values = CAPTIONS[figure], CAPTIONS[source].values
@@ -181,7 +180,7 @@ def peak_figures(switching: Sequence[HarmonicFigure]) -> List[PeakFigure]:
                        for lam in CAPTIONS[source].passive_references}
         fig = next(f for f in switching if f.figure == source)
         out.append(PeakFigure(figure, caption.swept, grid, switching_peaks(base, caption.swept, grid), passive,
-                              tuple(values), [c.fmu_peaks for c in fig.curves]))
+                              tuple(values), [fits[c.suspension] for c in fig.curves]))
     return out
 
 
@@ -307,8 +306,9 @@ def fit_fmu_peaks(suspensions: Iterable[Suspension], runs: Runs) -> Dict[Suspens
                 for (n, b), fs in freqs.items()} for s, freqs in plan.items()}
 
 
-def harmonic_studies(settings: Settings, runs: Runs) -> HarmonicStudies:
-    """All harmonic studies of the report."""
+def harmonic_studies(settings: Settings, runs: Runs, fits: Mapping[Suspension, "PeakFits"]) -> HarmonicStudies:
+    """All harmonic studies of the report (``fits``: the fitted FMU peaks, :func:`fit_fmu_peaks`, for
+    Figures 11-12)."""
     switching = switching_figures(settings, runs)
     return HarmonicStudies(passive_figures(settings), averaging_check(settings, runs), switching,
-                           peak_figures(switching))
+                           peak_figures(switching, fits))

@@ -67,8 +67,9 @@ def _peak_figure(r: Report, fig: PeakFigure, name: str) -> None:
         y = {n: np.array([_peak_value(t[n], b) for t in fig.switching]) for n in INDICES}
         curves = [Curve("SA-FOIB (averaging)", fig.grid, y, color="C0")]
         rows += [("SA-FOIB averaging", b, v, *(y[n][k] for n in INDICES)) for k, v in enumerate(fig.grid)]
-        yf = {n: np.array([_peak_value(t[n], b) for t in fig.fmu]) for n in INDICES}
-        curves.append(Curve("SA-FOIB (FMU sweep)", np.array(fig.fmu_values), yf, style="markers", color="C0"))
+        yf = {n: np.array([np.nan if t[(n, b)] is None else t[(n, b)].value for t in fig.fmu]) for n in INDICES}
+        curves.append(Curve("SA-FOIB (FMU, fitted peaks)", np.array(fig.fmu_values), yf, style="markers",
+                            color="C0"))
         rows += [("SA-FOIB FMU", b, v, *(yf[n][k] for n in INDICES)) for k, v in enumerate(fig.fmu_values)]
         for i, (label, tables) in enumerate(fig.passive.items()):
             yp = {n: np.array([_peak_value(t[n], b) for t in tables]) for n in INDICES}
@@ -79,7 +80,8 @@ def _peak_figure(r: Report, fig: PeakFigure, name: str) -> None:
     caption = CAPTIONS[fig.figure]
     fixed = fixed_parameters(r, caption)
     text = (f"{fig.figure}: {caption.text.split(' (')[0]} ({fixed}); lines: averaging over "
-            f"{r.n(fig.grid[0], 'g')}-{r.n(fig.grid[-1], 'g')}, markers: FMU sweeps, dashed: P-FOIB.")
+            f"{r.n(fig.grid[0], 'g')}-{r.n(fig.grid[-1], 'g')}, markers: the FMU's fitted peaks (the claims' "
+            "evidence), dashed: P-FOIB.")
     r.figure(name, partial(plots.index_figure, rows=panels, title=text), text,
              ("curve", "band", fig.parameter, *(f"{n}_peak" for n in INDICES)), rows)
 
