@@ -1,5 +1,5 @@
 """The harmonic section: Figures 2-3 and 7-10 (gains against frequency) and 11-12 (peaks against a
-parameter), the analytical curves with the FMU sweeps as markers."""
+parameter), the analytical curves with the FMU sweeps (Figures 11-12: the FMU's fitted peaks) as markers."""
 from __future__ import annotations
 
 from functools import partial
@@ -93,7 +93,8 @@ def harmonic_section(r: Report, h: HarmonicStudies, settings: Settings) -> None:
         f"the switching SA-FOIB, on {r.n(len(HARMONIC_FREQUENCIES), 'd')} frequencies over",
         f"{r.n(HARMONIC_FREQUENCIES[0], 'g')}-{r.n(HARMONIC_FREQUENCIES[-1], 'g')} Hz. Markers: the FMU's",
         f"first-harmonic steady state at {r.n(len(settings.harmonic_frequencies), 'd')} frequencies (one run from",
-        "rest each). Gains are per metre of road amplitude. The captions of Figures 2, 3 and 8 list no values;",
+        "rest each; in Figures 11-12 the FMU's fitted peaks, from its runs around each averaging peak, which decide",
+        "the claims). Gains are per metre of road amplitude. The captions of Figures 2, 3 and 8 list no values;",
         "ours are stated in each caption.")
     for fig, name in zip(h.passive, ("fig02_pfoib_lambda", "fig03_pfoib_mu")):
         _harmonic_figure(r, fig, name)
