@@ -4,13 +4,17 @@ The paper's harmonic figures come from the exact response of the linear P-FOIB a
 averaging solution of the switching SA-FOIB; so do our curves and peak sequences
 (:func:`passive_peaks`, :func:`switching_peaks`: analytical, milliseconds, so they are also computed
 for the matched parameter column).  The FMU's first-harmonic steady state is set beside the SA-FOIB
-curves at the sweep frequencies (the numerical check the paper's Figure 7 makes), and its peaks are
-kept for the claims' evidence.
+curves at the sweep frequencies (the numerical check the paper's Figure 7 makes).
+
+The claims about the SA-FOIB's peaks are decided by the model itself: :func:`fit_fmu_peaks` runs the FMU
+at three frequencies around each averaging peak of each curve a claim reads (in every model column) and
+fits the peak (:class:`FittedPeak`), with the fit's error measured on the same frequencies and the FMU's
+step error by one more run at half the step.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -68,7 +72,6 @@ class CurveSet:
     analytical: Dict[str, np.ndarray]
     peaks: PeakTable
     fmu: Optional[FrequencyResponse] = None
-    fmu_peaks: Optional[PeakTable] = None
 
 
 @dataclass(frozen=True)
@@ -84,8 +87,8 @@ class HarmonicFigure:
 
 @dataclass(frozen=True)
 class PeakFigure:
-    """Figure 11 or 12: peaks against a parameter, SA-FOIB (averaging, fine; FMU at the caption values)
-    beside the P-FOIB references."""
+    """Figure 11 or 12: peaks against a parameter, SA-FOIB (averaging, fine; the FMU's fitted peaks at the
+    caption values) beside the P-FOIB references."""
 
     figure: str
     parameter: str
@@ -93,7 +96,7 @@ class PeakFigure:
     switching: List[PeakTable]
     passive: Dict[str, List[PeakTable]]
     fmu_values: Tuple[float, ...]
-    fmu: List[PeakTable]
+    fmu: List["PeakFits"]
 
 
 @dataclass(frozen=True)
@@ -127,8 +130,7 @@ def _label(parameter: str, value: float, passive: bool) -> str:
 
 def _curve(s: Suspension, label: str, fmu: Optional[FrequencyResponse] = None) -> CurveSet:
     analytical = gains(s)
-    fmu_peaks = peaks_of(fmu.frequency, {n: np.abs(fmu.first_harmonic[n]) for n in INDICES}) if fmu else None
-    return CurveSet(label, s, analytical, peaks_of(HARMONIC_FREQUENCIES, analytical), fmu, fmu_peaks)
+    return CurveSet(label, s, analytical, peaks_of(HARMONIC_FREQUENCIES, analytical), fmu)
 
 
 def _base(figure: str) -> Suspension:
@@ -163,8 +165,9 @@ def switching_figures(settings: Settings, runs: Runs) -> List[HarmonicFigure]:
     return figures
 
 
-def peak_figures(switching: Sequence[HarmonicFigure]) -> List[PeakFigure]:
-    """Figures 11 (against λmax) and 12 (against λmin), each over its caption's range of Figures 9-10."""
+def peak_figures(switching: Sequence[HarmonicFigure], fits: Mapping[Suspension, "PeakFits"]) -> List[PeakFigure]:
+    """Figures 11 (against λmax) and 12 (against λmin), each over its caption's range of Figures 9-10, with the
+    fitted FMU peaks (``fits``, :func:`fit_fmu_peaks`) of the figures' curves."""
     out = []
     for figure, source in (("Figure 11", "Figure 9"), ("Figure 12", "Figure 10")):
         caption, values = CAPTIONS[figure], CAPTIONS[source].values
@@ -177,7 +180,7 @@ def peak_figures(switching: Sequence[HarmonicFigure]) -> List[PeakFigure]:
                        for lam in CAPTIONS[source].passive_references}
         fig = next(f for f in switching if f.figure == source)
         out.append(PeakFigure(figure, caption.swept, grid, switching_peaks(base, caption.swept, grid), passive,
-                              tuple(values), [c.fmu_peaks for c in fig.curves]))
+                              tuple(values), [fits[c.suspension] for c in fig.curves]))
     return out
 
 
@@ -211,8 +214,101 @@ def averaging_check(settings: Settings, runs: Runs) -> AveragingCheck:
                           {n: result[n][shown] for n in INDICES}, SLOW_FLOW_FREQUENCY, flow.decay_rate)
 
 
-def harmonic_studies(settings: Settings, runs: Runs) -> HarmonicStudies:
-    """All harmonic studies of the report."""
+PEAK_SPACING = 0.01
+"""Spacing in ln f of the three FMU runs around an averaging peak (1 %): on the averaging curves of the
+report the parabola through three such points is within about 1e-6 of the refined peak, also when the
+peak lies 1 % off the middle point (the FMU's peaks lie within a fraction of a percent of the averaging's)."""
+PEAK_OFFSETS = (-1, 0, 1)
+"""The runs around each averaging peak, in steps of :data:`PEAK_SPACING`."""
+BANDS = ("low", "high")
+
+
+@dataclass(frozen=True)
+class FittedPeak:
+    """One resonance peak of the FMU's first harmonic, fitted, beside the averaging solution's.
+
+    ``gains``: the FMU's at ``frequencies`` (the averaging peak's frequency and 1 % below and above);
+    ``value`` and ``frequency``: the vertex of the parabola in (ln f, ln |gain|) through them;
+    ``half_step_gain``: the FMU's gain at the middle frequency with half the communication step.
+    ``error`` is the sum of the fit error (the same parabola through the averaging solution at the same
+    frequencies, against the refined averaging peak) and the step error (the middle gain against the
+    half-step one: the FMU's own numerical error, which depends on the parameters, so it does not cancel
+    between two curves); infinite when the vertex lies outside the three frequencies.  ``averaging``:
+    the refined averaging peak."""
+
+    frequencies: Tuple[float, ...]
+    gains: Tuple[float, ...]
+    half_step_gain: float
+    frequency: float
+    value: float
+    fit_error: float
+    step_error: float
+    averaging: float
+
+    @property
+    def error(self) -> float:
+        """The peak's relative error: fit and step error (infinite when the vertex is not inside the runs)."""
+        return self.fit_error + self.step_error
+
+    @property
+    def averaging_error(self) -> float:
+        """|averaging / FMU - 1| at this peak: the paper's method against the model."""
+        return abs(self.averaging / self.value - 1.0)
+
+
+PeakFits = Dict[Tuple[str, str], Optional[FittedPeak]]
+"""The fitted FMU peaks of one suspension by (index, band) (None where the averaging curve lacks two peaks)."""
+
+
+def parabola_peak(f: Sequence[float], g: Sequence[float]) -> Tuple[float, float, bool]:
+    """(frequency, value, inside) of the vertex of the parabola through three (ln f, ln g) points; ``inside``:
+    the vertex is a maximum between the outer two frequencies."""
+    x, y = np.log(np.asarray(f, dtype=float)), np.log(np.asarray(g, dtype=float))
+    a, b, c = np.polyfit(x, y, 2)
+    if not a < 0.0:
+        k = int(np.argmax(y))
+        return float(np.exp(x[k])), float(np.exp(y[k])), False
+    xv = -b / (2.0 * a)
+    return float(np.exp(xv)), float(np.exp(np.polyval([a, b, c], xv))), bool(x[0] <= xv <= x[-1])
+
+
+def fitted_peak(frequencies: Sequence[float], fmu: Sequence[float], half_step_gain: float,
+                averaging_gains: Sequence[float], averaging: float) -> FittedPeak:
+    """The :class:`FittedPeak` of the FMU's gains (and its half-step gain at the middle frequency) and the
+    averaging solution's at the same frequencies."""
+    f, g, a = (np.asarray(x, dtype=float) for x in (frequencies, fmu, averaging_gains))
+    frequency, value, inside = parabola_peak(f, g)
+    _, resampled, _ = parabola_peak(f, a)
+    fit_error = abs(resampled / averaging - 1.0) if inside else float("inf")
+    step_error = abs(g[len(g) // 2] / half_step_gain - 1.0)
+    return FittedPeak(tuple(float(x) for x in f), tuple(float(x) for x in g), float(half_step_gain), frequency,
+                      value, fit_error, step_error, averaging)
+
+
+def _peak_frequencies(table: PeakTable) -> Dict[Tuple[str, str], Optional[Tuple[float, ...]]]:
+    return {(n, b): None if table[n] is None else
+            tuple(float(getattr(table[n], b).frequency * np.exp(k * PEAK_SPACING)) for k in PEAK_OFFSETS)
+            for n in INDICES for b in BANDS}
+
+
+def fit_fmu_peaks(suspensions: Iterable[Suspension], runs: Runs) -> Dict[Suspension, PeakFits]:
+    """The fitted FMU peaks of each switching suspension, all runs as one batch: per index and band three at
+    the FMU's step and one at half of it."""
+    tables = {s: peaks_of(HARMONIC_FREQUENCIES, gains(s)) for s in dict.fromkeys(suspensions)}
+    plan = {s: _peak_frequencies(t) for s, t in tables.items()}
+    points = [(s, f, step) for s, freqs in plan.items() for fs in freqs.values() if fs is not None
+              for f, step in [(f, HARMONIC_STEP) for f in fs] + [(fs[1], HARMONIC_STEP / 2)]]
+    states = dict(zip(points, runs.harmonic_points(points)))
+    return {s: {(n, b): None if fs is None else
+                fitted_peak(fs, [abs(states[(s, f, HARMONIC_STEP)].first_harmonic[n]) for f in fs],
+                            abs(states[(s, fs[1], HARMONIC_STEP / 2)].first_harmonic[n]),
+                            gains(s, np.array(fs))[n], getattr(tables[s][n], b).value)
+                for (n, b), fs in freqs.items()} for s, freqs in plan.items()}
+
+
+def harmonic_studies(settings: Settings, runs: Runs, fits: Mapping[Suspension, "PeakFits"]) -> HarmonicStudies:
+    """All harmonic studies of the report (``fits``: the fitted FMU peaks, :func:`fit_fmu_peaks`, for
+    Figures 11-12)."""
     switching = switching_figures(settings, runs)
     return HarmonicStudies(passive_figures(settings), averaging_check(settings, runs), switching,
-                           peak_figures(switching))
+                           peak_figures(switching, fits))

@@ -1,5 +1,5 @@
 """The harmonic section: Figures 2-3 and 7-10 (gains against frequency) and 11-12 (peaks against a
-parameter), the analytical curves with the FMU sweeps as markers."""
+parameter), the analytical curves with the FMU sweeps (Figures 11-12: the FMU's fitted peaks) as markers."""
 from __future__ import annotations
 
 from functools import partial
@@ -21,8 +21,10 @@ SWEEP_HEADER = ("curve", "source", "frequency_hz", *(f"{n}_gain" for n in INDICE
 
 
 def _curves(cs: CurveSet, color: str, style: str = "line") -> List[Curve]:
-    """The analytical curve of a suspension and, for a switching one, its FMU sweep as markers."""
-    out = [Curve(cs.label, HARMONIC_FREQUENCIES, cs.analytical, style=style, color=color)]
+    """The analytical curve of a suspension, labelled as exact or averaging, and, for a switching one, its FMU
+    sweep as markers."""
+    method = "exact" if cs.suspension.is_linear else "averaging"
+    out = [Curve(f"{cs.label} ({method})", HARMONIC_FREQUENCIES, cs.analytical, style=style, color=color)]
     if cs.fmu is not None:
         out.append(Curve(f"{cs.label} FMU", cs.fmu.frequency, {n: np.abs(cs.fmu.first_harmonic[n]) for n in INDICES},
                          style="markers", color=color))
@@ -44,8 +46,11 @@ def _harmonic_figure(r: Report, fig: HarmonicFigure, name: str) -> None:
     curves += [c for i, cs in enumerate(fig.references) for c in _curves(cs, f"C{i + len(fig.curves)}", style="dashed")]
     fixed = fixed_parameters(r, caption)
     swept = f"{SYMBOL[fig.parameter]} = {r.ns(fig.values)} " if fig.values else ""
+    methods = "; lines: the averaging solution, markers: the FMU's first harmonic" if any(
+        cs.fmu is not None for cs in fig.curves) else "; lines: the exact response"
     text = (f"{fig.figure}: {caption.text.split(' (')[0]}; {swept}at {fixed}"
-            + (f"; dashed: P-FOIB λ = {r.ns(caption.passive_references)}" if fig.references else "") + ".")
+            + (f"; dashed: P-FOIB λ = {r.ns(caption.passive_references)} (exact)" if fig.references else "")
+            + methods + ".")
     row = Row(curves, "frequency [Hz]", GAIN_LABELS, logx=True, logy=True)
     r.figure(name, partial(plots.index_figure, rows=[row], title=text), text, SWEEP_HEADER,
              [row for cs in fig.curves + fig.references for row in _rows(cs)])
@@ -62,8 +67,9 @@ def _peak_figure(r: Report, fig: PeakFigure, name: str) -> None:
         y = {n: np.array([_peak_value(t[n], b) for t in fig.switching]) for n in INDICES}
         curves = [Curve("SA-FOIB (averaging)", fig.grid, y, color="C0")]
         rows += [("SA-FOIB averaging", b, v, *(y[n][k] for n in INDICES)) for k, v in enumerate(fig.grid)]
-        yf = {n: np.array([_peak_value(t[n], b) for t in fig.fmu]) for n in INDICES}
-        curves.append(Curve("SA-FOIB (FMU sweep)", np.array(fig.fmu_values), yf, style="markers", color="C0"))
+        yf = {n: np.array([np.nan if t[(n, b)] is None else t[(n, b)].value for t in fig.fmu]) for n in INDICES}
+        curves.append(Curve("SA-FOIB (FMU, fitted peaks)", np.array(fig.fmu_values), yf, style="markers",
+                            color="C0"))
         rows += [("SA-FOIB FMU", b, v, *(yf[n][k] for n in INDICES)) for k, v in enumerate(fig.fmu_values)]
         for i, (label, tables) in enumerate(fig.passive.items()):
             yp = {n: np.array([_peak_value(t[n], b) for t in tables]) for n in INDICES}
@@ -74,7 +80,8 @@ def _peak_figure(r: Report, fig: PeakFigure, name: str) -> None:
     caption = CAPTIONS[fig.figure]
     fixed = fixed_parameters(r, caption)
     text = (f"{fig.figure}: {caption.text.split(' (')[0]} ({fixed}); lines: averaging over "
-            f"{r.n(fig.grid[0], 'g')}-{r.n(fig.grid[-1], 'g')}, markers: FMU sweeps, dashed: P-FOIB.")
+            f"{r.n(fig.grid[0], 'g')}-{r.n(fig.grid[-1], 'g')}, markers: the FMU's fitted peaks (the claims' "
+            "evidence), dashed: P-FOIB.")
     r.figure(name, partial(plots.index_figure, rows=panels, title=text), text,
              ("curve", "band", fig.parameter, *(f"{n}_peak" for n in INDICES)), rows)
 
@@ -86,7 +93,8 @@ def harmonic_section(r: Report, h: HarmonicStudies, settings: Settings) -> None:
         f"the switching SA-FOIB, on {r.n(len(HARMONIC_FREQUENCIES), 'd')} frequencies over",
         f"{r.n(HARMONIC_FREQUENCIES[0], 'g')}-{r.n(HARMONIC_FREQUENCIES[-1], 'g')} Hz. Markers: the FMU's",
         f"first-harmonic steady state at {r.n(len(settings.harmonic_frequencies), 'd')} frequencies (one run from",
-        "rest each). Gains are per metre of road amplitude. The captions of Figures 2, 3 and 8 list no values;",
+        "rest each; in Figures 11-12 the FMU's fitted peaks, from its runs around each averaging peak, which decide",
+        "the claims). Gains are per metre of road amplitude. The captions of Figures 2, 3 and 8 list no values;",
         "ours are stated in each caption.")
     for fig, name in zip(h.passive, ("fig02_pfoib_lambda", "fig03_pfoib_mu")):
         _harmonic_figure(r, fig, name)
