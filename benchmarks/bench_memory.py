@@ -67,7 +67,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu_src"))
 
 from safoib_core.fractional_memory import ExactMemory, FastMemory, SoeKernel  # noqa: E402
-from safoib_core.kernel import LIB, RECENT_CAPACITY  # noqa: E402
+from safoib_core.kernel import LIB  # noqa: E402
+
+RECENT_CAPACITY = 64   # the recent intervals a fast memory keeps apart (kernel.h)
 
 RESULTS = Path(__file__).resolve().parent / "results"
 OMEGA = 2.0 * math.pi
@@ -107,10 +109,10 @@ def signal(n_steps: int) -> list:
 
 def fast_bytes(memory: FastMemory) -> dict:
     """Bytes a fast memory holds in the core, split into state, backup, kernel and cached coefficients."""
-    record, doubles = memory.record, 8 * memory.kernel.size
+    doubles, cached = 8 * memory.kernel.size, memory.cached_lengths
     return {"history_vector_bytes": doubles, "backup_bytes": doubles, "kernel_bytes": 2 * doubles,
             "recent_interval_bytes": 4 * 8 * RECENT_CAPACITY,
-            "coefficient_cache_bytes": 4 * doubles * record.slots, "step_lengths_cached": record.slots}
+            "coefficient_cache_bytes": 4 * doubles * cached, "step_lengths_cached": cached}
 
 
 def fast_run(mu: float, n_steps: int, checkpoints, g: list):

@@ -19,6 +19,7 @@ from fosusp_fmu.fmi.session import FmuSession
 from fosusp_fmu.packaging.native_fmu import ensure_native_fmu
 from safoib_core.parameters import SuspensionParameters
 from safoib_core.quarter_car import OUTPUT_NAMES, InputError, QuarterCar
+from state_layout import Layout
 
 STEP = 1e-3
 REAL_OUTPUTS = [name for name in OUTPUT_NAMES if name not in ("inertance_state", "valve_sliding", "switch_count")]
@@ -426,14 +427,6 @@ def test_the_kernel_meets_its_tolerance_near_mu_1_and_mu_2(mu):
 
 
 # --- forged states ------------------------------------------------------------------------------------------------
-def _seal(body: bytes) -> bytes:
-    """``body`` with the state's FNV-1a 64-bit checksum appended (what a forger recomputes)."""
-    value = 1469598103934665603
-    for byte in body:
-        value = ((value ^ byte) * 1099511628211) % 2 ** 64
-    return body + value.to_bytes(8, "little")
-
-
 @pytest.mark.parametrize("params", [dict(mu=1.6, lambda_max=0.3, lambda_min=0.05),
                                     dict(mu=1.9, lambda_max=0.5, lambda_min=0.2, valve_time_constant=0.002),
                                     dict(mu=2.0, lambda_max=0.3), dict(control=0, mu=1.3, lambda_max=0.2),
@@ -462,7 +455,7 @@ def test_a_forged_state_is_refused_or_gives_finite_outputs(params):
             forged[offset:offset + 8] = np.float64(value).tobytes()
         other = QuarterCar(SuspensionParameters(**params))
         try:
-            other.set_state(_seal(bytes(forged)))
+            other.set_state(Layout(bytes(forged) + bytes(8)).sealed())
         except StateError as exc:
             assert str(exc), "a refusal says why"
             refused += 1

@@ -40,6 +40,7 @@ from hypothesis import HealthCheck, event, example, given, settings, strategies 
 from fosusp_fmu.fmi.session import FmuError
 from fosusp_fmu.suspension import Suspension
 from safoib_core.parameters import MAX_ROAD_INPUT, PARAMETERS
+from state_layout import Layout, edited
 
 REAL_OUTPUTS = ("body_acceleration", "suspension_deflection", "wheel_dynamic_load", "x1", "x2", "v1", "v2",
                 "relative_velocity", "relative_acceleration", "inerter_force", "inertance")
@@ -243,50 +244,6 @@ def _blob(host):
     return blob
 
 
-class Layout:
-    """An independent reader of the serialised state's documented layout (little-endian on this machine):
-    the offsets of its fields, so that a test can change one and reseal the checksum (what a buggy writer
-    could produce).  Header: "FOSUSPST", format, byte-order mark, version (16 bytes), parameter count,
-    the parameters, x0, its derivative, start time, phase, has-model; the model: 13 doubles (time, x1, x2,
-    v1, v2, a1, a2, frac, x0, the previous step's input and length, b, command), mode, switch and transition
-    counts, memory kind, then the fast memory (size, vector, recent count, their lengths, starts, ends, ages,
-    the cached substep lengths); last an FNV-1a checksum of everything before it."""
-
-    DOUBLES = ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "x0_previous", "previous_duration", "b",
-               "command")
-
-    def __init__(self, blob: bytes):
-        self.blob = bytearray(blob)
-        self.count = struct.unpack_from("<I", blob, 32)[0]
-        self.parameters = 36
-        self.model = self.parameters + 8 * self.count + 8 + 8 + 8 + 4 + 4
-        self.mode = self.model + 8 * len(self.DOUBLES)
-        self.memory = self.mode + 4 + 8 + 8 + 4
-
-    def put(self, offset: int, fmt: str, value) -> "Layout":
-        struct.pack_into("<" + fmt, self.blob, offset, value)
-        return self
-
-    def double(self, name: str, value: float) -> "Layout":
-        return self.put(self.model + 8 * self.DOUBLES.index(name), "d", value)
-
-    def parameter(self, name: str, value: float) -> "Layout":
-        return self.put(self.parameters + 8 * [p.name for p in PARAMETERS].index(name), "d", value)
-
-    def time(self) -> float:
-        return struct.unpack_from("<d", self.blob, self.model)[0]
-
-    def sealed(self) -> bytes:
-        body = bytes(self.blob[:-8])
-        value = 1469598103934665603
-        for byte in body:
-            value = ((value ^ byte) * 1099511628211) % 2 ** 64
-        return body + struct.pack("<Q", value)
-
-
-def _edit(blob: bytes, change) -> bytes:
-    return change(Layout(blob)).sealed()
-
 
 # each corruption and what the refusal must say
 CORRUPTIONS = {
@@ -300,24 +257,24 @@ CORRUPTIONS = {
     "pythonfmu's default JSON state": (lambda b: json.dumps({"m1": 320.0, "x0": 0.0}).encode(),
                                        "is not a serialised state of this model"),
     # valid checksum, bad content
-    "another version": (lambda b: _edit(b, lambda s: s.put(16, "16s", b"0.1.0")),
+    "another version": (lambda b: edited(b, lambda s: s.put(16, "16s", b"0.1.0")),
                         "is of model version 0.1.0"),
-    "another format": (lambda b: _edit(b, lambda s: s.put(8, "I", 99)), "(format 99)"),
-    "another byte order": (lambda b: _edit(b, lambda s: s.put(12, "I", 0x04030201)), "another byte order"),
-    "fewer parameters": (lambda b: _edit(b, lambda s: s.put(32, "I", s.count - 1)), "parameters, this model"),
-    "refused parameter inside": (lambda b: _edit(b, lambda s: s.parameter("mu", 2.5)), "mu = 2.5 is not allowed"),
-    "memory of another order (mu = 2)": (lambda b: _edit(b, lambda s: s.parameter("mu", 2.0)),
+    "another format": (lambda b: edited(b, lambda s: s.put(8, "I", 99)), "(format 99)"),
+    "another byte order": (lambda b: edited(b, lambda s: s.put(12, "I", 0x04030201)), "another byte order"),
+    "fewer parameters": (lambda b: edited(b, lambda s: s.put(32, "I", s.count - 1)), "parameters, this model"),
+    "refused parameter inside": (lambda b: edited(b, lambda s: s.parameter("mu", 2.5)), "mu = 2.5 is not allowed"),
+    "memory of another order (mu = 2)": (lambda b: edited(b, lambda s: s.parameter("mu", 2.0)),
                                          "does not match its parameters"),
-    "NaN input": (lambda b: _edit(b, lambda s: s.put(s.model - 32, "d", math.nan)), "input, its derivative"),
-    "NaN displacement": (lambda b: _edit(b, lambda s: s.double("x1", math.nan)), "non-finite values"),
-    "negative last step": (lambda b: _edit(b, lambda s: s.double("previous_duration", -1e-3)), "last step"),
-    "inertance beyond b_max": (lambda b: _edit(b, lambda s: s.double("b", 1e4)), "is not one its parameters allow"),
-    "a displacement whose outputs overflow": (lambda b: _edit(b, lambda s: s.double("x2", 1e305)),
+    "NaN input": (lambda b: edited(b, lambda s: s.put(s.model - 32, "d", math.nan)), "input, its derivative"),
+    "NaN displacement": (lambda b: edited(b, lambda s: s.double("x1", math.nan)), "non-finite values"),
+    "negative last step": (lambda b: edited(b, lambda s: s.double("previous_duration", -1e-3)), "last step"),
+    "inertance beyond b_max": (lambda b: edited(b, lambda s: s.double("b", 1e4)), "is not one its parameters allow"),
+    "a displacement whose outputs overflow": (lambda b: edited(b, lambda s: s.double("x2", 1e305)),
                                               "non-finite outputs"),
-    "invalid valve mode": (lambda b: _edit(b, lambda s: s.put(s.mode, "i", 7)), "valve mode 7"),
-    "negative valve count": (lambda b: _edit(b, lambda s: s.put(s.mode + 4, "q", -1)), "counters -1"),
-    "memory of the wrong size": (lambda b: _edit(b, lambda s: s.put(s.memory, "i", 3)), "has 3 exponentials"),
-    "NaN in the fractional memory": (lambda b: _edit(b, lambda s: s.put(s.memory + 4, "d", math.nan)),
+    "invalid valve mode": (lambda b: edited(b, lambda s: s.put(s.mode, "i", 7)), "valve mode 7"),
+    "negative valve count": (lambda b: edited(b, lambda s: s.put(s.mode + 4, "q", -1)), "counters -1"),
+    "memory of the wrong size": (lambda b: edited(b, lambda s: s.put(s.memory, "i", 3)), "has 3 exponentials"),
+    "NaN in the fractional memory": (lambda b: edited(b, lambda s: s.put(s.memory + 4, "d", math.nan)),
                                      "fast memory holds non-finite values"),
     "bytes after the state": (lambda b: Layout(b[:-8] + b"\0" * 16 + b[-8:]).sealed(), "bytes follow"),
 }
@@ -354,7 +311,7 @@ def _diverge(host):
     expected = host.run(fmu, 20)
     good = fmu.getFMUstate()
     blob = bytes(fmu.serializeFMUstate(good))
-    fmu.setFMUstate(fmu.deSerializeFMUstate(_edit(blob, lambda s: s.double("v1", 1e308))))
+    fmu.setFMUstate(fmu.deSerializeFMUstate(edited(blob, lambda s: s.double("v1", 1e308))))
     host.messages()
     fmu.setReal([host.vr["x0"]], [0.0])
     expect_discard(fmu.doStep, 20e-3, 1e-3)

@@ -11,6 +11,7 @@ import pytest
 
 from safoib_core.parameters import PARAMETERS, ParameterError, SuspensionParameters
 from safoib_core.quarter_car import OUTPUT_NAMES, InputError, QuarterCar
+from state_layout import Layout, edited
 
 
 def test_parameter_table_and_dataclass_agree():
@@ -117,8 +118,9 @@ def test_without_damping_the_passive_inerter_conserves_energy_and_avs_removes_it
     for control in (0, 1):
         p = SuspensionParameters(mu=2.0, c=0.0, lambda_max=0.3, lambda_min=0.0, control=control)
         car = QuarterCar(p)
-        car.x1 = 0.02
-        car.a1, car.a2, _ = car.right_limit(0.0, p.b_max, 1.0)  # accelerations consistent with the offset
+        car.set_state(edited(car.get_state(), lambda s: s.double("x1", 0.02)))
+        a1, a2, _ = car.right_limit(0.0, p.b_max, 1.0)  # accelerations consistent with the offset
+        car.set_state(edited(car.get_state(), lambda s: s.double("a1", a1).double("a2", a2)))
         e0 = _energy(car, 0.0)
         for _ in range(4000):
             car.advance(0.0, 5e-4)
@@ -129,11 +131,25 @@ def test_without_damping_the_passive_inerter_conserves_energy_and_avs_removes_it
             assert energy < 0.9 * e0 and car.switch_count > 4
 
 
+def memory_values(blob: bytes) -> list:
+    """The fast memory's history vector and its newest interval's start and end values, read from a state."""
+    import struct
+
+    layout = Layout(blob)
+    size = struct.unpack_from("<i", blob, layout.memory)[0]
+    vector = list(struct.unpack_from(f"<{size}d", blob, layout.memory + 4))
+    recent = layout.recent()
+    starts = layout.memory + 4 + 8 * size + 4 + 8 * recent
+    start, = struct.unpack_from("<d", blob, starts + 8 * (recent - 1))
+    end, = struct.unpack_from("<d", blob, starts + 8 * recent + 8 * (recent - 1))
+    return vector + [start, end]
+
+
 def _substep_matrix(params: SuspensionParameters, step: float) -> np.ndarray:
     """The one-step map of the passive model with no road on its whole state: x1, x2, v1, v2, the node
     accelerations a1, a2 and, for mu < 2, the fast memory's vector and its newest interval (kept exact
     until it is a step old: the values of the relative acceleration at its ends), by unit perturbations of
-    the core's record after one step from rest (exact up to rounding: the map is linear)."""
+    the model's serialised state after one step from rest (exact up to rounding: the map is linear)."""
     names = ("x1", "x2", "v1", "v2", "a1", "a2")
 
     def rested() -> QuarterCar:
@@ -142,11 +158,10 @@ def _substep_matrix(params: SuspensionParameters, step: float) -> np.ndarray:
         return car
 
     def vector(car: QuarterCar) -> list:
-        memory = car.memory
         values = [getattr(car, k) for k in names]
-        if memory is not None:
-            assert memory.recent == 1   # regular steps: only the newest interval is kept apart
-            values += memory.u[:memory.size] + [memory.start[0], memory.end[0]]
+        if params.mu < 2.0:
+            assert car.recent_intervals == 1   # regular steps: only the newest interval is kept apart
+            values += memory_values(car.get_state())
         return values
 
     size = len(vector(rested()))
@@ -154,11 +169,12 @@ def _substep_matrix(params: SuspensionParameters, step: float) -> np.ndarray:
     for i in range(size):
         car = rested()
         if i < len(names):
-            setattr(car, names[i], 1.0)
+            change = lambda s: s.double(names[i], 1.0)  # noqa: E731
         elif i < size - 2:
-            car.memory.u[i - len(names)] = 1.0
+            change = lambda s: s.memory_vector(i - len(names), 1.0)  # noqa: E731
         else:
-            (car.memory.start if i == size - 2 else car.memory.end)[0] = 1.0
+            change = lambda s: s.newest_interval("start" if i == size - 2 else "end", 1.0)  # noqa: E731
+        car.set_state(edited(car.get_state(), change))
         car.advance(0.0, step)
         columns.append(vector(car))
     return np.array(columns).T
@@ -248,7 +264,7 @@ def test_a_diverging_step_is_undone_with_its_memory(memory):
         car.advance(0.01 * math.sin(0.3 * k), 1e-3)
     for _ in range(3):   # short steps: the fast memory holds several recent intervals
         car.advance(0.0, 1e-7)
-    car.v1 = 1e308   # finite, but the next step overflows
+    car.set_state(edited(car.get_state(), lambda s: s.double("v1", 1e308)))   # finite, but the next step overflows
     before = car.get_state()
     with pytest.raises(DivergenceError, match="non-finite in the step to t = 0.041"):
         car.advance(0.0, 1e-3)

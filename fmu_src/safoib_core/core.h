@@ -32,6 +32,12 @@ struct FosuspModel {
     ExactMemory *exact;      /* exact memory (or NULL); neither for mu = 2 */
 };
 
+/* the record's dynamic state, in the order the serialised state writes it and fosusp_model_state_values
+   gives it */
+#define CAR_DOUBLES(X) X(time) X(x1) X(x2) X(v1) X(v2) X(a1) X(a2) X(frac) X(x0) X(x0_previous) \
+    X(previous_duration) X(b) X(command)
+#define CAR_DOUBLE_COUNT 13
+
 /* parameters.c: value as Python's repr writes a float (whatever the locale); a formatted message (NULL or
    size 0: none) */
 void core_repr(double value, char *out, size_t size);
@@ -67,7 +73,10 @@ FOSUSP_API int fosusp_exact_memory_append(ExactMemory *e, long long n, const dou
 /* model.c, parameters.c: the binding's access to the records and constants */
 FOSUSP_API const char *fosusp_source_digest(void);
 FOSUSP_API double fosusp_max_road_input(void);
-FOSUSP_API Car *fosusp_model_car(FosuspModel *model);
-FOSUSP_API Memory *fosusp_model_memory(FosuspModel *model);
+/* (a1, a2, F) just after a jump of the input to x0 or of the inertance to b, the jump of ar weighted by weight */
+FOSUSP_API void fosusp_model_right_limit(const FosuspModel *model, double x0, double b, double weight, double *out);
+/* the fast memory's recent intervals and cached substep lengths (0 without a fast memory) */
+FOSUSP_API int fosusp_model_recent_intervals(const FosuspModel *model);
+FOSUSP_API int fosusp_fast_memory_cached_lengths(const Memory *m);
 
 #endif

@@ -42,7 +42,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from .kernel import LIB, OK, Memory
+from .kernel import LIB, OK
 
 
 def _check_alpha(alpha: float) -> float:
@@ -212,9 +212,9 @@ class FastMemory(AccelerationMemory):
         return FastMemory(self.kernel, LIB.fosusp_fast_memory_copy(self.handle))
 
     @property
-    def record(self) -> Memory:
-        """The core's record (history vector, recent intervals, cached coefficients), for tests."""
-        return Memory.from_address(self.handle)
+    def cached_lengths(self) -> int:
+        """Substep lengths whose coefficients the memory keeps (at most 8)."""
+        return LIB.fosusp_fast_memory_cached_lengths(self.handle)
 
     def history(self, dt: float) -> float:
         return LIB.fosusp_fast_memory_history(self.handle, dt)

@@ -97,7 +97,7 @@ double memory_history(const Memory *m, double dt);
 void memory_push(Memory *m, double dt, double start, double end);
 double exact_history(const ExactMemory *e, double dt);
 void exact_push(ExactMemory *e, double dt, double start, double end);
-FOSUSP_API void fosusp_right_limit(const Car *car, double x0, double b, double weight, double *out);
+void fosusp_right_limit(const Car *car, double x0, double b, double weight, double *out);
 int car_advance(Car *car);
 void car_outputs(const Car *car, double x0, double *out, int *counts);
 

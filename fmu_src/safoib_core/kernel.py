@@ -12,7 +12,7 @@ import ctypes
 
 from .sources import LIBRARIES, LIBRARY, host_platform, source_digest
 
-#: valve modes (``Car.mode``)
+#: valve modes (the state value ``mode``)
 MIN, MAX, SLIDING = 0, 1, 2
 #: status of the model functions (model.h)
 OK, REFUSED, DIVERGED, NO_MEMORY = 0, 1, 2, 3
@@ -39,44 +39,6 @@ class Output(ctypes.Structure):
                 ("type", ctypes.c_int), ("discrete", ctypes.c_int), ("feedthrough", ctypes.c_int)]
 
 
-class Car(ctypes.Structure):
-    """The kernel's record (``Car`` in kernel.h), read and written by the tests of the internals."""
-
-    _fields_ = [(name, ctypes.c_double) for name in ("m1", "m2", "c", "k1", "kt", "b_max", "b_min")] + [
-        ("valve", ctypes.c_int)] + [
-        (name, ctypes.c_double) for name in ("w_start", "w_end", "w_output", "valve_decay", "coefficient_dt")] + [
-        ("memory", ctypes.c_void_p), ("exact", ctypes.c_void_p)] + [
-        (name, ctypes.c_double) for name in ("time", "x1", "x2", "v1", "v2", "a1", "a2", "frac", "x0", "x0_previous",
-                                             "previous_duration")] + [
-        ("mode", ctypes.c_int), ("b", ctypes.c_double), ("command", ctypes.c_double),
-        ("switch_count", ctypes.c_longlong), ("transitions", ctypes.c_longlong)] + [
-        (name, ctypes.c_double) for name in ("failed_time", "failed_x1", "failed_x2", "input_x0", "input_slope")] + [
-        ("slope_given", ctypes.c_int), ("substeps", ctypes.c_longlong), ("substep", ctypes.c_double),
-        ("duration", ctypes.c_double)]
-
-
-class Coefficients(ctypes.Structure):
-    """``Coefficients`` in kernel.h (one substep length's cached coefficients of a fast memory)."""
-
-    _fields_ = [("dt", ctypes.c_double)] + [(name, _double_p) for name in ("decay", "wdecay", "fold_p", "fold_q")] + [
-        (name, ctypes.c_double) for name in ("prev_start", "prev_end", "w_start", "w_end")]
-
-
-RECENT_CAPACITY, COEFFICIENT_SLOTS = 64, 8   # kernel.h
-
-
-class Memory(ctypes.Structure):
-    """``Memory`` in kernel.h: the fast memory's record (kernel, history vector, recent intervals), for the
-    tests of the internals."""
-
-    _fields_ = [("size", ctypes.c_int)] + [
-        (name, ctypes.c_double) for name in ("alpha", "gamma1", "tau_min", "tau_max", "tolerance")] + [
-        (name, _double_p) for name in ("rates", "weights", "u", "backup")] + [
-        ("use", ctypes.POINTER(Coefficients)), ("slot", Coefficients * COEFFICIENT_SLOTS),
-        ("slots", ctypes.c_int), ("next_slot", ctypes.c_int), ("recent", ctypes.c_int)] + [
-        (name, ctypes.c_double * RECENT_CAPACITY) for name in ("length", "start", "end", "age")]
-
-
 def _load() -> ctypes.CDLL:
     build_hint = "build it with `fosusp build` (or python build_scripts/build_fmu.py)"
     if LIBRARY is None:
@@ -100,7 +62,9 @@ def _load() -> ctypes.CDLL:
         "fosusp_max_road_input": ([], d),
         "fosusp_model_new": ([_double_p, d, p, size], p), "fosusp_model_free": ([p], None),
         "fosusp_model_copy": ([p], p), "fosusp_model_time": ([p], d),
-        "fosusp_model_car": ([p], ctypes.POINTER(Car)),
+        "fosusp_state_value_count": ([], i), "fosusp_state_value_name": ([i], text),
+        "fosusp_model_state_values": ([p, _double_p], None),
+        "fosusp_model_right_limit": ([p, d, d, d, _double_p], None), "fosusp_model_recent_intervals": ([p], i),
         "fosusp_state_size": ([p], size),
         "fosusp_state_save": ([_double_p, p, d, d, d, i, p, size], i),
         "fosusp_state_restore": ([p, size, _double_p, ctypes.POINTER(p), _double_p, _double_p, _double_p,
@@ -111,12 +75,11 @@ def _load() -> ctypes.CDLL:
         "fosusp_fast_memory_copy": ([p], p),
         "fosusp_fast_memory_history": ([p, d], d), "fosusp_fast_memory_push": ([p, d, d, d], None),
         "fosusp_fast_memory_kernel": ([p, ctypes.POINTER(_double_p), ctypes.POINTER(_double_p)], i),
-        "fosusp_fast_memory_vector": ([p], _double_p), "fosusp_model_memory": ([p], ctypes.POINTER(Memory)),
+        "fosusp_fast_memory_vector": ([p], _double_p), "fosusp_fast_memory_cached_lengths": ([p], i),
         "fosusp_exact_memory_new": ([d], p), "fosusp_exact_memory_free": ([p], None),
         "fosusp_exact_memory_history": ([p, d], d), "fosusp_exact_memory_push": ([p, d, d, d], i),
         "fosusp_exact_memory_steps": ([p], ll),
         "fosusp_exact_memory_append": ([p, ll, _double_p, _double_p, _double_p], i),
-        "fosusp_right_limit": ([ctypes.POINTER(Car), d, d, d, _double_p], None),
         "fosusp_newest_weights": ([d, d, _double_p], None),
         "fosusp_interval_moments": ([d, d, d, d, _double_p], None),
     }

@@ -193,6 +193,7 @@ FOSUSP_API int fosusp_fast_memory_kernel(const Memory *m, const double **rates, 
     return m->size;
 }
 FOSUSP_API double *fosusp_fast_memory_vector(Memory *m) { return m->u; }
+FOSUSP_API int fosusp_fast_memory_cached_lengths(const Memory *m) { return m->slots; }
 FOSUSP_API long long fosusp_exact_memory_steps(const ExactMemory *e) { return e->steps; }
 FOSUSP_API double fosusp_exact_memory_history(const ExactMemory *e, double dt) { return exact_history(e, dt); }
 FOSUSP_API int fosusp_exact_memory_push(ExactMemory *e, double dt, double start, double end)

@@ -128,8 +128,40 @@ FOSUSP_API FosuspModel *fosusp_model_copy(const FosuspModel *model)
 FOSUSP_API double fosusp_model_time(const FosuspModel *model) { return model->car.time; }
 
 /* the kernel's record and the fast memory (NULL if none), for the Python binding's tests of the internals */
-FOSUSP_API Car *fosusp_model_car(FosuspModel *model) { return &model->car; }
-FOSUSP_API Memory *fosusp_model_memory(FosuspModel *model) { return model->memory; }
+static const char *const STATE_VALUE_NAMES[] = {
+#define NAME(name) #name,
+    CAR_DOUBLES(NAME)
+#undef NAME
+    "mode", "switch_count", "transitions"};
+#define STATE_VALUE_COUNT ((int)(sizeof STATE_VALUE_NAMES / sizeof STATE_VALUE_NAMES[0]))
+
+FOSUSP_API int fosusp_state_value_count(void) { return STATE_VALUE_COUNT; }
+FOSUSP_API const char *fosusp_state_value_name(int i)
+{
+    return i >= 0 && i < STATE_VALUE_COUNT ? STATE_VALUE_NAMES[i] : NULL;
+}
+
+FOSUSP_API void fosusp_model_state_values(const FosuspModel *model, double *values)
+{
+    const Car *car = &model->car;
+    int k = 0;
+#define VALUE(name) values[k++] = car->name;
+    CAR_DOUBLES(VALUE)
+#undef VALUE
+    values[k++] = car->mode;
+    values[k++] = (double)car->switch_count;
+    values[k] = (double)car->transitions;
+}
+
+FOSUSP_API void fosusp_model_right_limit(const FosuspModel *model, double x0, double b, double weight, double *out)
+{
+    fosusp_right_limit(&model->car, x0, b, weight, out);
+}
+
+FOSUSP_API int fosusp_model_recent_intervals(const FosuspModel *model)
+{
+    return model->memory ? model->memory->recent : 0;
+}
 
 /* the tolerance of the current-time check: a millionth of the last step, and a few units in the last place of
    the time (a master's t0 + k h and its accumulated sum both lie within it) */

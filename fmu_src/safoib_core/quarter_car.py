@@ -69,7 +69,7 @@ import math
 from dataclasses import dataclass
 from typing import Optional
 
-from .kernel import (DIVERGED, INTEGER, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED, Car, Memory,
+from .kernel import (DIVERGED, INTEGER, LIB, OK, OUTPUT_COUNT, PARAMETER_COUNT, REAL_OUTPUT_COUNT, REFUSED,
                      message_buffer)
 from .parameters import NAMES, SPECS, SuspensionParameters
 
@@ -130,8 +130,6 @@ class QuarterCar:
         self._reals = (ctypes.c_double * REAL_OUTPUT_COUNT)()
         self._integers = (ctypes.c_int * (OUTPUT_COUNT - REAL_OUTPUT_COUNT))()
         self._output_cache: Optional[tuple] = None   # (x0, outputs)
-        #: the kernel's record (time, node values, valve), for tests of the internals
-        self.record: Car = LIB.fosusp_model_car(self._handle).contents
 
     def __del__(self):
         if getattr(self, "_handle", None):
@@ -142,12 +140,17 @@ class QuarterCar:
     def time(self) -> float:
         return LIB.fosusp_model_time(self._handle)
 
+    def state_values(self) -> dict:
+        """The model's dynamic state by name (the core's ``fosusp_model_state_values``): time, node values,
+        the fractional integral, the road, the valve and its counters; each is also an attribute of the car."""
+        values = (ctypes.c_double * STATE_VALUE_COUNT)()
+        LIB.fosusp_model_state_values(self._handle, values)
+        return dict(zip(STATE_VALUE_NAMES, values))
+
     @property
-    def memory(self) -> Optional[Memory]:
-        """The fast memory's record (kernel, history vector, recent intervals; writable), None without a
-        fast memory: for the tests of the internals."""
-        pointer = LIB.fosusp_model_memory(self._handle)
-        return pointer.contents if pointer else None
+    def recent_intervals(self) -> int:
+        """Intervals the fast memory keeps apart from its exponentials (0 without a fast memory)."""
+        return LIB.fosusp_model_recent_intervals(self._handle)
 
     # --- physics at one time point -----------------------------------------------------------------
     def output_values(self, x0: float) -> list:
@@ -168,7 +171,7 @@ class QuarterCar:
         the relative acceleration entering the fractional integral with ``weight`` (the node values when
         nothing jumps)."""
         out = (ctypes.c_double * 3)()
-        LIB.fosusp_right_limit(ctypes.byref(self.record), x0, b, weight, out)
+        LIB.fosusp_model_right_limit(self._handle, x0, b, weight, out)
         return out[0], out[1], out[2]
 
     # --- time stepping -----------------------------------------------------------------------------
@@ -212,24 +215,21 @@ class QuarterCar:
         self._handle = car._handle
         car._handle = None
         self._reference = ctypes.c_void_p(self._handle)
-        self.record = LIB.fosusp_model_car(self._handle).contents
         self._output_cache = None
 
 
-def _record_field(name: str) -> property:
-    """The record's field ``name`` as an attribute of the car (written by the tests of the internals; a write
-    drops the cached outputs)."""
-
-    def write(car: QuarterCar, value) -> None:
-        setattr(car.record, name, value)
-        car._output_cache = None
-
-    return property(lambda car: getattr(car.record, name), write, doc=f"the core record's {name}")
+#: the names of the model's dynamic state values (model.h), in the core's order
+STATE_VALUE_COUNT = LIB.fosusp_state_value_count()
+STATE_VALUE_NAMES = tuple(LIB.fosusp_state_value_name(i).decode() for i in range(STATE_VALUE_COUNT))
 
 
-for _name, _ in Car._fields_:
-    if not hasattr(QuarterCar, _name):   # time and memory are the car's own properties; exact is a pointer
-        setattr(QuarterCar, _name, _record_field(_name))
+def _state_value(name: str) -> property:
+    return property(lambda car: car.state_values()[name], doc=f"the model's state value {name} (read only)")
+
+
+for _name in STATE_VALUE_NAMES:
+    if not hasattr(QuarterCar, _name):   # time is the car's own property
+        setattr(QuarterCar, _name, _state_value(_name))
 del _name
 
 

@@ -20,11 +20,6 @@ static const char STATE_MAGIC[8] = {'F', 'O', 'S', 'U', 'S', 'P', 'S', 'T'};
 
 enum { MEMORY_NONE = 0, MEMORY_FAST = 1, MEMORY_EXACT = 2 };
 
-/* the record's dynamic state, in the order it is written */
-#define CAR_DOUBLES(X) X(time) X(x1) X(x2) X(v1) X(v2) X(a1) X(a2) X(frac) X(x0) X(x0_previous) \
-    X(previous_duration) X(b) X(command)
-#define CAR_DOUBLE_COUNT 13
-
 typedef struct {
     unsigned char *at;
     const unsigned char *read;
