@@ -1,9 +1,10 @@
-"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu and dist/ISO8608Road.fmu, validated with fmpy.
+"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu, dist/ISO8608Road.fmu and dist/ISO8608RoadNative.fmu, validated with fmpy.
 
-Usage (in the installed environment):  python build_scripts/build_fmu.py [--dest DIR]
+Usage (in the installed environment):  python build_scripts/build_fmu.py [--dest DIR] [--packaging native|pythonfmu]
 SAFOIBSuspension.fmu is the pythonfmu FMU, SAFOIBSuspensionNative.fmu the same model core in C with no
 Python inside (binaries for Linux, Windows and macOS built by zig cc).  After the FMUs, the system of the road driving the suspension is written beside them:
-OspSystemStructure.xml (Open Simulation Platform) and SuspensionOnISO8608Road.ssp (SSP 1.0).
+OspSystemStructure.xml (Open Simulation Platform) and SuspensionOnISO8608Road.ssp (SSP 1.0), of the native
+FMUs by default (--packaging pythonfmu: of the pythonfmu FMUs).
 Exit status 1 when a build fails or fmpy's validator reports any problem.
 """
 from __future__ import annotations
@@ -21,6 +22,8 @@ from build_road_fmu import build_road_and_system
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dest", type=Path, default=DIST, help="output folder (default: dist/)")
+    parser.add_argument("--packaging", choices=("native", "pythonfmu"), default="native",
+                        help="FMUs the system files use (default: native)")
     args = parser.parse_args(argv)
     try:
         paths = [build_fmu(args.dest), build_native_fmu(args.dest)]
@@ -29,7 +32,7 @@ def main(argv=None) -> int:
         return 1
     for path in paths:
         print(f"built and validated {path} (fmpy validator: no problems)")
-    return build_road_and_system(args.dest)
+    return build_road_and_system(args.dest, packaging=args.packaging)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,12 @@
 """The road FMU driving the suspension FMU, as a system for FMI tools: OSP system structure and SSP 1.0.
 
-Both files describe one system: a simulator ``roadProfile`` (``ISO8608Road.fmu``) whose output ``x0`` is
-connected to the input ``x0`` of a simulator ``suspension`` (``SAFOIBSuspension.fmu``), a fixed-step
-master at the road's ``step``, and the parameter values given.  No simulator is named like a variable
+Both files describe one system: a simulator ``roadProfile`` (the road FMU) whose output ``x0`` is
+connected to the input ``x0`` of a simulator ``suspension`` (the suspension FMU), a fixed-step master at
+the road's ``step``, and the parameter values given.  By default the FMUs are the native ones
+(``ISO8608RoadNative.fmu``, ``SAFOIBSuspensionNative.fmu``: no Python inside, so a C master runs the
+system with an environment of ``PATH`` alone); ``packaging="pythonfmu"`` takes ``ISO8608Road.fmu`` and
+``SAFOIBSuspension.fmu`` instead (:data:`PACKAGINGS`).  Road choices given by name (``road_class="D"``)
+are written as the native road FMU's Integer codes there, so its SSD has no ``ssv:String``.  No simulator is named like a variable
 of either FMU: tools that map connector names through component names (OMSimulator) lose a signal whose
 component shares a variable's name (the road FMU has a parameter ``road``), and the builders refuse it.
 
@@ -11,7 +15,9 @@ component shares a variable's name (the road FMU has a parameter ``road``), and 
 * ``SuspensionOnISO8608Road.ssp`` (SSP 1.0) is a zip holding ``SystemStructure.ssd`` and both FMUs
   under ``resources/``: one self-contained file.  Its default experiment has a start and a stop time
   (the suspension FMU's default experiment's; OMSimulator needs the stop time) and the step in its OSP
-  annotation (libcosim reads it; other tools take their own step, which must equal the road's).
+  annotation (libcosim reads it) and in OMSimulator's own annotation of the system
+  (``oms:FixedStepMaster``, from which OMSimulator takes the system's type and step); other tools take
+  their own step, which must equal the road's.
 
 Timing under such a master: it reads every output at t_k and holds it over [t_k, t_k + step], so the
 suspension receives the road's ``x0`` (its value at the step midpoint, see the road FMU) exactly as
@@ -28,6 +34,8 @@ from pathlib import Path
 from typing import Dict, Mapping, Optional, Tuple
 from xml.etree.ElementTree import Element, SubElement, indent, tostring
 
+from .native_fmu import NATIVE_FMU_NAME
+from .native_road_fmu import NATIVE_ROAD_FMU_NAME, encode
 from .pythonfmu_fmu import DIST, FMU_NAME
 from .road_fmu import ROAD_FMU_NAME
 
@@ -36,8 +44,20 @@ SSP_NAME = "SuspensionOnISO8608Road.ssp"
 ROAD, SUSPENSION = "roadProfile", "suspension"
 """Simulator (component) names in both descriptions (none is a variable name of either FMU)."""
 
+PACKAGINGS = {"native": (NATIVE_ROAD_FMU_NAME, NATIVE_FMU_NAME), "pythonfmu": (ROAD_FMU_NAME, FMU_NAME)}
+"""(road FMU, suspension FMU) file names of each packaging of the system."""
+OMS_NAMESPACE = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+"""The namespace of OMSimulator's SSD annotations (as OMSimulator's own exports bind the prefix oms)."""
+
 DEFAULT_ROAD = {"road": "random", "road_class": "C", "speed": 20.0, "seed": 0, "convention": "unit", "start": "zero", "step": 1e-3}
 """Road parameters of the system ``dist/`` gets (the road FMU's own defaults, written out)."""
+
+def fmu_names(packaging: str) -> Tuple[str, str]:
+    """(road FMU, suspension FMU) file names of ``packaging``; ValueError naming the allowed ones."""
+    if packaging not in PACKAGINGS:
+        raise ValueError(f"packaging = {packaging!r} is not allowed; allowed: {', '.join(map(repr, PACKAGINGS))}")
+    return PACKAGINGS[packaging]
+
 
 def _check_component_names(*fmus: Path) -> None:
     """Refuse a simulator name that is also a variable name of one of ``fmus`` (see the module doc)."""
@@ -69,6 +89,8 @@ def _typed(fmu: Path, values: Mapping[str, object]) -> Dict[str, Tuple[str, str]
     typed = {}
     for name, value in values.items():
         kind = variables[name].type
+        if kind == "Integer":
+            value = encode(name, value)   # a choice by name for the native road FMU's Integer code
         text = {"Real": lambda v: repr(float(v)), "Integer": lambda v: str(int(v)),
                 "Boolean": lambda v: "true" if v else "false", "String": str}[kind](value)
         typed[name] = (kind, text)
@@ -91,8 +113,10 @@ def _xml(root: Element) -> bytes:
 
 
 def osp_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[str, object]] = None,
-                  suspension: Optional[Mapping[str, object]] = None, sources: Tuple[str, str] = (ROAD_FMU_NAME, FMU_NAME)) -> bytes:
-    """The OSP system structure (XML bytes); ``sources`` are the FMU paths as written into it."""
+                  suspension: Optional[Mapping[str, object]] = None, sources: Optional[Tuple[str, str]] = None) -> bytes:
+    """The OSP system structure (XML bytes); ``sources`` are the FMU paths as written into it (default: the
+    FMUs' file names, the structure lying beside them)."""
+    sources = sources or (Path(road_fmu).name, Path(suspension_fmu).name)
     road_values = _road_values(road)
     _check_component_names(road_fmu, suspension_fmu)
     root = Element("OspSystemStructure", xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure",
@@ -123,7 +147,7 @@ def ssd_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[s
     ns = {"xmlns:ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
           "xmlns:ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
           "xmlns:ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-          "xmlns:osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+          "xmlns:osp": "http://opensimulationplatform.com/SSP/OSPAnnotations", "xmlns:oms": OMS_NAMESPACE}
     root = Element("ssd:SystemStructureDescription", {**ns, "version": "1.0", "name": "SuspensionOnISO8608Road"})
     system = SubElement(root, "ssd:System", name="SuspensionOnISO8608Road",
                         description="ISO 8608 road FMU driving the SA-FOIB quarter-car suspension FMU")
@@ -144,6 +168,11 @@ def ssd_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[s
                 SubElement(SubElement(parameters, "ssv:Parameter", name=variable), f"ssv:{kind_}", value=text)
     SubElement(SubElement(system, "ssd:Connections"), "ssd:Connection", startElement=ROAD, startConnector="x0",
                endElement=SUSPENSION, endConnector="x0")
+    # OMSimulator takes the system's type (a co-simulation under its fixed-step master) only from this
+    oms = SubElement(SubElement(SubElement(system, "ssd:Annotations"), "ssc:Annotation", type="org.openmodelica"),
+                     "oms:Annotations")
+    SubElement(SubElement(oms, "oms:SimulationInformation"), "oms:FixedStepMaster", description="oms-ma",
+               stepSize=repr(float(road_values["step"])), absoluteTolerance="0.0001", relativeTolerance="0.0001")
     units = SubElement(root, "ssd:Units")
     SubElement(SubElement(units, "ssc:Unit", name="m"), "ssc:BaseUnit", m="1")
     experiment = SubElement(root, "ssd:DefaultExperiment", startTime="0.0",
@@ -155,11 +184,12 @@ def ssd_structure(road_fmu: Path, suspension_fmu: Path, road: Optional[Mapping[s
 
 
 def write_osp_structure(folder: Path, road: Optional[Mapping[str, object]] = None,
-                        suspension: Optional[Mapping[str, object]] = None) -> Path:
-    """Write ``OspSystemStructure.xml`` into ``folder``, which must hold both FMUs."""
+                        suspension: Optional[Mapping[str, object]] = None, packaging: str = "native") -> Path:
+    """Write ``OspSystemStructure.xml`` into ``folder``, which must hold both FMUs of ``packaging``."""
     folder = Path(folder)
     path = folder / OSP_NAME
-    _replace(path, osp_structure(folder / ROAD_FMU_NAME, folder / FMU_NAME, road, suspension))
+    road_name, suspension_name = fmu_names(packaging)
+    _replace(path, osp_structure(folder / road_name, folder / suspension_name, road, suspension))
     return path
 
 
@@ -190,16 +220,19 @@ def _replace(path: Path, data: bytes) -> None:
     os.replace(handle.name, path)
 
 
-def build_system(dest: Path = DIST, road: Optional[Mapping[str, object]] = None) -> Tuple[Path, Path]:
+def build_system(dest: Path = DIST, road: Optional[Mapping[str, object]] = None,
+                 packaging: str = "native") -> Tuple[Path, Path]:
     """Write the OSP system structure and the SSP package into ``dest``, for the road parameters ``road``
-    (over :data:`DEFAULT_ROAD`) and the suspension FMU's own parameter values.
+    (over :data:`DEFAULT_ROAD`), the suspension FMU's own parameter values and the FMUs of ``packaging``
+    (``"native"``, the default, or ``"pythonfmu"``).
 
     ``dest`` must hold both FMUs (build them first); returns (OSP path, SSP path).
     """
     dest = Path(dest)
-    missing = [name for name in (ROAD_FMU_NAME, FMU_NAME) if not (dest / name).is_file()]
+    road_name, suspension_name = fmu_names(packaging)
+    missing = [name for name in (road_name, suspension_name) if not (dest / name).is_file()]
     if missing:
         raise RuntimeError(f"{dest} lacks {', '.join(missing)}; build the FMUs first "
                            f"(python build_scripts/build_fmu.py)")
-    return (write_osp_structure(dest, road),
-            write_ssp(dest / SSP_NAME, dest / ROAD_FMU_NAME, dest / FMU_NAME, road))
+    return (write_osp_structure(dest, road, packaging=packaging),
+            write_ssp(dest / SSP_NAME, dest / road_name, dest / suspension_name, road))
