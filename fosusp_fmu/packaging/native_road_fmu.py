@@ -163,9 +163,9 @@ def compile_road_library(output: Path, platform: str, generated: Path, guid: str
                            defines={"ROAD_GUID": f'"{guid}"', **(defines or {})})
 
 
-def build_native_road_fmu(dest: Path = DIST, profile: Optional[Path] = None) -> Path:
-    """Build ``ISO8608RoadNative.fmu`` into ``dest`` (packing the measured ``profile`` CSV, if given), validate it
-    with fmpy and return its path.
+def build_native_road_fmu(dest: Path = DIST, profile: Optional[Path] = None, platforms=NATIVE_PLATFORMS) -> Path:
+    """Build ``ISO8608RoadNative.fmu`` into ``dest`` (packing the measured ``profile`` CSV, if given) with binaries
+    for ``platforms`` (default: all of the native suspension FMU's), validate it with fmpy and return its path.
 
     Raises ValueError for a profile that is not a valid ``distance,elevation`` CSV, RuntimeError with the
     compiler's message or the validator's problems.
@@ -182,7 +182,7 @@ def build_native_road_fmu(dest: Path = DIST, profile: Optional[Path] = None) -> 
     with tempfile.TemporaryDirectory(dir=dest, prefix=".native-road-build-") as scratch:
         scratch = Path(scratch)
         binaries = []
-        for folder in NATIVE_PLATFORMS:
+        for folder in platforms:
             library = scratch / "binaries" / folder / (NATIVE_ROAD_NAME + PLATFORMS[folder].suffix)
             library.parent.mkdir(parents=True)
             binaries.append(compile_road_library(library, folder, scratch / "generated", guid))
@@ -200,7 +200,8 @@ def build_native_road_fmu(dest: Path = DIST, profile: Optional[Path] = None) -> 
             raise RuntimeError(f"fmpy validation of the native road FMU reported {len(problems)} problem(s):\n"
                                + "\n".join(problems))
         os.replace(built, target)
-    write_stamp(target, digest)
+    if tuple(platforms) == NATIVE_PLATFORMS:
+        write_stamp(target, digest)
     return target
 
 
