@@ -46,6 +46,9 @@ from fosusp_fmu.fmi.session import FmuSession
 from fosusp_fmu.packaging.systems import ROAD as ROAD_SIMULATOR
 from fosusp_fmu.packaging.systems import SSP_NAME, build_system, write_osp_structure, write_ssp
 from fosusp_fmu.packaging.road_fmu import ROAD_FMU_NAME, ensure_road_fmu
+from fosusp_fmu.packaging.native_fmu import ensure_native_fmu
+from fosusp_fmu.packaging.native_road_fmu import ensure_native_road_fmu
+from fosusp_fmu.packaging.systems import PACKAGINGS
 from fosusp_fmu.roads import RandomRoad, RoadSamples
 from fosusp_fmu.suspension import Suspension
 
@@ -59,14 +62,20 @@ INTEGERS = ("inertance_state",)
 RTOL = 1e-9
 
 
-@pytest.fixture(scope="module")
-def system_dir(tmp_path_factory) -> Path:
-    """Both FMUs (private copies of the up-to-date ones) with the two system files of ROAD and SUSPENSION."""
-    folder = tmp_path_factory.mktemp("system")
-    shutil.copy2(ensure_fmu(), folder / FMU_NAME)
-    shutil.copy2(ensure_road_fmu(), folder / ROAD_FMU_NAME)
-    write_osp_structure(folder, ROAD, SUSPENSION.as_dict())
-    write_ssp(folder / SSP_NAME, folder / ROAD_FMU_NAME, folder / FMU_NAME, ROAD, SUSPENSION.as_dict())
+ENSURE = {"native": (ensure_native_road_fmu, ensure_native_fmu), "pythonfmu": (ensure_road_fmu, ensure_fmu)}
+
+
+@pytest.fixture(scope="module", params=sorted(PACKAGINGS))
+def system_dir(request, tmp_path_factory) -> Path:
+    """Both FMUs of a packaging (native: no Python inside; pythonfmu), private copies of the up-to-date ones,
+    with the two system files of ROAD and SUSPENSION."""
+    folder = tmp_path_factory.mktemp(f"system_{request.param}")
+    road_name, suspension_name = PACKAGINGS[request.param]
+    for ensure, name in zip(ENSURE[request.param], (road_name, suspension_name)):
+        shutil.copy2(ensure(), folder / name)
+    write_osp_structure(folder, ROAD, SUSPENSION.as_dict(), packaging=request.param)
+    write_ssp(folder / SSP_NAME, folder / road_name, folder / suspension_name, ROAD, SUSPENSION.as_dict())
+    (folder / "suspension.name").write_text(suspension_name)
     return folder
 
 
@@ -81,7 +90,7 @@ def harness(system_dir, road_samples):
     """(harness run, harness run with libcosim's input timing) of the suspension FMU in system_dir."""
     held = road_samples.midpoint
     master_timing = RoadSamples(road_samples.time, np.concatenate([held[:1], held]), held)
-    with FmuSession(system_dir / FMU_NAME) as session:
+    with FmuSession(system_dir / (system_dir / "suspension.name").read_text()) as session:
         outputs = STATES + DIRECT + INTEGERS
         return (session.run(SUSPENSION, road_samples, outputs=outputs).outputs,
                 session.run(SUSPENSION, master_timing, outputs=outputs).outputs)
@@ -135,7 +144,7 @@ def test_libcosim_runs_the_system_and_gives_the_harness_result(description, syst
 def test_the_build_writes_both_system_files_for_the_default_road(tmp_path):
     shutil.copy2(ensure_fmu(), tmp_path / FMU_NAME)
     shutil.copy2(ensure_road_fmu(), tmp_path / ROAD_FMU_NAME)
-    osp, ssp = build_system(tmp_path)
+    osp, ssp = build_system(tmp_path, packaging="pythonfmu")
     assert osp.read_text().count("<Simulator ") == 2
     with zipfile.ZipFile(ssp) as archive:
         assert sorted(archive.namelist()) == sorted(["SystemStructure.ssd", f"resources/{FMU_NAME}",
@@ -147,11 +156,13 @@ def test_system_files_refuse_what_the_fmus_do_not_have(tmp_path):
     shutil.copy2(ensure_fmu(), tmp_path / FMU_NAME)
     shutil.copy2(ensure_road_fmu(), tmp_path / ROAD_FMU_NAME)
     with pytest.raises(ValueError, match=r"ISO8608Road.fmu has no parameter or input \['roughness'\]; allowed: "):
-        write_osp_structure(tmp_path, {"roughness": 1.0})
+        write_osp_structure(tmp_path, {"roughness": 1.0}, packaging="pythonfmu")
     with pytest.raises(ValueError, match=r"SAFOIBSuspension.fmu has no parameter or input \['x9'\]"):
         write_ssp(tmp_path / "s.ssp", tmp_path / ROAD_FMU_NAME, tmp_path / FMU_NAME, None, {"x9": 1.0})
     with pytest.raises(ValueError, match="step = 1e-10 s is not a whole number of nanoseconds"):
-        write_osp_structure(tmp_path, {"step": 1e-10})
+        write_osp_structure(tmp_path, {"step": 1e-10}, packaging="pythonfmu")
     (tmp_path / FMU_NAME).unlink()
     with pytest.raises(RuntimeError, match=f"lacks {FMU_NAME}; build the FMUs first"):
-        build_system(tmp_path)
+        build_system(tmp_path, packaging="pythonfmu")
+    with pytest.raises(ValueError, match="packaging = 'fortran' is not allowed; allowed: 'native', 'pythonfmu'"):
+        build_system(tmp_path, packaging="fortran")
