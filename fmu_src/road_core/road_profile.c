@@ -1,9 +1,10 @@
 /*
  * A measured road profile (see road_profile.h): reading its CSV with the rules of
- * fosusp_fmu/roads/road_profile.py's read_profile_csv (numbers read with strtod, the correctly rounded
- * conversion Python's float() makes too; fields are not quoted) and sampling it as profile_elevation does.
+ * fosusp_fmu/roads/road_profile.py's read_profile_csv (numbers in plain ASCII decimal notation read with
+ * strtod, the correctly rounded conversion Python's float() makes too; fields are not quoted) and sampling it as profile_elevation does.
  */
 #include <ctype.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,10 +14,41 @@
 
 static const char *ALLOWED = "each line must be 'distance,elevation' with two finite numbers in metres";
 
-/* The number in [begin, end) (surrounding blanks allowed), or 0 when it is not one number. */
+/* 1 when text is in plain ASCII decimal notation, [+-]digits[.digits][e[+-]digits] (or .digits), as the
+ * harness's number parser takes it (no hexadecimal, inf, nan or digit separators); *nonzero_digit says whether
+ * its mantissa has a digit other than 0. */
+static int plain_decimal(const char *text, int *nonzero_digit)
+{
+    const char *c = text;
+    int digits = 0;
+    *nonzero_digit = 0;
+    if (*c == '+' || *c == '-')
+        c++;
+    for (; isdigit((unsigned char)*c); c++, digits++)
+        *nonzero_digit |= *c != '0';
+    if (*c == '.')
+        for (c++; isdigit((unsigned char)*c); c++, digits++)
+            *nonzero_digit |= *c != '0';
+    if (digits == 0)
+        return 0;
+    if (*c == 'e' || *c == 'E') {
+        c++;
+        if (*c == '+' || *c == '-')
+            c++;
+        if (!isdigit((unsigned char)*c))
+            return 0;
+        while (isdigit((unsigned char)*c))
+            c++;
+    }
+    return *c == '\0';
+}
+
+/* The number in [begin, end) (surrounding blanks allowed), or 0 when it is not one number in plain decimal
+ * notation whose value is 0 or a normal double (the harness refuses overflow and underflow alike). */
 static int parse_number(const char *begin, const char *end, double *value)
 {
-    char text[128], *stop;
+    char text[128];
+    int nonzero;
     while (begin < end && isspace((unsigned char)*begin))
         begin++;
     while (end > begin && isspace((unsigned char)end[-1]))
@@ -25,8 +57,10 @@ static int parse_number(const char *begin, const char *end, double *value)
         return 0;
     memcpy(text, begin, (size_t)(end - begin));
     text[end - begin] = '\0';
-    *value = strtod(text, &stop);
-    return *stop == '\0';
+    if (!plain_decimal(text, &nonzero))
+        return 0;
+    *value = strtod(text, NULL);
+    return !(fabs(*value) > DBL_MAX) && !(fabs(*value) < DBL_MIN && (*value != 0.0 || nonzero));
 }
 
 /* One line (without its end-of-line characters): 1 a point, 0 blank or header, -1 refused.  The checks
