@@ -152,7 +152,10 @@ def test_profile_is_the_measured_road_bit_for_bit(core, profile_csv):
     ("0,0\n1,a\n", "line 2: non-numeric value in '1,a'; each line must be 'distance,elevation' with two finite "
                    "numbers in metres (only line 1 may be a header)"),
     ("0,0\n1,2,3\n", "line 2: 3 field(s) in '1,2,3'"),
-    ("0,0\n1,inf\n", "line 2: non-finite value in '1,inf'"),
+    ("0,0\n1,inf\n", "line 2: non-numeric value in '1,inf'"),        # plain decimal notation only, as the
+    ("0,0\n1,0x10\n", "line 2: non-numeric value in '1,0x10'"),      # harness reads profiles
+    ("0,0\n1,1_0\n", "line 2: non-numeric value in '1,1_0'"),
+    ("0,0\n1,1e400\n", "line 2: non-numeric value in '1,1e400'"),
     ("d,z\n0,0\n", "1 data point(s); a profile needs at least 2 lines of 'distance,elevation'"),
 ])
 def test_profile_reader_refuses_what_the_harness_refuses(core, tmp_path, text, message):
