@@ -1,9 +1,11 @@
-"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu and dist/ISO8608Road.fmu, validated with fmpy.
+"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu and dist/ISO8608Road.fmu, validated with fmpy,
+and the harness's compiled stepping loop.
 
 Usage (in the installed environment):  python build_scripts/build_fmu.py [--dest DIR]
 SAFOIBSuspension.fmu is the pythonfmu FMU, SAFOIBSuspensionNative.fmu the same model core in C with no
 Python inside (binaries for Linux, Windows and macOS built by zig cc).  After the FMUs, the system of the road driving the suspension is written beside them:
 OspSystemStructure.xml (Open Simulation Platform) and SuspensionOnISO8608Road.ssp (SSP 1.0).
+The harness's stepping loop (fosusp_fmu/fmi/stepping_loop.c) is compiled for this platform beside its source.
 Exit status 1 when a build fails or fmpy's validator reports any problem.
 """
 from __future__ import annotations
@@ -14,6 +16,7 @@ from pathlib import Path
 
 from fosusp_fmu.packaging.pythonfmu_fmu import DIST, build_fmu
 from fosusp_fmu.packaging.native_fmu import build_native_fmu
+from fosusp_fmu.packaging.stepping_loop import build_stepping_loop
 
 from build_road_fmu import build_road_and_system
 
@@ -24,11 +27,13 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         paths = [build_fmu(args.dest), build_native_fmu(args.dest)]
+        loop = build_stepping_loop()
     except RuntimeError as exc:
         print(exc, file=sys.stderr)
         return 1
     for path in paths:
         print(f"built and validated {path} (fmpy validator: no problems)")
+    print(f"built the harness's stepping loop {loop}")
     return build_road_and_system(args.dest)
 
 

@@ -1,5 +1,5 @@
 """``fosusp build``: the suspension FMUs (pythonfmu and native C), the road FMU and their OSP/SSP system,
-built from ``fmu_src/`` and validated with fmpy."""
+built from ``fmu_src/`` and validated with fmpy, and the harness's compiled stepping loop."""
 from __future__ import annotations
 
 import argparse
@@ -23,6 +23,7 @@ def run(args) -> int:
     from ..packaging.systems import build_system
     from ..packaging.native_fmu import build_native_fmu
     from ..packaging.road_fmu import build_road_fmu
+    from ..packaging.stepping_loop import build_stepping_loop
 
     writable("--dest", args.dest)
     if not args.json:
@@ -31,7 +32,9 @@ def run(args) -> int:
     native = build_native_fmu(args.dest)
     road = build_road_fmu(args.dest)
     osp, ssp = build_system(args.dest)
+    loop = build_stepping_loop()
     return finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "road_fmu": str(road),
-                         "osp_system": str(osp), "ssp": str(ssp), "validation_problems": 0},
+                         "osp_system": str(osp), "ssp": str(ssp), "stepping_loop": str(loop),
+                         "validation_problems": 0},
                   f"built and validated {path}, {native} and {road} (fmpy validator: no problems); "
-                  f"wrote {osp} and {ssp}")
+                  f"wrote {osp} and {ssp}; built the harness's stepping loop {loop}")

@@ -14,13 +14,14 @@ from .interrupts import GUARD
 class InterruptibleSession(FmuSession):
     """An :class:`~fosusp_fmu.fmi.session.FmuSession` whose runs stop between two steps on Ctrl-C.
 
-    Between two FMI calls, every :data:`~fosusp_fmu.fmi.session.REPORT_EVERY` steps and after the last, the
+    Between two FMI calls, every :attr:`~fosusp_fmu.fmi.session.FmuSession.report_every` steps and after the last, the
     run calls ``on_step(t)`` with the simulated time (for progress bars) and checks the guard, so a
     deferred interrupt is raised there, with the instance intact (it is then terminated and freed).
     """
 
-    def __init__(self, fmu_path: Optional[Path] = None, on_step: Optional[Callable[[float], None]] = None):
-        super().__init__(fmu_path)
+    def __init__(self, fmu_path: Optional[Path] = None, on_step: Optional[Callable[[float], None]] = None,
+                 stepping: str = "auto"):
+        super().__init__(fmu_path, stepping)
         GUARD.watch(self.fmu_path)
         self.on_step = on_step
 

@@ -9,6 +9,9 @@ At every communication point ``t_k`` the session sets ``x0 = road(t_k)`` and rea
 ``wheel_dynamic_load`` uses the road there), then sets the value to hold over ``[t_k, t_k + h]`` and
 steps.  Holding the road at the step midpoint keeps the input error second order in ``h``; holding
 ``road(t_k)`` instead lags the road by half a step.  ``Road.sample_steps`` (:mod:`fosusp_fmu.roads`) gives both.
+
+The stepping itself (those calls, for a block of steps) runs in C where the harness's compiled loop is
+built, in Python elsewhere, with the same bits (:mod:`fosusp_fmu.fmi.stepping`).
 """
 from __future__ import annotations
 
@@ -30,6 +33,8 @@ from fmpy.logging import addLoggerProxy
 from .fmu_choice import process_fmu
 from .unpack import unpack
 from .pythonfmu_exit import finalize_at_exit
+from .stepping import (AT_POINT, COMPILED_REPORT_EVERY, REPORT_EVERY, STEPPINGS, CompiledStepper, Failure,
+                       PythonStepper, RunBuffers, load_compiled_loop)
 from ..roads import RoadSamples
 from ..suspension import Suspension
 
@@ -39,10 +44,6 @@ OUTPUT_NAMES = (
     "relative_velocity", "relative_acceleration", "inerter_force", "inertance", "inertance_command",
 )
 INTEGER_OUTPUT_NAMES = ("inertance_state", "valve_sliding", "switch_count")
-
-
-#: a run calls :meth:`FmuSession.after_steps` every this many communication steps (and after the last)
-REPORT_EVERY = 16
 
 
 class FmuError(RuntimeError):
@@ -102,9 +103,19 @@ class FmuSession:
     Messages the FMU logs for this session's instances are collected in :attr:`log` (cleared at every
     instantiation) and quoted in the :class:`FmuError` raised when a call fails.  Instance names are
     unique in the process, so several sessions keep their messages apart.
+
+    ``stepping`` chooses the loop of :meth:`run` (:mod:`fosusp_fmu.fmi.stepping`): ``"auto"`` (default)
+    the compiled loop where ``fosusp build`` built it, else the Python loop; ``"compiled"`` the compiled
+    loop or a RuntimeError saying how to build it; ``"python"`` the Python loop.  Both give the same bits.
     """
 
-    def __init__(self, fmu_path: Optional[Path] = None):
+    def __init__(self, fmu_path: Optional[Path] = None, stepping: str = "auto"):
+        if stepping not in STEPPINGS:
+            raise ValueError(f"stepping = {stepping!r} is not allowed; allowed: {', '.join(map(repr, STEPPINGS))}")
+        self.compiled_loop = load_compiled_loop() if stepping != "python" else None
+        if stepping == "compiled" and self.compiled_loop is None:
+            raise RuntimeError("stepping = 'compiled' needs the harness's compiled stepping loop, which is missing "
+                               "or was built from other sources: run `fosusp build` (or build_scripts/build_fmu.py)")
         self.fmu_path = Path(fmu_path) if fmu_path is not None else process_fmu()
         self.model_description = read_model_description(str(self.fmu_path))
         self.unzip_dir = unpack(self.fmu_path)
@@ -189,9 +200,27 @@ class FmuSession:
                 fmu.setReal([self.vr[name]], [float(value)])
 
     # --- runs --------------------------------------------------------------------------------------
+    @property
+    def report_every(self) -> int:
+        """Steps between two calls of :meth:`after_steps`: :data:`COMPILED_REPORT_EVERY` with the compiled
+        loop, :data:`REPORT_EVERY` with the Python loop."""
+        return COMPILED_REPORT_EVERY if self.compiled_loop is not None else REPORT_EVERY
+
     def after_steps(self, time: float) -> None:
-        """Called by :meth:`run` between two FMI calls every :data:`REPORT_EVERY` steps and after the last,
+        """Called by :meth:`run` between two FMI calls every :attr:`report_every` steps and after the last,
         with the simulated time reached; sessions that show progress or stop on request override it."""
+
+    def _stepper(self, fmu: FMU2Slave, buffers: RunBuffers):
+        """The loop that runs ``fmu`` over ``buffers``: the compiled one if loaded, else the Python one."""
+        if self.compiled_loop is not None:
+            return CompiledStepper(self.compiled_loop, fmu.dll, fmu.component, buffers)
+        return PythonStepper(undeclared_functions(fmu, "fmi2SetReal", "fmi2GetReal", "fmi2GetInteger", "fmi2DoStep"),
+                             fmu.component, buffers)
+
+    def _failure_text(self, failure: Failure, step: float) -> str:
+        """The error message of a failed group of calls, with what the FMU logged."""
+        what = "setting x0 or reading the outputs" if failure.group == AT_POINT else "doStep"
+        return f"{what} at t = {failure.point * step} s failed: {self._message(f'status {failure.status}')}"
 
     def run(self, suspension: Suspension, road: RoadSamples, numerics: Optional[Mapping[str, float]] = None,
             outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES) -> Result:
@@ -210,57 +239,23 @@ class FmuSession:
         outputs = tuple(outputs)
         reals = [o for o in outputs if self.types[o] == "Real"]
         ints = [o for o in outputs if self.types[o] == "Integer"]
+        buffers = RunBuffers(x0_points, x0_held, self.vr["x0"], [self.vr[o] for o in reals],
+                             [self.vr[o] for o in ints], step)
         fmu = self.instantiate({**suspension.as_dict(), **dict(numerics or {})})
         try:
-            x0_vr = (ctypes.c_uint * 1)(self.vr["x0"])
-            x0_value = (ctypes.c_double * 1)()
-            real_vrs = (ctypes.c_uint * len(reals))(*[self.vr[o] for o in reals])
-            int_vrs = (ctypes.c_uint * len(ints))(*[self.vr[o] for o in ints])
-            # the FMU writes each point's outputs straight into its row of these buffers
-            real_buf = (ctypes.c_double * ((n + 1) * len(reals)))()
-            int_buf = (ctypes.c_int * ((n + 1) * len(ints)))()
-            real_row, int_row = ctypes.sizeof(ctypes.c_double) * len(reals), ctypes.sizeof(ctypes.c_int) * len(ints)
-            # first elements as scalars: byref(first, offset) is a pointer of the type the functions take
-            real_first = ctypes.c_double.from_buffer(real_buf) if reals else ctypes.c_double()
-            int_first = ctypes.c_int.from_buffer(int_buf) if ints else ctypes.c_int()
-            byref = ctypes.byref
-            # The FMI functions of the library fmpy loaded, called without fmpy's per-call wrapper and
-            # without declared argument types (converting declared arguments cost about 0.25 us each,
-            # measured: a third of this loop's own time): every argument is a ready ctypes object of the
-            # FMI type (pointer-sized component, size_t counts, doubles) or a small Python int (an
-            # fmi2Boolean).  The loop checks the status codes itself (fmi2OK = 0, fmi2Warning = 1).
-            set_real, get_real, get_int, do_step = undeclared_functions(
-                fmu, "fmi2SetReal", "fmi2GetReal", "fmi2GetInteger", "fmi2DoStep")
-            component = ctypes.c_void_p(fmu.component)
-            one = ctypes.c_size_t(1)
-            now, step_size = ctypes.c_double(0.0), ctypes.c_double(step)
-            n_reals, n_ints = ctypes.c_size_t(len(reals)), ctypes.c_size_t(len(ints))
-            points, held = x0_points.tolist(), x0_held.tolist()
-            # blocks of REPORT_EVERY steps, so that the inner loop tests nothing but the status codes
-            for block in range(0, n + 1, REPORT_EVERY):
-                for k in range(block, min(block + REPORT_EVERY, n + 1)):
-                    x0_value[0] = points[k]
-                    status = (set_real(component, x0_vr, one, x0_value)
-                              | get_real(component, real_vrs, n_reals, byref(real_first, k * real_row)))
-                    if ints:
-                        status |= get_int(component, int_vrs, n_ints, byref(int_first, k * int_row))
-                    if status > 1:
-                        raise FmuError(f"setting x0 or reading the outputs at t = {k * step} s failed: "
-                                       f"{self._message(f'status {status}')}")
-                    if k == n:
-                        break
-                    x0_value[0] = held[k]
-                    now.value = k * step
-                    status = set_real(component, x0_vr, one, x0_value) | do_step(component, now, step_size, 1)
-                    if status > 1:
-                        raise FmuError(f"doStep at t = {k * step} s failed: {self._message(f'status {status}')}")
-                if block < n:   # (the block [n, n] holds the last point alone: no step taken)
-                    self.after_steps(min(block + REPORT_EVERY, n) * step)
+            stepper = self._stepper(fmu, buffers)
+            block = stepper.report_every
+            try:
+                for begin in range(0, n + 1, block):
+                    stepper.advance(begin, min(begin + block, n + 1))
+                    if begin < n:   # (the block [n, n] holds the last point alone: no step taken)
+                        self.after_steps(min(begin + block, n) * step)
+            except Failure as failure:
+                raise FmuError(self._failure_text(failure, step)) from None
         finally:
             fmu.terminate()
             self.free(fmu)
-        real_data = np.ctypeslib.as_array(real_buf).reshape(n + 1, len(reals)).copy()
-        int_data = np.ctypeslib.as_array(int_buf).reshape(n + 1, len(ints)).astype(np.int64)
+        real_data, int_data = buffers.real_rows(), buffers.int_rows()
         data = {o: real_data[:, i] for i, o in enumerate(reals)}
         data.update({o: int_data[:, i] for i, o in enumerate(ints)})
         return Result(np.asarray(road.time, dtype=float), data, suspension, step, dict(numerics or {}), road)
