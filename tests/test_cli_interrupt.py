@@ -209,7 +209,7 @@ def test_the_guard_defers_inside_fmi_calls_and_fmu_modules_and_raises_elsewhere(
 
 
 def test_the_interruptible_session_reports_progress_and_stops_between_two_steps(fmu_path):
-    """The run's hook (progress, interrupt check) runs between two FMI calls every REPORT_EVERY steps and
+    """The Python loop's hook (progress, interrupt check) runs between two FMI calls every REPORT_EVERY steps and
     after the last; a pending interrupt stops the run at the next such point, with the instance freed."""
     from fosusp_fmu.fmu_runner import REPORT_EVERY
     from fosusp_fmu.interruptible_session import InterruptibleSession
@@ -220,7 +220,7 @@ def test_the_interruptible_session_reports_progress_and_stops_between_two_steps(
     samples = HarmonicRoad(0.01, 1.5).sample_steps(1e-3, 0.2)
     expected = list(samples.time[REPORT_EVERY::REPORT_EVERY]) + [samples.time[-1]]
     seen = []
-    with InterruptibleSession(fmu_path, on_step=seen.append) as session:
+    with InterruptibleSession(fmu_path, on_step=seen.append, stepping="python") as session:
         result = session.run(Suspension(), samples)
         assert seen == pytest.approx(expected, abs=1e-12) and len(result.time) == 201
 

@@ -3,6 +3,7 @@ progress and Ctrl-C points (at its own interval), on both FMUs; the Python loop 
 or stale."""
 from __future__ import annotations
 
+import re
 import shutil
 
 import numpy as np
@@ -60,7 +61,7 @@ def _failing_road(where: str) -> RoadSamples:
     if where == "point":
         value[1234] = np.nan        # refused by fmi2SetReal at t = 1.234 s
     else:
-        midpoint[1234] = 5.0        # a 5 m road step: the step from t = 1.234 s is refused
+        midpoint[1234] = 5e3        # beyond |x0| <= 1e3 m: the step from t = 1.234 s is discarded
     return RoadSamples(road.time, value, midpoint)
 
 
@@ -71,7 +72,7 @@ def test_a_refused_call_raises_the_same_error_from_both_loops(sessions, where):
     for session in sessions:
         with pytest.raises(FmuError) as caught:
             session.run(Suspension(), _failing_road(where))
-        messages.append(str(caught.value))
+        messages.append(re.sub(r"\[fosusp\d+\]", "[instance]", str(caught.value)))   # instance names differ
     assert messages[0] == messages[1]
     assert messages[0].startswith("setting x0 or reading the outputs at t = 1.234 s failed: status"
                                   if where == "point" else "doStep at t = 1.234 s failed: status"), messages[0]

@@ -46,6 +46,11 @@ OUTPUT_NAMES = (
 INTEGER_OUTPUT_NAMES = ("inertance_state", "valve_sliding", "switch_count")
 
 
+#: fmi2Fatal; in the OR of the statuses of a group of calls its bit is set only by a fatal one (the loop's
+#: calls never return fmi2Pending, 5: doStep is synchronous)
+FMI2_FATAL = 4
+
+
 class FmuError(RuntimeError):
     """The FMU refused a call; the message carries what the FMU logged."""
 
@@ -242,6 +247,7 @@ class FmuSession:
         buffers = RunBuffers(x0_points, x0_held, self.vr["x0"], [self.vr[o] for o in reals],
                              [self.vr[o] for o in ints], step)
         fmu = self.instantiate({**suspension.as_dict(), **dict(numerics or {})})
+        fatal = False
         try:
             stepper = self._stepper(fmu, buffers)
             block = stepper.report_every
@@ -251,10 +257,14 @@ class FmuSession:
                     if begin < n:   # (the block [n, n] holds the last point alone: no step taken)
                         self.after_steps(min(begin + block, n) * step)
             except Failure as failure:
+                fatal = bool(failure.status & FMI2_FATAL)
                 raise FmuError(self._failure_text(failure, step)) from None
         finally:
-            fmu.terminate()
-            self.free(fmu)
+            # after fmi2Fatal FMI forbids any further call on the instance (pythonfmu refuses a non-finite
+            # input that way, and freeing such an instance corrupts the interpreter): it is abandoned
+            if not fatal:
+                fmu.terminate()
+                self.free(fmu)
         real_data, int_data = buffers.real_rows(), buffers.int_rows()
         data = {o: real_data[:, i] for i, o in enumerate(reals)}
         data.update({o: int_data[:, i] for i, o in enumerate(ints)})
