@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy import stats
 from scipy.signal import lfilter
 
 from fosusp_fmu.analytical import lyapunov_rms, random_rms
@@ -107,3 +108,76 @@ def test_bad_arguments_are_refused_with_what_is_allowed():
         control_variate_mean_square(y, [y], [-1.0])
     with pytest.raises(ValueError, match="need one 1-D target, q >= 1 controls of the same length"):
         control_variate_mean_square(y, [y[:50]], [1.0])
+
+
+SEEDS = 100
+RECORD, TRANSIENT, STEP = 35.0, 5.0, 1e-3
+
+
+@pytest.fixture(scope="module")
+def native_session():
+    with FmuSession(ensure_native_fmu()) as session:
+        yield session
+
+
+def test_on_the_fmu_the_traditional_rms_from_short_records_with_the_p_foib_as_control(native_session):
+    """The traditional suspension's mean squares (exact: Lyapunov equation) from 100 records of 35 s of class-C
+    road (5 s transient, 20 batches of 1.5 s) at 1 ms, with the default P-FOIB (exact: frequency-domain
+    integral) as the control.
+
+    Tolerances, per index: coverage of the 95 % intervals at least 0.885 (3 binomial standard errors below
+    0.95 at 100 seeds); the intervals' standard error (half-width / t quantile, mean over seeds) within 25 %
+    of the estimates' spread over the seeds (the spread of 100 values is itself known to about 7 %); the
+    mean estimate within 4 standard errors of its mean plus 0.3 % of the exact value (the time
+    discretisation: the FMU's mean squares at 1 ms differ from the continuous-time values by that much at
+    most, the same allowance as the plain RMS test of test_harness); and the controlled estimates' spread at
+    least 3 times smaller than the plain mean squares' (measured: 6x for BA, 18x for SDD, 3.7x for WDL).
+    """
+    target, control = Suspension().traditional(), Suspension().passive()
+    road0 = RandomRoad("C", speed=20.0, seed=0)
+    exact = {name: v ** 2 for name, v in lyapunov_rms(target, road0).as_dict().items()}
+    control_exact = {name: v ** 2 for name, v in random_rms(control, road0).as_dict().items()}
+    rows = {name: [] for name in INDICES}
+    for seed in range(SEEDS):
+        road = RandomRoad("C", speed=20.0, seed=1000 + seed)
+        record = road.sample_steps(STEP, RECORD)
+        runs = [native_session.run(s, record, outputs=INDICES) for s in (target, control)]
+        for name in INDICES:
+            rows[name].append(controlled_index(runs[0], runs[1:], road, name, TRANSIENT,
+                                               exact={0: control_exact[name]}))
+    for name, estimates in rows.items():
+        e = exact[name]
+        values = np.array([r.mean_square for r in estimates]) / e
+        plain = np.array([r.plain_mean_square for r in estimates]) / e
+        quantile = float(stats.t.ppf(0.975, estimates[0].dof))
+        standard_error = np.mean([r.half_width for r in estimates]) / quantile / e
+        coverage = np.mean([abs(r.mean_square - e) <= r.half_width for r in estimates])
+        spread = values.std(ddof=1)
+        assert coverage >= 0.885, f"{name}: coverage {coverage:.3f}"
+        assert 0.75 < standard_error / spread < 1.25, f"{name}: stated {standard_error:.4f}, spread {spread:.4f}"
+        assert abs(values.mean() - 1.0) < 4.0 * spread / math.sqrt(SEEDS) + 3e-3, \
+            f"{name}: mean estimate {values.mean() - 1.0:+.4f} relative, spread {spread:.4f}"
+        assert plain.std(ddof=1) > 3.0 * spread, f"{name}: plain spread {plain.std(ddof=1):.4f}, controlled {spread:.4f}"
+
+
+def test_the_study_runs_target_and_controls_on_one_record_and_refuses_a_switching_control(native_session):
+    """controlled_random_rms on the paper's design with both controls: every index's interval contains its
+    plain estimate's neighbourhood (the two intervals overlap) and is narrower; a switching control is refused."""
+    paper = Suspension(c=1408.8, lambda_max=0.0407, lambda_min=0.0123, mu=1.79)
+    road = RandomRoad("C", speed=20.0, seed=5)
+    estimates = controlled_random_rms(native_session, paper, road, STEP, RECORD, TRANSIENT,
+                                      controls=("passive", "traditional"))
+    assert set(estimates) == set(INDICES)
+    for name, e in estimates.items():
+        assert e.dof == 20 - 1 - 2 and len(e.beta) == 2
+        assert abs(e.mean_square - e.plain_mean_square) < e.half_width + e.plain_half_width, name
+        assert e.half_width < e.plain_half_width, name
+    record = road.sample_steps(STEP, 10.0)
+    runs = [native_session.run(s, record, outputs=INDICES) for s in (paper, paper)]
+    with pytest.raises(ValueError, match="control 0 is a switching suspension"):
+        controlled_index(runs[0], runs[1:], road, "body_acceleration", 1.0)
+    other = native_session.run(paper.passive(), RandomRoad("C", seed=6).sample_steps(STEP, 10.0), outputs=INDICES)
+    with pytest.raises(ValueError, match="control 0 ran on another road record"):
+        controlled_index(runs[0], [other], road, "body_acceleration", 1.0)
+    with pytest.raises(ValueError, match=r"controls = \['active'\] is not allowed"):
+        controlled_random_rms(native_session, paper, road, STEP, RECORD, TRANSIENT, controls=("active",))

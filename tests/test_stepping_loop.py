@@ -67,16 +67,21 @@ def _failing_road(where: str) -> RoadSamples:
 
 @pytest.mark.parametrize("where", ["point", "step"])
 def test_a_refused_call_raises_the_same_error_from_both_loops(sessions, where):
-    """The failed group of calls, its time, its status and the FMU's logged message: the same text."""
+    """The failed group of calls, its time, its status and the FMU's logged message: the same text.  The
+    instance is then freed without fmi2Terminate (fmi2Error allows nothing else) or abandoned (fmi2Fatal,
+    pythonfmu's refusal of a non-finite input, allows nothing at all), and the session goes on."""
     messages = []
     for session in sessions:
         with pytest.raises(FmuError) as caught:
             session.run(Suspension(), _failing_road(where))
-        messages.append(re.sub(r"\[fosusp\d+\]", "[instance]", str(caught.value)))   # instance names differ
+        # the instance names and unpack folders differ
+        messages.append(re.sub(r"\[fosusp\d+\]|resources [^)]*", "#", str(caught.value)))
     assert messages[0] == messages[1]
     assert messages[0].startswith("setting x0 or reading the outputs at t = 1.234 s failed: status"
                                   if where == "point" else "doStep at t = 1.234 s failed: status"), messages[0]
     assert "FMU said: no message logged" not in messages[0]
+    for session in sessions:   # the refused instance was freed (or, after fmi2Fatal, abandoned): runs go on
+        assert len(session.run(Suspension(), RandomRoad("C", seed=1).sample_steps(1e-3, 0.5)).time) == 501
 
 
 def test_progress_comes_every_block_and_at_the_end_with_the_compiled_loop(sessions):

@@ -1,6 +1,8 @@
 """Running the FMU through FMI: the only way the harness reaches the model.
 
 * :mod:`.session`: :class:`~.session.FmuSession` (an extracted FMU, many runs) and its :class:`~.session.Result`;
+* :mod:`.stepping`: the stepping over a road record, in C (``stepping_loop.c``, compiled by ``fosusp build``)
+  or, where that library is missing, in Python, with the same bits;
 * :mod:`.interruptible` and :mod:`.interrupts`: runs that stop cleanly between two steps on Ctrl-C and
   report their progress;
 * :mod:`.fmu_choice`: which FMU the harness runs (native by default, ``FOSUSP_FMU`` to choose);

@@ -46,9 +46,10 @@ OUTPUT_NAMES = (
 INTEGER_OUTPUT_NAMES = ("inertance_state", "valve_sliding", "switch_count")
 
 
-#: fmi2Fatal; in the OR of the statuses of a group of calls its bit is set only by a fatal one (the loop's
-#: calls never return fmi2Pending, 5: doStep is synchronous)
-FMI2_FATAL = 4
+#: fmi2Error and fmi2Fatal.  The loops OR the statuses of a group of calls: the bit of 4 is set only by a
+#: fatal one (the loop's calls never return fmi2Pending, 5: doStep is synchronous), and 3 is an error or a
+#: discard with a warning.
+FMI2_ERROR, FMI2_FATAL = 3, 4
 
 
 class FmuError(RuntimeError):
@@ -247,7 +248,7 @@ class FmuSession:
         buffers = RunBuffers(x0_points, x0_held, self.vr["x0"], [self.vr[o] for o in reals],
                              [self.vr[o] for o in ints], step)
         fmu = self.instantiate({**suspension.as_dict(), **dict(numerics or {})})
-        fatal = False
+        status = 0   # the failed group's status, if any
         try:
             stepper = self._stepper(fmu, buffers)
             block = stepper.report_every
@@ -257,13 +258,16 @@ class FmuSession:
                     if begin < n:   # (the block [n, n] holds the last point alone: no step taken)
                         self.after_steps(min(begin + block, n) * step)
             except Failure as failure:
-                fatal = bool(failure.status & FMI2_FATAL)
+                status = failure.status
                 raise FmuError(self._failure_text(failure, step)) from None
         finally:
-            # after fmi2Fatal FMI forbids any further call on the instance (pythonfmu refuses a non-finite
-            # input that way, and freeing such an instance corrupts the interpreter): it is abandoned
-            if not fatal:
-                fmu.terminate()
+            # After fmi2Fatal FMI allows no further call on the instance (pythonfmu refuses a non-finite input
+            # that way, and freeing such an instance corrupts the interpreter): it is abandoned.  After
+            # fmi2Error only fmi2FreeInstance is allowed (an OR of 3 may also be fmi2Discard | fmi2Warning,
+            # where freeing without terminating is allowed too).
+            if not status & FMI2_FATAL:
+                if status < FMI2_ERROR:
+                    fmu.terminate()
                 self.free(fmu)
         real_data, int_data = buffers.real_rows(), buffers.int_rows()
         data = {o: real_data[:, i] for i, o in enumerate(reals)}

@@ -7,7 +7,9 @@
 * :mod:`fosusp_fmu.indices.comfort`: ISO 2631-1 frequency-weighted body acceleration, VDV and crest factor;
 * :mod:`fosusp_fmu.indices.road_holding`: dynamic load coefficient and tyre lift-off (with their Gaussian exact values);
 * :mod:`fosusp_fmu.indices.valve_duty`: how the inertance valve is used (switching rate, time at each inertance);
-* :mod:`.combined`: every index of one run at once (:func:`run_indices`).
+* :mod:`.combined`: every index of one run at once (:func:`run_indices`);
+* :mod:`fosusp_fmu.indices.control_variate`: a random-road mean square corrected by linear controls of exactly known
+  mean square on the same record, with its confidence interval.
 
 Modules here import the shared vocabulary (:mod:`fosusp_fmu.performance`, :mod:`fosusp_fmu.suspension`),
 the road definitions and the exact values of :mod:`fosusp_fmu.analytical`; never the FMU or a study.
