@@ -147,8 +147,8 @@ def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, tr
     ``transient`` seconds are left out.  Raises ValueError when the runs do not share the time grid and the
     road record, or a control is not linear.
     """
-    series = []
-    for j, run in enumerate((target, *controls)):
+    series = [window(target.time, target[name], transient)[1]]
+    for j, run in enumerate(controls):
         if not np.array_equal(run.time, target.time):
             raise ValueError(f"control {j} has another time grid than the target: the runs must share the record")
         if run.road is not None and target.road is not None and not (
