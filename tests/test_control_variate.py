@@ -52,7 +52,7 @@ def test_on_gaussian_series_the_estimate_is_unbiased_and_its_interval_covers_95_
         x = _ar1(rng, 0.9, (100, n))
         y = a * x + b * _ar1(rng, 0.9, (100, n))
         for i in range(100):
-            r = control_variate_mean_square(y[i], [x[i]], [1.0])
+            r = control_variate_mean_square(y[i], [x[i]], [1.0], batches=20)
             estimates.append(r.mean_square)
             covered += abs(r.mean_square - exact) <= r.half_width
             plain_covered += abs(r.plain_mean_square - exact) <= r.plain_half_width
@@ -68,7 +68,7 @@ def test_on_gaussian_series_the_estimate_is_unbiased_and_its_interval_covers_95_
 def test_two_controls_and_a_useless_control_keep_the_interval_honest():
     """Two controls that each explain half of the target narrow the interval further than one; a control
     independent of the target does not narrow it (beta ~ 0).  400 replications of 20 000 samples (AR(1),
-    phi = 0.8); coverage tolerance as above (3 binomial standard errors).  y = 0.7 x1 + 0.7 x2 + 0.2 z: the
+    phi = 0.8, 20 batches); coverage tolerance as above (3 binomial standard errors).  y = 0.7 x1 + 0.7 x2 + 0.2 z: the
     squares x1^2, x2^2 explain R^2 = 0.23 of y^2 each, 0.46 together (the product x1 x2 stays), so the
     half-width ratio two/one is sqrt(0.54/0.77) = 0.84 (asserted < 0.9)."""
     rng = np.random.default_rng(77)
@@ -80,9 +80,9 @@ def test_two_controls_and_a_useless_control_keep_the_interval_honest():
         x1, x2, z, w = (_ar1(rng, 0.8, (100, n)) for _ in range(4))
         y = 0.7 * x1 + 0.7 * x2 + 0.2 * z
         for i in range(100):
-            two = control_variate_mean_square(y[i], [x1[i], x2[i]], [1.0, 1.0])
-            one = control_variate_mean_square(y[i], [x1[i]], [1.0])
-            useless = control_variate_mean_square(w[i], [z[i]], [1.0])   # E[w^2] = 1, z independent of w
+            two = control_variate_mean_square(y[i], [x1[i], x2[i]], [1.0, 1.0], batches=20)
+            one = control_variate_mean_square(y[i], [x1[i]], [1.0], batches=20)
+            useless = control_variate_mean_square(w[i], [z[i]], [1.0], batches=20)   # E[w^2] = 1, z independent of w
             covered["two"] += abs(two.mean_square - exact) <= two.half_width
             covered["useless"] += abs(useless.mean_square - 1.0) <= useless.half_width
             widths["one"].append(one.half_width)
@@ -111,7 +111,7 @@ def test_bad_arguments_are_refused_with_what_is_allowed():
 
 
 SEEDS = 100
-RECORD, TRANSIENT, STEP = 35.0, 5.0, 1e-3
+RECORD, TRANSIENT, STEP = 65.0, 5.0, 1e-3
 
 
 @pytest.fixture(scope="module")
@@ -121,8 +121,8 @@ def native_session():
 
 
 def test_on_the_fmu_the_traditional_rms_from_short_records_with_the_p_foib_as_control(native_session):
-    """The traditional suspension's mean squares (exact: Lyapunov equation) from 100 records of 35 s of class-C
-    road (5 s transient, 20 batches of 1.5 s) at 1 ms, with the default P-FOIB (exact: frequency-domain
+    """The traditional suspension's mean squares (exact: Lyapunov equation) from 100 records of 65 s of class-C
+    road (5 s transient, 12 batches of 5 s) at 1 ms, with the default P-FOIB (exact: frequency-domain
     integral) as the control.
 
     Tolerances, per index: coverage of the 95 % intervals at least 0.885 (3 binomial standard errors below
@@ -131,7 +131,7 @@ def test_on_the_fmu_the_traditional_rms_from_short_records_with_the_p_foib_as_co
     mean estimate within 4 standard errors of its mean plus 0.3 % of the exact value (the time
     discretisation: the FMU's mean squares at 1 ms differ from the continuous-time values by that much at
     most, the same allowance as the plain RMS test of test_harness); and the controlled estimates' spread at
-    least 3 times smaller than the plain mean squares' (measured: 6x for BA, 18x for SDD, 3.7x for WDL).
+    least 3 times smaller than the plain mean squares' (measured: 5x for BA, 16x for SDD, 3.3x for WDL).
     """
     target, control = Suspension().traditional(), Suspension().passive()
     road0 = RandomRoad("C", speed=20.0, seed=0)
@@ -169,7 +169,7 @@ def test_the_study_runs_target_and_controls_on_one_record_and_refuses_a_switchin
                                       controls=("passive", "traditional"))
     assert set(estimates) == set(INDICES)
     for name, e in estimates.items():
-        assert e.dof == 20 - 1 - 2 and len(e.beta) == 2
+        assert e.batches == 12 and e.dof == 12 - 1 - 2 and len(e.beta) == 2   # 12 batches of 5 s
         assert abs(e.mean_square - e.plain_mean_square) < e.half_width + e.plain_half_width, name
         assert e.half_width < e.plain_half_width, name
     record = road.sample_steps(STEP, 10.0)

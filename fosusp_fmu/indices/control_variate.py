@@ -15,8 +15,9 @@ m_j) are cut into B consecutive batches of equal length; with batch means Ybar_b
     theta = Ybar - beta' (Xbar - m),    beta = S_XX^-1 S_XY  (least squares of Ybar_b on Xbar_b)
 
 is the intercept of the regression of the batch means on the controls' errors.  Batches much longer
-than the correlation time of the squared signals make the batch means nearly independent and, by the
-central limit theorem, nearly jointly normal; for independent jointly normal batch means the estimate is
+than the correlation time of the squared signals (on the ISO 8608 road at 20 m/s: 5 s or more, see
+:data:`MIN_BATCH_SECONDS`) make the batch means nearly independent and, by the central limit theorem,
+nearly jointly normal; for independent jointly normal batch means the estimate is
 unbiased and ``theta +- t(B - 1 - q) S sqrt(1/B + (Xbar - m)' S_XX^-1 (Xbar - m))`` (S^2 the residual
 variance on B - 1 - q degrees of freedom, q controls) is an exact confidence interval: estimating beta on
 the record itself costs the factor (B - 2)/(B - 3) (q = 1) in variance and nothing in bias or coverage.
@@ -26,9 +27,11 @@ against a standard error of order 1/sqrt(record): negligible.
 What it estimates: the target's stationary mean square *as the FMU computes it*, provided the FMU's
 stationary mean square of each control equals the exact m_j.  A time-discretisation (or fractional-memory)
 error delta_j of the control's mean square shifts the estimate by -beta_j delta_j; since the target errs
-in the same direction by a similar amount, the estimate of the exact continuous-time value is usually
-closer than the plain mean square (measured in the tests at 1 ms steps).  The start-up transient must be
-left out (``transient``), as for every random-road index.
+in the same direction by a similar amount, the two largely cancel: estimating the traditional
+suspension's exact (continuous-time) mean squares from records at 1 ms with the P-FOIB as the control,
+the mean over 300 records of 65 s was within 0.05 % of the exact values (BA +0.02 +- 0.04 %, SDD 0.00 +-
+0.03 %, WDL +0.03 +- 0.05 %).  The start-up transient must be left out (``transient``), as for every
+random-road index.
 """
 from __future__ import annotations
 
@@ -43,8 +46,16 @@ from ..analytical import random_rms
 from ..roads import RandomRoad
 from .rms import window
 
-#: default number of batches: with q = 1 control, 17 degrees of freedom (t quantile 2.11 against 1.96)
-BATCHES = 20
+#: default number of batches of :func:`control_variate_mean_square`
+BATCHES = 10
+#: the shortest batch [s] :func:`batches_for` makes: on the ISO 8608 road at 20 m/s (correlation time 0.72 s)
+#: batches of 5 s gave the 95 % intervals their nominal coverage (measured on the three indices of the
+#: traditional suspension with the P-FOIB as control, 300 records of 65 s: 0.960 to 0.967 with 12 batches of
+#: 5 s, 0.947 to 0.960 with 10 of 6 s), shorter ones less (400 records of 35 s: 0.922 to 0.958 with 10
+#: batches of 3 s, 0.905 to 0.938 with 20 of 1.5 s: the batch means of the deflection stay correlated)
+MIN_BATCH_SECONDS = 5.0
+#: the most batches :func:`batches_for` makes (more add little once the t quantile is near the normal one)
+MAX_BATCHES = 20
 
 
 @dataclass(frozen=True)
@@ -82,6 +93,13 @@ class ControlledMeanSquare:
         """(plain half-width / controlled half-width)^2: how many times longer a record the plain estimate
         needs for the same interval (the t quantiles' small difference included)."""
         return (self.plain_half_width / self.half_width) ** 2 if self.half_width > 0.0 else math.inf
+
+
+def batches_for(window: float, controls: int = 1) -> int:
+    """Batches for a stationary window of ``window`` seconds: as many of at least :data:`MIN_BATCH_SECONDS`
+    as fit, at most :data:`MAX_BATCHES` and at least ``controls`` + 3 (two degrees of freedom) however short
+    they get (a record that short gives an interval wider and less reliable than nominal: use a longer one)."""
+    return int(min(MAX_BATCHES, max(controls + 3, math.floor(window / MIN_BATCH_SECONDS))))
 
 
 def _check_batches(batches: int, controls: int, samples: int) -> None:
@@ -135,7 +153,7 @@ def control_variate_mean_square(target, controls: Sequence, control_mean_squares
 
 
 def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, transient: float,
-                     batches: int = BATCHES, confidence: float = 0.95,
+                     batches: Optional[int] = None, confidence: float = 0.95,
                      exact: Optional[Mapping] = None) -> ControlledMeanSquare:
     """The mean square of output ``name`` of the run ``target`` with the runs ``controls`` on the same record.
 
@@ -144,7 +162,7 @@ def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, tr
     control's suspension must be linear (the exact mean square comes from
     :func:`fosusp_fmu.analytical.random_rms`, or from ``exact``: control index -> mean square, to reuse
     values already computed).  ``name`` is an index of :data:`fosusp_fmu.performance.INDICES`; the first
-    ``transient`` seconds are left out.  Raises ValueError when the runs do not share the time grid and the
+    ``transient`` seconds are left out; ``batches`` defaults to :func:`batches_for` the window.  Raises ValueError when the runs do not share the time grid and the
     road record, or a control is not linear.
     """
     series = [window(target.time, target[name], transient)[1]]
@@ -166,4 +184,7 @@ def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, tr
             raise ValueError(f"control {j} is a switching suspension ({run.suspension}); a control needs an "
                              f"exactly known mean square: use a linear one (passive(), traditional())")
         mean_squares.append(getattr(random_rms(run.suspension, road), name) ** 2)
+    if batches is None:
+        kept = window(target.time, target.time, transient)[0]
+        batches = batches_for(float(kept[-1] - kept[0]), len(controls))
     return control_variate_mean_square(series[0], series[1:], mean_squares, batches, confidence)

@@ -11,7 +11,7 @@ from typing import Dict, Mapping, Optional, Sequence
 
 from ..analytical import random_rms
 from ..fmi.session import FmuSession
-from ..indices.control_variate import BATCHES, ControlledMeanSquare, controlled_index
+from ..indices.control_variate import ControlledMeanSquare, controlled_index
 from ..performance import INDICES
 from ..roads import RandomRoad
 from ..suspension import Suspension
@@ -30,12 +30,14 @@ def control_suspensions(suspension: Suspension, controls: Sequence[str]) -> list
 
 def controlled_random_rms(session: FmuSession, suspension: Suspension, road: RandomRoad, step: float,
                           duration: float, transient: float, controls: Sequence[str] = ("passive",),
-                          numerics: Optional[Mapping[str, float]] = None, batches: int = BATCHES,
+                          numerics: Optional[Mapping[str, float]] = None, batches: Optional[int] = None,
                           confidence: float = 0.95) -> Dict[str, ControlledMeanSquare]:
     """Index name -> control-variate mean square of ``suspension`` on ``duration`` s of ``road``.
 
     One record (``road.sample_steps(step, duration)``) drives ``suspension`` and each control of
-    ``controls``; the first ``transient`` seconds are left out.  1 + len(controls) FMU runs.
+    ``controls``; the first ``transient`` seconds are left out; ``batches`` defaults to
+    :func:`fosusp_fmu.indices.control_variate.batches_for` the window (batches of 5 s or more).
+    1 + len(controls) FMU runs.
     """
     record = road.sample_steps(step, duration)
     linear = control_suspensions(suspension, controls)
