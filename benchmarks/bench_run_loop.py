@@ -15,10 +15,11 @@ The load average is recorded before and after.  Goal: the compiled loop within 1
 
 Part 2, the control variate (:mod:`fosusp_fmu.indices.control_variate`) on the paper's design
 (c = 1408.8, lambda_max = 0.0407, lambda_min = 0.0123, mu = 1.79) and on the default SA-FOIB: for
-``--seeds`` records of 100 s (5 s transient, 20 batches), the half-width of the 95 % interval of each
+``--seeds`` records of 100 s (5 s transient, 19 batches of 5 s), the half-width of the 95 % interval of each
 index's mean square without and with the controls (the P-FOIB at b_max; the P-FOIB and the traditional
 suspension), the variance reduction (the square of their ratio) and the record length each needs for a
-half-width of 1 % of the mean square (0.5 % on the RMS), scaled as 1/length from the 95 s window.
+half-width of 1 % of the mean square (0.5 % on the RMS), scaled as 1/length from the 95 s window; and
+the controlled estimates' spread over the records beside the standard error they state.
 
 Usage:  python benchmarks/bench_run_loop.py [--rounds 7] [--seeds 8]
 Prints tables and writes benchmarks/results/run_loop.json and run_loop.md.
@@ -40,6 +41,7 @@ import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+from scipy import stats  # noqa: E402
 
 from bench_native import HOST_OUTPUTS, c_master, compile_host  # noqa: E402
 from fosusp_fmu.fmi.session import FmuSession  # noqa: E402
@@ -81,7 +83,7 @@ def control_variate(session: FmuSession, seeds: int) -> dict:
     out = {}
     for design, suspension in DESIGNS.items():
         for controls_name, controls in CONTROL_SETS.items():
-            rows = {name: {"plain": [], "controlled": [], "mean_square": []} for name in INDICES}
+            rows = {name: {"plain": [], "controlled": [], "mean_square": [], "standard_error": []} for name in INDICES}
             for seed in range(seeds):
                 road = RandomRoad("C", speed=20.0, seed=100 + seed)
                 estimates = controlled_random_rms(session, suspension, road, STEP, RECORD, TRANSIENT, controls)
@@ -89,6 +91,8 @@ def control_variate(session: FmuSession, seeds: int) -> dict:
                     rows[name]["plain"].append(e.plain_half_width / e.mean_square)
                     rows[name]["controlled"].append(e.half_width / e.mean_square)
                     rows[name]["mean_square"].append(e.mean_square)
+                    rows[name]["standard_error"].append(e.half_width / stats.t.ppf(0.975, e.dof) / e.mean_square)
+                batches = e.batches
             window = RECORD - TRANSIENT
             table = {}
             for name, r in rows.items():
@@ -98,9 +102,11 @@ def control_variate(session: FmuSession, seeds: int) -> dict:
                     "variance_reduction": (plain / controlled) ** 2,
                     "record_s_plain": TRANSIENT + window * (plain / TARGET_RELATIVE_HALF_WIDTH) ** 2,
                     "record_s_controlled": TRANSIENT + window * (controlled / TARGET_RELATIVE_HALF_WIDTH) ** 2,
-                    "rms_seed_spread": float(np.std(np.sqrt(r["mean_square"]), ddof=1) / np.mean(np.sqrt(r["mean_square"]))),
+                    # the controlled estimates' spread over the records against the standard error they state
+                    "spread_controlled": float(np.std(r["mean_square"], ddof=1) / np.mean(r["mean_square"])),
+                    "stated_standard_error": float(np.median(r["standard_error"])),
                 }
-            out[f"{design}/{controls_name}"] = table
+            out[f"{design}/{controls_name}"] = {"batches": batches, "indices": table}
             print(design, controls_name, {k: round(v["variance_reduction"], 1) for k, v in table.items()}, flush=True)
     return out
 
@@ -149,17 +155,22 @@ def report(r: dict) -> str:
               "c_host: the C host's stepping loop alone.", "",
               "Ratios within a round:", "", "| ratio | median | min | max |", "|---|---|---|---|"]
     lines += [f"| {k} | {v['median']:.3f} | {v['min']:.3f} | {v['max']:.3f} |" for k, v in r["run_loop"]["ratios"].items()]
+    batches = sorted({v["batches"] for v in r["control_variate"].values()})
     lines += ["", f"## Control variate: 95 % half-width of the mean square, relative, median of {r['seeds']} records "
-              f"of 100 s (5 s transient, 20 batches)", "",
+              f"of 100 s (5 s transient, {', '.join(map(str, batches))} batches)", "",
               f"Record needed for a half-width of {TARGET_RELATIVE_HALF_WIDTH:.0%} of the mean square "
-              f"({TARGET_RELATIVE_HALF_WIDTH / 2:.1%} on the RMS), scaled as 1/length.", "",
+              f"({TARGET_RELATIVE_HALF_WIDTH / 2:.1%} on the RMS), scaled as 1/length from the 95 s window (an "
+              f"extrapolation below 100 s: a record that short has fewer batches of 5 s, so a wider t quantile).  "
+              f"Spread: the controlled estimates' standard deviation over the records, against the standard error "
+              f"they state (half-width / t quantile, median), both relative to the mean square.", "",
               "| design / controls | index | plain | controlled | variance reduction | record plain [s] | "
-              "record controlled [s] |", "|---|---|---|---|---|---|---|"]
-    for key, table in r["control_variate"].items():
-        for name, v in table.items():
+              "record controlled [s] | spread | stated |", "|---|---|---|---|---|---|---|---|---|"]
+    for key, entry in r["control_variate"].items():
+        for name, v in entry["indices"].items():
             lines.append(f"| {key} | {name} | {v['relative_half_width_plain']:.2%} | "
                          f"{v['relative_half_width_controlled']:.2%} | {v['variance_reduction']:.1f} | "
-                         f"{v['record_s_plain']:.0f} | {v['record_s_controlled']:.0f} |")
+                         f"{v['record_s_plain']:.0f} | {v['record_s_controlled']:.0f} | "
+                         f"{v['spread_controlled']:.2%} | {v['stated_standard_error']:.2%} |")
     return "\n".join(lines) + "\n"
 
 
