@@ -24,6 +24,9 @@ FOSUSP = [sys.executable, "-m", "fosusp_fmu.cli"]
 STAGE_TIMEOUT = 120.0   # s: longest wait for a stage to show on stderr (a slow, shared machine)
 EXIT_TIMEOUT = 60.0     # s: longest wait for the process to exit after SIGINT
 GROUP_TIMEOUT = 10.0    # s: longest wait for every process of the group to be gone
+#: a simulation that lasts seconds even through the compiled stepping loop (300 s at 20 internal steps per
+#: 1 ms step: about 3 s per run on the native FMU), so that a signal 1 s into a run finds it still running
+LONG_SIMULATE = ["simulate", "--duration", "300", "--internal-step", "5e-5", "--out", "out"]
 
 
 class Command:
@@ -115,7 +118,7 @@ def interrupted(argv, cwd: Path, stage: Optional[str] = None, after: float = 0.0
                                     dict(stage="SA-FOIB:", after=1.0), dict(stage="traditional:", after=0.3)],
                          ids=["starting", "first-run-start", "first-run", "baseline-run"])
 def test_simulate_interrupted_exits_130_and_writes_nothing(tmp_path, fmu_path, moment):
-    last = interrupted(["simulate", "--duration", "300", "--out", "out"], tmp_path, **moment)
+    last = interrupted(LONG_SIMULATE, tmp_path, **moment)
     assert "nothing written" in last
     if moment.get("after", 0.0) > 0.0:  # well inside a run: stopped between two steps, says which and where
         assert f"in the {moment['stage'].rstrip(':')} run at t = " in last
@@ -125,7 +128,7 @@ def test_an_interrupted_run_leaves_the_previous_result_whole(tmp_path, fmu_path)
     assert subprocess.run([*FOSUSP, "simulate", "--duration", "2", "--transient", "0.5", "--out", "out",
                            "--json"], cwd=tmp_path, capture_output=True, timeout=300).returncode == 0
     before = {p.name: p.read_bytes() for p in (tmp_path / "out").iterdir()}
-    command = Command(["simulate", "--duration", "300", "--out", "out"], tmp_path)
+    command = Command(LONG_SIMULATE, tmp_path)
     command.wait_for("SA-FOIB:")
     time.sleep(0.5)
     assert command.interrupt() == 130 and command.group_is_empty()
@@ -243,7 +246,7 @@ def test_the_interruptible_session_reports_progress_and_stops_between_two_steps(
 # --- SIGTERM (kill, timeout, batch systems) -----------------------------------------------------
 def test_sigterm_to_the_process_exits_143_says_which_run_and_writes_nothing(tmp_path, fmu_path):
     """``timeout`` and ``kill`` send SIGTERM to the process alone; it stops like Ctrl-C, between two steps."""
-    command = Command(["simulate", "--duration", "300", "--out", "out"], tmp_path)
+    command = Command(LONG_SIMULATE, tmp_path)
     command.wait_for("traditional:")
     time.sleep(0.5)
     os.kill(command.proc.pid, signal.SIGTERM)
