@@ -1,5 +1,5 @@
 """``fosusp build``: the suspension FMUs (pythonfmu and native C), the road FMU and their OSP/SSP system,
-built from ``fmu_src/`` and validated with fmpy."""
+built from ``fmu_src/`` and validated with fmpy, and the harness's compiled stepping loop."""
 from __future__ import annotations
 
 import argparse
@@ -25,7 +25,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args) -> int:
     from ..packaging.systems import build_system
     from ..packaging.native_fmu import build_native_fmu
+    from ..packaging.native_road_fmu import build_native_road_fmu
     from ..packaging.road_fmu import build_road_fmu
+    from ..packaging.stepping_loop import build_stepping_loop
 
     made = not args.dest.exists()
     writable("--dest", args.dest)
@@ -35,7 +37,9 @@ def run(args) -> int:
         path = build_fmu(args.dest)
         native = build_native_fmu(args.dest)
         road = build_road_fmu(args.dest)
+        native_road = build_native_road_fmu(args.dest)
         osp, ssp = build_system(args.dest)
+        loop = build_stepping_loop()
     except BaseException as exc:
         if made:  # the folder made for the build goes again, if nothing was built into it
             with contextlib.suppress(OSError):
@@ -44,6 +48,8 @@ def run(args) -> int:
             raise UsageError(f"argument --dest: cannot write into {args.dest}: {exc.strerror}") from None
         raise
     return finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "road_fmu": str(road),
-                         "osp_system": str(osp), "ssp": str(ssp), "validation_problems": 0},
-                  f"built and validated {path}, {native} and {road} (fmpy validator: no problems); "
-                  f"wrote {osp} and {ssp}")
+                         "native_road_fmu": str(native_road),
+                         "osp_system": str(osp), "ssp": str(ssp), "stepping_loop": str(loop),
+                         "validation_problems": 0},
+                  f"built and validated {path}, {native}, {road} and {native_road} (fmpy validator: no problems); "
+                  f"wrote {osp} and {ssp}; built the harness's stepping loop {loop}")
