@@ -22,7 +22,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
-#include "model.h"
+#include "glue_common.h"
 
 #ifndef FOSUSP_NATIVE_GUID
 #error "the build defines FOSUSP_NATIVE_GUID, the GUID of the modelDescription.xml it writes"
@@ -38,15 +38,6 @@ static const char *const MODE_NAMES[] = {"instantiated", "initialisation mode", 
 #define ANY_BUT_ERROR (IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED))
 #define ANY (ANY_BUT_ERROR | IN(ERROR))
 #define GETTERS (IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED) | IN(ERROR))
-
-/* The phase a serialised state records (shared with the pythonfmu FMU): not initialised yet,
-   initialised (stepping), terminated. */
-enum { PHASE_NOT_INITIALISED = 0, PHASE_INITIALISED = 1, PHASE_TERMINATED = 2 };
-
-/* log categories, as modelDescription.xml declares them */
-static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError",
-                                         "logStatusFatal", "logAll"};
-#define N_CATEGORIES (sizeof CATEGORIES / sizeof CATEGORIES[0])
 
 typedef struct {
     char *name;
@@ -77,9 +68,7 @@ typedef struct {
 static void log_message(const Instance *inst, fmi2Status status, const char *format, ...)
 {
     char text[2 * FOSUSP_MESSAGE_SIZE], escaped[4 * FOSUSP_MESSAGE_SIZE + 1];
-    const char *category = status == fmi2OK ? "logAll" : status == fmi2Warning ? "logStatusWarning"
-                         : status == fmi2Discard ? "logStatusDiscard" : status == fmi2Error ? "logStatusError"
-                         : "logStatusFatal";
+    const char *category = glue_category((int)status);
     size_t i, j = 0;
     va_list args;
     if (inst->callbacks.logger == NULL || (status == fmi2OK && !inst->logging))
@@ -117,47 +106,6 @@ static int allowed(Instance *inst, unsigned modes, const char *function)
 
 /* --- variables ---------------------------------------------------------------------------------- */
 
-enum { KIND_PARAMETER, KIND_INPUT, KIND_OUTPUT, KIND_UNKNOWN };
-
-static int kind_of(const Instance *inst, fmi2ValueReference vr, int *index)
-{
-    if (vr < (fmi2ValueReference)inst->n_parameters) {
-        *index = (int)vr;
-        return KIND_PARAMETER;
-    }
-    if (vr == (fmi2ValueReference)inst->n_parameters) {
-        *index = 0;
-        return KIND_INPUT;
-    }
-    if (vr <= (fmi2ValueReference)(inst->n_parameters + inst->n_outputs)) {
-        *index = (int)vr - inst->n_parameters - 1;
-        return KIND_OUTPUT;
-    }
-    return KIND_UNKNOWN;
-}
-
-static const char *name_of(const Instance *inst, fmi2ValueReference vr)
-{
-    int i;
-    switch (kind_of(inst, vr, &i)) {
-    case KIND_PARAMETER: return fosusp_parameter(i)->name;
-    case KIND_INPUT: return "x0";
-    case KIND_OUTPUT: return fosusp_output(i)->name;
-    default: return "?";
-    }
-}
-
-static int type_of(const Instance *inst, fmi2ValueReference vr)
-{
-    int i;
-    switch (kind_of(inst, vr, &i)) {
-    case KIND_PARAMETER: return fosusp_parameter(i)->type;
-    case KIND_INPUT: return FOSUSP_REAL;
-    case KIND_OUTPUT: return fosusp_output(i)->type;
-    default: return -1;
-    }
-}
-
 /* Checks the references of a get or set of the given type (FOSUSP_REAL, FOSUSP_INTEGER, or -1 for the
    Boolean and String functions, which no variable has); logs and returns 0 on the first bad one. */
 static int check_references(Instance *inst, const char *function, const fmi2ValueReference vr[], size_t nvr,
@@ -172,7 +120,7 @@ static int check_references(Instance *inst, const char *function, const fmi2Valu
         return 0;
     }
     for (k = 0; k < nvr; k++) {
-        int t = type_of(inst, vr[k]);
+        int t = glue_type_of(vr[k]);
         if (t < 0) {
             log_message(inst, fmi2Error, "%s: value reference %u is not a variable of this FMU (valid: 0..%d, "
                         "see modelDescription.xml)", function, vr[k], last);
@@ -181,7 +129,7 @@ static int check_references(Instance *inst, const char *function, const fmi2Valu
         }
         if (t != type) {
             log_message(inst, fmi2Error, "%s: value reference %u (%s) is %s, not %s", function, vr[k],
-                        name_of(inst, vr[k]), t == FOSUSP_REAL ? "a Real" : "an Integer", type_name);
+                        glue_name_of(vr[k]), t == FOSUSP_REAL ? "a Real" : "an Integer", type_name);
             inst->mode = ERROR;
             return 0;
         }
@@ -193,25 +141,11 @@ static int check_references(Instance *inst, const char *function, const fmi2Valu
    parameters as set so far (the defaults while those are not a valid set), as the pythonfmu FMU gives. */
 static int update_outputs(Instance *inst)
 {
-    FosuspModel *model = inst->model;
     if (inst->outputs_current)
         return 1;
-    if (model == NULL) {
-        double *defaults = malloc((size_t)inst->n_parameters * sizeof *defaults);
-        int i;
-        model = fosusp_model_new(inst->parameters, inst->start_time, inst->message, sizeof inst->message);
-        if (model == NULL && defaults != NULL) {
-            for (i = 0; i < inst->n_parameters; i++)
-                defaults[i] = fosusp_parameter(i)->start;
-            model = fosusp_model_new(defaults, inst->start_time, inst->message, sizeof inst->message);
-        }
-        free(defaults);
-        if (model == NULL)
-            return 0;
-    }
-    fosusp_model_outputs(model, inst->x0, inst->reals, inst->integers);
-    if (model != inst->model)
-        fosusp_model_free(model);
+    if (!glue_outputs(inst->parameters, inst->model, inst->start_time, inst->x0, inst->reals, inst->integers,
+                      inst->message, sizeof inst->message))
+        return 0;
     inst->outputs_current = 1;
     return 1;
 }
@@ -219,7 +153,7 @@ static int update_outputs(Instance *inst)
 static double value_of(const Instance *inst, fmi2ValueReference vr)
 {
     int i;
-    switch (kind_of(inst, vr, &i)) {
+    switch (glue_kind_of(vr, &i)) {
     case KIND_PARAMETER: return inst->parameters[i];
     case KIND_INPUT: return inst->x0;
     default:
@@ -269,7 +203,7 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
         return fmi2Error;
     for (k = 0; k < nvr; k++) {
         double value = reals != NULL ? reals[k] : (double)integers[k];
-        switch (kind_of(inst, vr[k], &i)) {
+        switch (glue_kind_of(vr[k], &i)) {
         case KIND_PARAMETER:
             if (inst->mode == STEPPING) {
                 log_message(inst, fmi2Error, "%s: parameter %s is fixed; it cannot be set after initialisation "
@@ -296,7 +230,7 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
     }
     for (k = 0; k < nvr; k++) {
         double value = reals != NULL ? reals[k] : (double)integers[k];
-        if (kind_of(inst, vr[k], &i) == KIND_PARAMETER)
+        if (glue_kind_of(vr[k], &i) == KIND_PARAMETER)
             inst->parameters[i] = value;
         else
             inst->x0 = value;
@@ -454,17 +388,13 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    size_t k, m;
+    size_t k;
     INSTANCE(c, "fmi2SetDebugLogging")
     if (nCategories > 0 && categories == NULL)
         return fail(inst, "%s called with categories = NULL", "fmi2SetDebugLogging");
     for (k = 0; k < nCategories; k++) {
-        for (m = 0; m < N_CATEGORIES; m++)
-            if (categories[k] != NULL && strcmp(categories[k], CATEGORIES[m]) == 0)
-                break;
-        if (m == N_CATEGORIES)
-            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU has logStatusWarning, "
-                        "logStatusDiscard, logStatusError, logStatusFatal, logAll)",
+        if (!glue_known_category(categories[k]))
+            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU has " GLUE_CATEGORY_LIST ")",
                         categories[k] != NULL ? categories[k] : "NULL");
     }
     inst->logging = loggingOn != fmi2False;
@@ -643,7 +573,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
         return fail(inst, "%s called with a NULL array", "fmi2SetRealInputDerivatives");
     for (k = 0; k < nvr; k++) {
         int i;
-        if (kind_of(inst, vr[k], &i) != KIND_INPUT) {
+        if (glue_kind_of(vr[k], &i) != KIND_INPUT) {
             log_message(inst, fmi2Error, "fmi2SetRealInputDerivatives: value reference %u is not the input x0 "
                         "(value reference %d)", vr[k], inst->n_parameters);
             inst->mode = ERROR;
@@ -744,15 +674,11 @@ static int phase_of(const Instance *inst)
 /* the present state into saved (its bytes replaced); 0 when memory runs out */
 static int save_state(Instance *inst, SavedState *saved)
 {
-    size_t size = fosusp_state_size(inst->model);
-    unsigned char *bytes = malloc(size);
+    size_t size;
+    unsigned char *bytes = glue_state_bytes(inst->parameters, inst->model, inst->x0, inst->slope, inst->start_time,
+                                            phase_of(inst), &size);
     if (bytes == NULL)
         return 0;
-    if (fosusp_state_save(inst->parameters, inst->model, inst->x0, inst->slope, inst->start_time, phase_of(inst),
-                          bytes, size) != FOSUSP_OK) {
-        free(bytes);
-        return 0;
-    }
     free(saved->bytes);
     saved->bytes = bytes;
     saved->size = size;
@@ -785,16 +711,9 @@ static fmi2Status restore(Instance *inst, const char *function, const unsigned c
     int phase;
     if (parameters == NULL)
         return fail(inst, "%s: out of memory", function);
-    if (fosusp_state_restore(bytes, size, parameters, &model, &x0, &slope, &start_time, &phase, inst->message,
-                             sizeof inst->message)
-        != FOSUSP_OK) {
+    if (glue_state_read(bytes, size, parameters, &model, &x0, &slope, &start_time, &phase, inst->message,
+                        sizeof inst->message) != FOSUSP_OK) {
         free(parameters);
-        return fail(inst, "FMU state refused: %s", inst->message);
-    }
-    if ((phase == PHASE_NOT_INITIALISED) != (model == NULL) || phase < 0 || phase > PHASE_TERMINATED) {
-        free(parameters);
-        fosusp_model_free(model);
-        snprintf(inst->message, sizeof inst->message, "its phase %d does not fit its content", phase);
         return fail(inst, "FMU state refused: %s", inst->message);
     }
     if (!apply) {

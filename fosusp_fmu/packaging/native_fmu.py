@@ -25,6 +25,8 @@ from .zig_cc import PLATFORMS, compile_library, zig_version
 NATIVE_NAME = "SAFOIBSuspensionNative"
 NATIVE_FMU_NAME = NATIVE_NAME + ".fmu"
 GLUE = SOURCE / "native" / "fmi2_native.c"
+#: the C both FMI glues share (value references, log categories, outputs before initialisation, FMU state)
+GLUE_COMMON = (SOURCE / "native" / "glue_common.c", SOURCE / "native" / "glue_common.h")
 #: the binaries/ folders the native FMU carries: the FMI 2.0 platforms, and aarch64 under the FMI 3 names
 #: (FMI 2.0 names no ARM platform; tools that read FMI 3 platform tuples find them there)
 NATIVE_PLATFORMS = ("linux64", "win64", "darwin64", "aarch64-linux", "aarch64-darwin")
@@ -43,14 +45,21 @@ def fmi_headers() -> Path:
     return folder
 
 
-def native_digest() -> str:
-    """SHA-256 over what the native FMU is built from: the pythonfmu FMU's sources (its description), the
-    glue, this module, the compiler module and the compiler's version."""
+def glue_digest(glue: Path, module: Path) -> str:
+    """SHA-256 over what a native FMU is built from: the pythonfmu FMU's sources (its description), the FMI
+    ``glue`` and the C it shares, the packaging ``module``, this module, the compiler module and the compiler's
+    version."""
     digest = hashlib.sha256(source_digest().encode())
-    for path in (GLUE, Path(__file__).resolve(), Path(__file__).resolve().with_name("zig_cc.py")):
+    here = Path(__file__).resolve()
+    for path in (glue, *GLUE_COMMON, Path(module).resolve(), here, here.with_name("zig_cc.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     digest.update(zig_version().encode())
     return digest.hexdigest()
+
+
+def native_digest() -> str:
+    """The digest of the native FMU's sources (:func:`glue_digest` of its FMI 2.0 glue)."""
+    return glue_digest(GLUE, Path(__file__))
 
 
 def native_description(pythonfmu_description: bytes, guid: str) -> bytes:
@@ -80,8 +89,6 @@ def build_native_fmu(dest: Path = DIST) -> Path:
 
     Raises RuntimeError with the compiler's message, or listing the validator's problems.
     """
-    from fmpy.validation import validate_fmu
-
     dest = Path(dest)
     pythonfmu_fmu = ensure_fmu(dest)
     digest = native_digest()
@@ -89,18 +96,39 @@ def build_native_fmu(dest: Path = DIST) -> Path:
     with zipfile.ZipFile(pythonfmu_fmu) as archive:
         description = native_description(archive.read("modelDescription.xml"), guid)
     target = dest / NATIVE_FMU_NAME
-    with tempfile.TemporaryDirectory(dir=dest, prefix=".native-build-") as scratch:
+    package_native(target, GLUE, {folder: folder for folder in NATIVE_PLATFORMS}, description, guid,
+                   "the native FMU")
+    write_stamp(target, digest)
+    return target
+
+
+def compile_binaries(scratch: Path, glue: Path, name: str, folders: dict, guid: str) -> list:
+    """Compile ``glue`` with the model core into ``scratch/binaries/<folder>/<name><suffix>`` for every FMU
+    folder of ``folders`` (FMU binaries folder -> key of :data:`~fosusp_fmu.packaging.zig_cc.PLATFORMS`), the GUID or
+    instantiation token ``guid`` built in; returns the libraries."""
+    core = core_sources(SOURCE)
+    binaries = []
+    for folder, platform in folders.items():
+        library = scratch / "binaries" / folder / (name + PLATFORMS[platform].suffix)
+        library.parent.mkdir(parents=True)
+        compile_library([glue, GLUE_COMMON[0], *core.SOURCES], library, platform,
+                        include=[fmi_headers(), core.HERE, GLUE_COMMON[0].parent],
+                        defines={"FOSUSP_NATIVE_GUID": f'"{guid}"', "FOSUSP_API": "",
+                                 "FOSUSP_SOURCE_DIGEST": f'"{core.source_digest()}"'})
+        binaries.append(library)
+    return binaries
+
+
+def package_native(target: Path, glue: Path, folders: dict, description: bytes, guid: str, label: str) -> Path:
+    """Build the FMU ``target`` (its model identifier is its file name's stem): ``description`` as its
+    modelDescription.xml, ``glue`` compiled for ``folders`` (see :func:`compile_binaries`), the documentation;
+    validated with fmpy (RuntimeError naming ``label`` with the problems) before it replaces ``target``."""
+    from fmpy.validation import validate_fmu
+
+    with tempfile.TemporaryDirectory(dir=target.parent, prefix=".native-build-") as scratch:
         scratch = Path(scratch)
-        core = core_sources(SOURCE)
-        binaries = []
-        for folder in NATIVE_PLATFORMS:
-            library = scratch / "binaries" / folder / (NATIVE_NAME + PLATFORMS[folder].suffix)
-            library.parent.mkdir(parents=True)
-            compile_library([GLUE, *core.SOURCES], library, folder, include=[fmi_headers(), core.HERE],
-                            defines={"FOSUSP_NATIVE_GUID": f'"{guid}"', "FOSUSP_API": "",
-                                     "FOSUSP_SOURCE_DIGEST": f'"{core.source_digest()}"'})
-            binaries.append(library)
-        built = scratch / NATIVE_FMU_NAME
+        binaries = compile_binaries(scratch, glue, target.stem, folders, guid)
+        built = scratch / target.name
         with zipfile.ZipFile(built, "w", zipfile.ZIP_DEFLATED) as archive:
             entry = zipfile.ZipInfo("modelDescription.xml", time.gmtime()[:6])
             entry.external_attr, entry.compress_type = 0o644 << 16, zipfile.ZIP_DEFLATED
@@ -112,10 +140,9 @@ def build_native_fmu(dest: Path = DIST) -> Path:
                     archive.write(page, "documentation/" + page.relative_to(SOURCE / "documentation").as_posix())
         problems = validate_fmu(str(built))
         if problems:
-            raise RuntimeError(f"fmpy validation of the native FMU reported {len(problems)} problem(s):\n"
+            raise RuntimeError(f"fmpy validation of {label} reported {len(problems)} problem(s):\n"
                                + "\n".join(problems))
         os.replace(built, target)
-    write_stamp(target, digest)
     return target
 
 
