@@ -1,5 +1,6 @@
 /* FMI 2.0 co-simulation glue of the native FMU: the state machine, the argument checks, logging, value
-   references and the FMU state, around the model core (model.h).  No physics here.
+   references and the FMU state, around the model core (model.h).  No physics here; what it shares with the
+   FMI 3.0 glue (fmi3_native.c) is in glue_common.c.
 
    Value references follow the core's tables, as the pythonfmu FMU registers its variables: the
    parameters 0..P-1 in table order, the input x0 at P, the outputs P+1.. in table order (the Real ones
