@@ -28,7 +28,7 @@ from fmpy.validation import validate_fmu
 
 from fosusp_fmu.fmi.session import FmuSession, unpack
 from fosusp_fmu.packaging.fmi3_fmu import FMI3_NAME, FMI3_PLATFORMS, ensure_fmi3_fmu
-from fosusp_fmu.packaging.native_fmu import NATIVE_NAME, ensure_native_fmu, fmi_headers
+from fosusp_fmu.packaging.native_fmu import ensure_native_fmu, fmi_headers
 from fosusp_fmu.packaging.zig_cc import PLATFORMS
 from fosusp_fmu.roads import HarmonicRoad, RandomRoad, Road
 from fosusp_fmu.suspension import Suspension
@@ -134,11 +134,12 @@ def refused(call, status=ERROR):
     assert info.value.status == status
 
 
-def steps(fmi3, fmu, n, start=0.0, amplitude=0.01):
-    """n steps of a 4 Hz road from time start; the outputs after each."""
+def steps(fmi3, fmu, n, start=0.0, amplitude=0.01, first=0):
+    """n steps of a 4 Hz road from time start + first STEP (the times as the steps first.. of a run from start
+    give them); the outputs after each."""
     vr = [fmi3.vr[name] for name in ("x1", "body_acceleration", "inertance")]
     rows = []
-    for k in range(n):
+    for k in range(first, first + n):
         t = start + k * STEP
         fmu.setFloat64([fmi3.vr["x0"]], [amplitude * math.sin(8.0 * math.pi * (t + STEP / 2))])
         fmu.doStep(t, STEP)
@@ -222,6 +223,18 @@ def test_linux_binary_exports_every_fmi3_function_and_needs_only_libc_and_libm(f
     needed = re.findall(r"NEEDED\s+(\S+)", subprocess.run(["objdump", "-p", library], capture_output=True,
                                                           text=True, check=True).stdout)
     assert sorted(needed) == ["libc.so.6", "libm.so.6"]
+
+
+def test_windows_dll_exports_every_fmi3_function_and_imports_only_the_c_runtime(fmi3_path, tmp_path):
+    if shutil.which("objdump") is None:
+        pytest.skip("objdump (binutils) is not installed")
+    with zipfile.ZipFile(fmi3_path) as archive:
+        library = archive.extract(f"binaries/x86_64-windows/{FMI3_NAME}.dll", tmp_path)
+    dump = subprocess.run(["objdump", "-p", library], capture_output=True, text=True, check=True).stdout
+    table = dump.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+    assert sorted(re.findall(r"\]\s+(\w+)", table)) == _fmi3_functions()
+    imports = set(re.findall(r"DLL Name: (\S+)", dump))
+    assert imports and all(n == "KERNEL32.dll" or n.startswith("api-ms-win-crt-") for n in imports), imports
 
 
 def test_fmpy_simulates_the_fmi3_fmu(fmi3_path):
@@ -446,7 +459,7 @@ def test_refused_steps_are_discards_that_keep_the_state(fmi3, bad):
     status, category, message = fmu.recorder.last()
     assert (status, category) == (DISCARD, "logStatusDiscard")
     assert message.startswith("fmi3DoStep refused (the state is kept): ")
-    after = steps(fmi3, fmu, 20, start=t)
+    after = steps(fmi3, fmu, 20, first=20)
     assert before + after == reference
     fmu.freeInstance()
 
@@ -574,7 +587,7 @@ def test_a_state_of_the_fmi3_fmu_restores_in_the_fmi2_native_fmu_and_back(fmi3, 
 
     again = fmi3.fresh()
     again.setFMUState(again.deserializeFMUState(back))
-    assert steps(fmi3, again, 50, start=0.2) == expected[50:]
+    assert steps(fmi3, again, 50, start=0.15, first=50) == expected[50:]
     again.freeInstance()
 
 
