@@ -207,6 +207,17 @@ def test_fmi3_fmu_carries_every_platform_under_its_fmi3_tuple(fmi3_path):
     assert not any(n.startswith("resources/") for n in names)
 
 
+@pytest.mark.parametrize("platform_tuple", sorted(FMI3_PLATFORMS))
+def test_every_binary_is_a_library_for_its_platform(fmi3_path, platform_tuple):
+    """Each binary's header names the machine of its FMI 3.0 platform tuple (the native FMU's check)."""
+    from test_native_fmu import MACHINES, _machine
+
+    platform = FMI3_PLATFORMS[platform_tuple]
+    with zipfile.ZipFile(fmi3_path) as archive:
+        data = archive.read(f"binaries/{platform_tuple}/{FMI3_NAME}{PLATFORMS[platform].suffix}")
+    assert _machine(data) == MACHINES[platform]
+
+
 def _fmi3_functions():
     header = (fmi_headers() / "fmi3Functions.h").read_text()
     return sorted(set(re.findall(r"FMI3_Export\s+fmi3\w+TYPE\s+(fmi3\w+);", header)))
