@@ -750,6 +750,10 @@ fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueRefere
 
 /* --- clocks, events, model exchange, scheduled execution: none ------------------------------------ */
 
+/* the functions made by the two macros below name arguments they never read */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+
 #define CLOCK_FUNCTION(Name, ...)                                                                           \
     fmi3Status fmi3##Name(fmi3Instance instance, const fmi3ValueReference valueReferences[],                \
                           size_t nValueReferences, __VA_ARGS__)                                             \
@@ -814,6 +818,7 @@ STATES_FUNCTION(GetContinuousStates, fmi3Float64 continuousStates[], size_t nCon
 STATES_FUNCTION(GetNominalsOfContinuousStates, fmi3Float64 nominals[], size_t nContinuousStates)
 STATES_FUNCTION(GetNumberOfEventIndicators, size_t *nEventIndicators)
 STATES_FUNCTION(GetNumberOfContinuousStates, size_t *nContinuousStates)
+#pragma GCC diagnostic pop
 
 fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference clockReference,
                                       fmi3Float64 activationTime)

@@ -35,7 +35,7 @@ _GUID_NAMESPACE = uuid.UUID("6f1c5a2e-3b8d-4c47-9d0e-5a7b2f4e8c31")
 
 
 def fmi_headers() -> Path:
-    """The folder of the FMI 2.0 headers in the installed fmpy package (``fmpy/c-code``)."""
+    """The folder of the FMI 2.0 and 3.0 headers in the installed fmpy package (``fmpy/c-code``)."""
     import fmpy
 
     folder = Path(fmpy.__file__).resolve().parent / "c-code"
