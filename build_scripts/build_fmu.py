@@ -1,9 +1,10 @@
-"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu, dist/ISO8608Road.fmu and dist/ISO8608RoadNative.fmu,
-validated with fmpy, and the harness's compiled stepping loop.
+"""Build dist/SAFOIBSuspension.fmu, dist/SAFOIBSuspensionNative.fmu, dist/SAFOIBSuspensionFMI3.fmu, dist/ISO8608Road.fmu
+and dist/ISO8608RoadNative.fmu, validated with fmpy, and the harness's compiled stepping loop.
 
 Usage (in the installed environment):  python build_scripts/build_fmu.py [--dest DIR] [--packaging native|pythonfmu]
 SAFOIBSuspension.fmu is the pythonfmu FMU, SAFOIBSuspensionNative.fmu the same model core in C with no
-Python inside (binaries for Linux, Windows and macOS built by zig cc).  After the FMUs, the system of the road driving the suspension is written beside them:
+Python inside (binaries for Linux, Windows and macOS built by zig cc), SAFOIBSuspensionFMI3.fmu the same
+core in C behind the FMI 3.0 co-simulation interface.  After the FMUs, the system of the road driving the suspension is written beside them:
 OspSystemStructure.xml (Open Simulation Platform) and SuspensionOnISO8608Road.ssp (SSP 1.0), of the native
 FMUs by default (--packaging pythonfmu: of the pythonfmu FMUs).
 The harness's stepping loop (fosusp_fmu/fmi/stepping_loop.c) is compiled for this platform beside its source.
@@ -17,6 +18,7 @@ from pathlib import Path
 
 from fosusp_fmu.packaging.pythonfmu_fmu import DIST, build_fmu
 from fosusp_fmu.packaging.native_fmu import build_native_fmu
+from fosusp_fmu.packaging.fmi3_fmu import build_fmi3_fmu
 from fosusp_fmu.packaging.stepping_loop import build_stepping_loop
 
 from build_road_fmu import build_road_and_system
@@ -29,7 +31,7 @@ def main(argv=None) -> int:
                         help="FMUs the system files use (default: native)")
     args = parser.parse_args(argv)
     try:
-        paths = [build_fmu(args.dest), build_native_fmu(args.dest)]
+        paths = [build_fmu(args.dest), build_native_fmu(args.dest), build_fmi3_fmu(args.dest)]
         loop = build_stepping_loop()
     except RuntimeError as exc:
         print(exc, file=sys.stderr)

@@ -1,5 +1,6 @@
-"""``fosusp build``: the suspension FMUs (pythonfmu and native C), the road FMU and their OSP/SSP system,
-built from ``fmu_src/`` and validated with fmpy, and the harness's compiled stepping loop."""
+"""``fosusp build``: the suspension FMUs (pythonfmu and native C for FMI 2.0, native C for FMI 3.0), the road FMUs
+(pythonfmu and native C) and their OSP/SSP system, built from ``fmu_src/`` and validated with fmpy, and the harness's
+compiled stepping loop."""
 from __future__ import annotations
 
 import argparse
@@ -13,8 +14,8 @@ from .errors import UsageError
 from .options import add_json
 from .results import finish, writable
 
-HELP = "build the suspension FMUs (pythonfmu and native C), the road FMU and their OSP/SSP system into dist/, " \
-       "validated with fmpy"
+HELP = "build the suspension FMUs (pythonfmu and native C for FMI 2.0, native C for FMI 3.0), the road FMUs, " \
+       "their OSP/SSP system and the compiled stepping loop into dist/, validated with fmpy"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -25,6 +26,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args) -> int:
     from ..packaging.systems import build_system
     from ..packaging.native_fmu import build_native_fmu
+    from ..packaging.fmi3_fmu import build_fmi3_fmu
     from ..packaging.native_road_fmu import build_native_road_fmu
     from ..packaging.road_fmu import build_road_fmu
     from ..packaging.stepping_loop import build_stepping_loop
@@ -36,6 +38,7 @@ def run(args) -> int:
     try:  # each file is built beside its place and moved into it when complete (atomic)
         path = build_fmu(args.dest)
         native = build_native_fmu(args.dest)
+        fmi3 = build_fmi3_fmu(args.dest)
         road = build_road_fmu(args.dest)
         native_road = build_native_road_fmu(args.dest)
         osp, ssp = build_system(args.dest)
@@ -47,9 +50,9 @@ def run(args) -> int:
         if isinstance(exc, OSError) and exc.errno in FULL_DISK:
             raise UsageError(f"argument --dest: cannot write into {args.dest}: {exc.strerror}") from None
         raise
-    return finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "road_fmu": str(road),
-                         "native_road_fmu": str(native_road),
+    return finish(args, {"command": "build", "fmu": str(path), "native_fmu": str(native), "fmi3_fmu": str(fmi3),
+                         "road_fmu": str(road), "native_road_fmu": str(native_road),
                          "osp_system": str(osp), "ssp": str(ssp), "stepping_loop": str(loop),
                          "validation_problems": 0},
-                  f"built and validated {path}, {native}, {road} and {native_road} (fmpy validator: no problems); "
-                  f"wrote {osp} and {ssp}; built the harness's stepping loop {loop}")
+                  f"built and validated {path}, {native}, {fmi3}, {road} and {native_road} (fmpy validator: no "
+                  f"problems); wrote {osp} and {ssp}; built the harness's stepping loop {loop}")
