@@ -10,6 +10,8 @@ from xml.etree.ElementTree import Element, SubElement
 
 from pythonfmu.enums import Fmi2Status
 
+from fmi2_glue_table import STATUS_CATEGORIES
+
 
 def escape_log(message: str) -> str:
     """Escape a log message for hosts that treat it as a printf format (and '#' for FMI Library hosts)."""
@@ -19,12 +21,13 @@ def escape_log(message: str) -> str:
 def log_refusal(slave, message: str, discard: bool = False) -> bool:
     """Log why ``slave`` (a pythonfmu Fmi2Slave) refuses a call, prefixed with its instance name.
 
-    A call that returns fmi2Discard leaves the instance usable: the message is a warning (category
-    ``logStatusDiscard``).  One that ends in fmi2Error or fmi2Fatal is an error (``logStatusError``).
-    Returns False, what ``do_step`` returns to refuse a step with fmi2Discard.
+    A call that returns fmi2Discard leaves the instance usable: the message has the status fmi2Discard
+    (category ``logStatusDiscard``).  One that ends in fmi2Error or fmi2Fatal is an error (fmi2Error,
+    ``logStatusError``), as the native FMU logs them.  Returns False, what ``do_step`` returns to refuse a step
+    with fmi2Discard.
     """
-    status, category = (Fmi2Status.warning, "logStatusDiscard") if discard else (Fmi2Status.error, "logStatusError")
-    slave.log(escape_log(f"[{slave.instance_name}] {message}"), status, category)
+    status = Fmi2Status.discard if discard else Fmi2Status.error
+    slave.log(escape_log(f"[{slave.instance_name}] {message}"), status, STATUS_CATEGORIES[status.value])
     return False
 
 

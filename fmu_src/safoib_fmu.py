@@ -4,13 +4,19 @@ Only FMI plumbing lives here: variable declarations with units, the model descri
 pythonfmu does not write (unit definitions, output dependencies, initial unknowns), the FMI state
 machine checks, validation messages, and the FMU state with its serialisation.  The physics is in
 ``safoib_core`` (packed into the FMU's resources beside this file) and is tested without FMI.
+
+The state machine and the argument checks are the native glue's (``fmu_src/native/fmi2_native.c``), with
+its messages; the modes, phases and log categories come from one table (``fmi2_glue_table``).  What
+pythonfmu 0.7.0's C++ wrapper allows decides the status: a refused ``do_step`` returns False (fmi2Discard,
+the instance stays usable); every other refusal is logged here (fmi2Error, category logStatusError) and then
+raised, which the wrapper answers with fmi2Fatal (no Python method can make it return fmi2Error; the
+wrapper then frees the Python instance, so this glue never reaches the error mode).
 """
 from __future__ import annotations
 
 import ctypes
 import math
 import operator
-from collections import OrderedDict
 from typing import Any, Dict, Optional
 from xml.etree.ElementTree import Element, SubElement
 
@@ -18,6 +24,8 @@ from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variabili
 from pythonfmu.enums import Fmi2Status
 
 from fmi_description import add_units, escape_log, log_refusal
+from fmi2_glue_table import (INITIALISATION, INSTANTIATED, LOG_CATEGORIES, MODE_NAMES, PHASE_INITIALISED,
+                             PHASE_NOT_INITIALISED, PHASE_TERMINATED, STATUS_CATEGORIES, STEPPING, TERMINATED)
 from safoib_core.parameters import NAMES, PARAMETERS, ParameterError, SuspensionParameters
 from safoib_core.kernel import VERSION
 from safoib_core.quarter_car import (OUTPUTS, DivergenceError, InputError, QuarterCar, StateError, input_refusal,
@@ -30,21 +38,18 @@ UNITS = {
     "m/s2": {"m": 1, "s": -2}, "1": {},
 }
 
-#: the FMI phase a serialised state records (the model core keeps it for its packagings alike)
-INSTANTIATED, INITIALIZED, TERMINATED = 0, 1, 2
+#: the modes in which the getters and the setters are accepted (as the native glue accepts them)
+GETTER_MODES = frozenset((INITIALISATION, STEPPING, TERMINATED))
+SETTER_MODES = frozenset((INSTANTIATED, INITIALISATION, STEPPING))
 
 
-class _VariableTable(OrderedDict):
-    """pythonfmu's value-reference table (every get/set looks references up in it); an unknown reference
-    is reported through the FMU's log before the KeyError that pythonfmu turns into fmi2Fatal."""
+class Refused(RuntimeError):
+    """A call refused by the glue; its message is already logged (pythonfmu turns it into fmi2Fatal)."""
 
-    def __init__(self, report):
-        super().__init__()
-        self._report = report
 
-    def __missing__(self, vr):
-        self._report(vr)
-        raise KeyError(vr)
+def number(value) -> str:
+    """A value as the native glue's messages print it (C's %.17g)."""
+    return "%.17g" % value
 
 
 class SAFOIBSuspension(Fmi2Slave):
@@ -57,15 +62,14 @@ class SAFOIBSuspension(Fmi2Slave):
     version = VERSION
     license = "MIT"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=1e-3)
+    log_categories = dict(LOG_CATEGORIES)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.vars = _VariableTable(self._unknown_reference)
         self._values: Dict[str, Any] = {spec.name: spec.default for spec in PARAMETERS}
         self._x0 = 0.0
         self._start_time = 0.0
-        self._initialized = False
-        self._terminated = False
+        self._mode = INSTANTIATED
         self._car: Optional[QuarterCar] = None
         self._cache: Optional[list] = None
 
@@ -74,11 +78,10 @@ class SAFOIBSuspension(Fmi2Slave):
             self.register_variable(kind(
                 spec.name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
                 description=spec.description + f"; allowed: {spec.allowed()}",
-                getter=(lambda n=spec.name: self._values[n]),
-                setter=(lambda v, n=spec.name: self._set_parameter(n, v))))
+                getter=(lambda n=spec.name: self._values[n])))
         self.register_variable(Real(
             "x0", causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
-            description="road displacement under the tyre", getter=lambda: self._x0, setter=self._set_input))
+            description="road displacement under the tyre", getter=lambda: self._x0))
         for i, spec in enumerate(OUTPUTS):
             self.register_variable((Integer if spec.integer else Real)(
                 spec.name, causality=Fmi2Causality.output,
@@ -88,7 +91,8 @@ class SAFOIBSuspension(Fmi2Slave):
         references = {var.name: vr for vr, var in self.vars.items()}
         self._real_outputs = {references[o.name]: i for i, o in enumerate(OUTPUTS) if not o.integer}
         self._integer_outputs = {references[o.name]: i for i, o in enumerate(OUTPUTS) if o.integer}
-        # requested references -> how to pick them from the output list (see _picker), per type
+        self._parameter_references = {references[spec.name]: spec for spec in PARAMETERS}
+        # requested references -> how to pick them (see _picker), per type
         self._real_pickers: Dict[tuple, Any] = {}
         self._integer_pickers: Dict[tuple, Any] = {}
         self._x0_reference = references["x0"]
@@ -99,126 +103,201 @@ class SAFOIBSuspension(Fmi2Slave):
         log_refusal(self, message)
 
     def _discard(self, message: str) -> None:
-        """Log why a call returns fmi2Discard (a warning: the instance stays usable)."""
+        """Log why a call returns fmi2Discard (the instance stays usable)."""
         log_refusal(self, message, discard=True)
 
-    def _unknown_reference(self, vr) -> None:
-        self._error(f"value reference {vr} is not a variable of this FMU "
-                    f"(valid: 0..{len(self.vars) - 1}, see modelDescription.xml)")
+    def _debug(self, message: str) -> None:
+        """A debug message (fmi2OK, category logAll), as the native glue logs its transitions."""
+        self.log(escape_log(f"[{self.instance_name}] {message}"), Fmi2Status.ok, STATUS_CATEGORIES[0])
+
+    def _refuse(self, message: str):
+        """Log the refusal with its category, then raise (pythonfmu 0.7.0 answers with fmi2Fatal)."""
+        self._error(message)
+        raise Refused(message)
+
+    def _require(self, modes, function: str) -> None:
+        """Refuse ``function`` outside ``modes`` (the FMI 2.0 co-simulation state machine)."""
+        if self._mode not in modes:
+            self._refuse(f"{function} is not allowed in the state {MODE_NAMES[self._mode]} "
+                         f"(FMI 2.0 co-simulation state machine)")
+
+    def _check_reference(self, function: str, vr, kind, type_name: str):
+        """The variable of ``vr`` if it has the type ``kind`` (Real, Integer; None: no variable has it)."""
+        var = self.vars.get(vr)
+        if var is None:
+            self._refuse(f"{function}: value reference {vr} is not a variable of this FMU "
+                         f"(valid: 0..{len(self.vars) - 1}, see modelDescription.xml)")
+        if kind is None or not isinstance(var, kind):
+            self._refuse(f"{function}: value reference {vr} ({var.name}) is "
+                         f"{'a Real' if isinstance(var, Real) else 'an Integer'}, not {type_name}")
+        return var
 
     # --- variables ---------------------------------------------------------------------------------
-    def _set_parameter(self, name: str, value) -> None:
-        if self._initialized:
-            self._error(f"parameter {name} is fixed; it cannot be set after initialisation "
-                        f"(attempted value {value!r})")
-            raise RuntimeError(f"set of fixed parameter {name} after initialisation")
-        self._values[name] = value
-        self._cache = None
-
-    def _set_input(self, value: float) -> None:
-        """Take a road input; a non-finite one is refused where it enters (so every saved state restores)."""
-        value = float(value)
-        if not math.isfinite(value):
-            message = input_refusal(value)
-            self._error(f"fmi2SetReal refused: {message}")
-            raise InputError(message)   # pythonfmu 0.7.0 reports it as fmi2Fatal
-        self._x0 = value
-        self._cache = None
+    def _set_values(self, function: str, vrs, values, kind, type_name: str) -> None:
+        """Parameters and the input: every reference and value checked before any is stored."""
+        self._require(SETTER_MODES, function)
+        for vr in vrs:
+            self._check_reference(function, vr, kind, type_name)
+        for vr, value in zip(vrs, values):
+            spec = self._parameter_references.get(vr)
+            if spec is not None:
+                if self._mode == STEPPING:
+                    self._refuse(f"{function}: parameter {spec.name} is fixed; it cannot be set after "
+                                 f"initialisation (attempted value {number(value)})")
+                try:
+                    spec.check(value)
+                except ParameterError as exc:
+                    self._refuse(f"parameter refused: {exc}")
+            elif vr == self._x0_reference:
+                if not math.isfinite(value):   # refused where it enters (so every saved state restores)
+                    self._refuse(f"fmi2SetReal refused: {input_refusal(value)}")
+            else:
+                self._refuse(f"{function}: {self.vars[vr].name} is an output; only parameters and the input x0 "
+                             f"can be set")
+        for vr, value in zip(vrs, values):
+            spec = self._parameter_references.get(vr)
+            if spec is not None:
+                self._values[spec.name] = value
+            else:
+                self._x0 = float(value)
+        if vrs:
+            self._cache = None
 
     def set_real(self, vrs, values):
-        """The road input alone (the host loop's every step) without the generic lookup."""
-        if len(vrs) == 1 and vrs[0] == self._x0_reference:
-            self._set_input(values[0])
+        if len(vrs) == 1 and vrs[0] == self._x0_reference and self._mode == STEPPING \
+                and math.isfinite(values[0]):   # the road input alone: the host loop's every step
+            self._x0 = values[0]
+            self._cache = None
         else:
-            super().set_real(vrs, values)
+            self._set_values("fmi2SetReal", vrs, values, Real, "a Real")
+
+    def set_integer(self, vrs, values):
+        self._set_values("fmi2SetInteger", vrs, values, Integer, "an Integer")
+
+    def set_boolean(self, vrs, values):
+        self._set_values("fmi2SetBoolean", vrs, values, None, "a Boolean")
+
+    def set_string(self, vrs, values):
+        self._set_values("fmi2SetString", vrs, values, None, "a String")
 
     def get_real(self, vrs):
         """All requested Reals in one call: outputs come from one evaluation of the model's output list."""
+        if self._mode not in GETTER_MODES:
+            self._require(GETTER_MODES, "fmi2GetReal")
         pick = self._real_pickers.get(tuple(vrs))
         if pick is None:
-            pick = self._picker(vrs, self._real_outputs, self._real_pickers, super().get_real)
-        return pick(self._cache if self._cache is not None else self._outputs())
+            pick = self._picker("fmi2GetReal", vrs, self._real_outputs, self._real_pickers, Real, "a Real")
+        return pick()
 
     def get_integer(self, vrs):
+        if self._mode not in GETTER_MODES:
+            self._require(GETTER_MODES, "fmi2GetInteger")
         pick = self._integer_pickers.get(tuple(vrs))
         if pick is None:
-            pick = self._picker(vrs, self._integer_outputs, self._integer_pickers, super().get_integer)
-        return pick(self._cache if self._cache is not None else self._outputs())
+            pick = self._picker("fmi2GetInteger", vrs, self._integer_outputs, self._integer_pickers, Integer,
+                                "an Integer")
+        return pick()
 
-    @staticmethod
-    def _picker(vrs, index, cache, generic):
-        """A function from the output list to the values of ``vrs`` (a host asks for the same references at
-        every step: cached in ``cache`` per request).  References that are not outputs of this type (a parameter, the
-        input, a wrong type, an unknown reference) go through pythonfmu's generic getter ``generic``."""
+    def get_boolean(self, vrs):
+        self._require(GETTER_MODES, "fmi2GetBoolean")
+        for vr in vrs:
+            self._check_reference("fmi2GetBoolean", vr, None, "a Boolean")
+        return []
+
+    def get_string(self, vrs):
+        self._require(GETTER_MODES, "fmi2GetString")
+        for vr in vrs:
+            self._check_reference("fmi2GetString", vr, None, "a String")
+        return []
+
+    def _picker(self, function: str, vrs, index, cache, kind, type_name: str):
+        """A function giving the values of ``vrs`` (a host asks for the same references at every step: cached
+        in ``cache`` per request, once every reference is checked).  Outputs come from the model's output
+        list, computed only when an output is asked for; parameters and the input from the values set."""
         vrs = tuple(vrs)
+        for vr in vrs:
+            self._check_reference(function, vr, kind, type_name)
+        outputs = self._outputs
         if all(vr in index for vr in vrs):
             positions = [index[vr] for vr in vrs]
             if not positions:   # a call with no references (nvr = 0)
-                pick = lambda values: []  # noqa: E731
+                pick = lambda: []  # noqa: E731
             elif len(positions) == 1:
                 position = positions[0]
-                pick = lambda values: [values[position]]  # noqa: E731
+                pick = lambda: [outputs(function)[position]]  # noqa: E731
             else:
                 getter = operator.itemgetter(*positions)
-                pick = lambda values: list(getter(values))  # noqa: E731
-            if len(cache) >= 64:
-                cache.clear()
-            cache[vrs] = pick
-            return pick
-        return lambda values: [values[index[vr]] if vr in index else generic([vr])[0] for vr in vrs]
+                pick = lambda: list(getter(outputs(function)))  # noqa: E731
+        else:
+            variables = self.vars
+            pick = lambda: [outputs(function)[index[vr]] if vr in index else variables[vr].getter()  # noqa: E731
+                            for vr in vrs]
+        if len(cache) >= 64:
+            cache.clear()
+        cache[vrs] = pick
+        return pick
 
-    def _outputs(self) -> list:
+    def _outputs(self, function: str = "fmi2GetReal") -> list:
+        """The outputs of the present state and input; before initialisation those of the model at rest with
+        the parameters as set so far, refused (never those of other parameters) while they are not a valid set."""
         if self._cache is None:
             car = self._car
-            if car is None:  # before initialisation: the rest state of the parameters as set so far
+            if car is None:
                 try:
-                    car = QuarterCar(SuspensionParameters(**self._values))
-                except ParameterError:
-                    car = QuarterCar(SuspensionParameters())
+                    car = QuarterCar(SuspensionParameters(**self._values), start_time=self._start_time)
+                except ParameterError as exc:
+                    self._refuse(f"{function}: the outputs cannot be computed from the parameters set so far: {exc}")
             self._cache = car.output_values(self._x0)
         return self._cache
 
     # --- FMI state machine -------------------------------------------------------------------------
     def setup_experiment(self, start_time: float, stop_time: Optional[float], tolerance: Optional[float]):
+        self._require((INSTANTIATED,), "fmi2SetupExperiment")
+        if not math.isfinite(start_time):
+            self._refuse(f"fmi2SetupExperiment: startTime = {start_time:g} is not a finite number")
+        if stop_time is not None and not stop_time >= start_time:
+            self._refuse(f"fmi2SetupExperiment: stopTime = {number(stop_time)} is before startTime = "
+                         f"{number(start_time)}")
         self._start_time = float(start_time)
+        self._cache = None
+
+    def enter_initialization_mode(self):
+        self._require((INSTANTIATED,), "fmi2EnterInitializationMode")
+        self._mode = INITIALISATION
 
     def exit_initialization_mode(self):
-        if self._initialized:
-            self.log(escape_log(f"[{self.instance_name}] exitInitializationMode called again after "
-                             f"initialisation; ignored, the state is kept (FMI allows it only once, in "
-                             f"initialisation mode)"), Fmi2Status.warning)
-            return
+        self._require((INITIALISATION,), "fmi2ExitInitializationMode")
         try:
             params = SuspensionParameters(**self._values)
         except ParameterError as exc:
-            self._error(f"parameter refused: {exc}")
-            raise
+            self._refuse(f"parameter refused: {exc}")
         try:
             self._car = QuarterCar(params, start_time=self._start_time)
         except Exception as exc:  # a set the ranges allow but the numerics cannot build: say which
-            self._error(f"parameter refused: the model could not be built from {self._values}: {exc}")
-            raise
-        self._initialized = True
+            self._refuse(f"parameter refused: the model could not be built from {self._values}: {exc}")
+        self._mode = STEPPING
         self._cache = None
+        self._debug(f"fmi2ExitInitializationMode: initialised at start time {number(self._start_time)} s")
 
     def terminate(self):
-        self._terminated = True
+        self._require((STEPPING,), "fmi2Terminate")
+        self._mode = TERMINATED
+        self._debug(f"fmi2Terminate: terminated at {number(self._car.time)} s")
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         car = self._car
-        if car is None or self._terminated or not self._initialized:
-            self._discard("doStep called before initialisation finished (call exitInitializationMode first)"
-                          if car is None or not self._initialized else
-                          "doStep called after fmi2Terminate (only fmi2Reset or fmi2FreeInstance may follow)")
+        if self._mode != STEPPING:   # fmi2Discard: the only refusal pythonfmu returns without ending the instance
+            self._discard(f"fmi2DoStep is not allowed in the state {MODE_NAMES[self._mode]} "
+                          f"(FMI 2.0 co-simulation state machine)")
             return False
         try:
             car.align_time(current_time)
             car.advance(self._x0, step_size)
         except InputError as exc:
-            self._discard(str(exc))
+            self._discard(f"fmi2DoStep refused (the state is kept): {exc}")
             return False
         except DivergenceError as exc:
-            self._discard(f"{exc}; the parameters {self._values} cannot be integrated from this state")
+            self._discard(f"fmi2DoStep refused (the state is kept): {exc}")
             return False
         self._cache = None
         return True
@@ -226,21 +305,27 @@ class SAFOIBSuspension(Fmi2Slave):
     # --- FMU state ---------------------------------------------------------------------------------
     def _get_fmu_state(self) -> bytes:
         """The state in the model core's serialised format (the native FMU reads and writes the same)."""
-        phase = TERMINATED if self._terminated else INITIALIZED if self._initialized else INSTANTIATED
+        phase = (PHASE_NOT_INITIALISED if self._car is None else
+                 PHASE_TERMINATED if self._mode == TERMINATED else PHASE_INITIALISED)
         values = (ctypes.c_double * len(NAMES))(*(float(self._values[name]) for name in NAMES))
         return save_state(values, self._car, self._x0, self._start_time, phase)
 
     def _set_fmu_state(self, state: bytes):
         try:
             parameters, car, x0, start_time, phase, _ = restore_state(state)
-            if phase not in (INSTANTIATED, INITIALIZED, TERMINATED) or (car is None) != (phase == INSTANTIATED):
-                raise StateError(f"its phase {phase} does not match its model ({'none' if car is None else 'present'})")
+            if phase not in (PHASE_NOT_INITIALISED, PHASE_INITIALISED, PHASE_TERMINATED) \
+                    or (car is None) != (phase == PHASE_NOT_INITIALISED):
+                raise StateError(f"its phase {phase} does not fit its content")
         except (StateError, MemoryError, TypeError) as exc:
-            self._error(f"FMU state refused: {exc}")
-            raise ValueError("invalid FMU state") from exc
+            self._refuse(f"FMU state refused: {exc}")
         self._values = parameters
         self._car, self._x0, self._start_time, self._cache = car, x0, start_time, None
-        self._initialized, self._terminated = phase != INSTANTIATED, phase == TERMINATED
+        if phase == PHASE_INITIALISED:
+            self._mode = STEPPING
+        elif phase == PHASE_TERMINATED:
+            self._mode = TERMINATED
+        elif self._mode != INITIALISATION:
+            self._mode = INSTANTIATED
 
     @staticmethod
     def _fmu_state_to_bytes(state: bytes) -> bytes:

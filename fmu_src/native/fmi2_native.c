@@ -13,8 +13,11 @@
    the state as it was, so the instance stays in stepping and the step may be retried.  In the error state
    only the getters, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance are accepted.
 
-   Every refusal is logged, whatever loggingOn says, with the category of its status (logStatusDiscard,
-   logStatusError); messages are escaped for printf-style loggers (% as %%, # as ##). */
+   Every refusal (fmi2Discard, fmi2Error) is logged, whatever loggingOn and the categories say, with the
+   category of its status (logStatusDiscard, logStatusError); a warning is logged unless debug logging is on
+   for categories without it; the debug messages (fmi2OK, logAll) only while debug logging is on for logAll.
+   Messages are escaped for printf-style loggers (% as %%, # as ##).  The modes, phases and categories come
+   from fmi2_glue_table.h, which the build generates from fmu_src/fmi2_glue_table.py (the pythonfmu FMU's). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -22,16 +25,12 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "fmi2_glue_table.h"
 #include "model.h"
 
 #ifndef FOSUSP_NATIVE_GUID
 #error "the build defines FOSUSP_NATIVE_GUID, the GUID of the modelDescription.xml it writes"
 #endif
-
-typedef enum { INSTANTIATED, INITIALISATION, STEPPING, TERMINATED, ERROR } Mode;
-
-static const char *const MODE_NAMES[] = {"instantiated", "initialisation mode", "stepping (initialised)",
-                                         "terminated", "error"};
 
 /* the modes in which a function is accepted (a bit per Mode) */
 #define IN(mode) (1u << (mode))
@@ -39,20 +38,16 @@ static const char *const MODE_NAMES[] = {"instantiated", "initialisation mode", 
 #define ANY (ANY_BUT_ERROR | IN(ERROR))
 #define GETTERS (IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED) | IN(ERROR))
 
-/* The phase a serialised state records (shared with the pythonfmu FMU): not initialised yet,
-   initialised (stepping), terminated. */
-enum { PHASE_NOT_INITIALISED = 0, PHASE_INITIALISED = 1, PHASE_TERMINATED = 2 };
-
-/* log categories, as modelDescription.xml declares them */
-static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError",
-                                         "logStatusFatal", "logAll"};
-#define N_CATEGORIES (sizeof CATEGORIES / sizeof CATEGORIES[0])
+/* every declared category enabled (a bit per entry of CATEGORIES) */
+#define ALL_CATEGORIES ((1u << N_CATEGORIES) - 1u)
 
 typedef struct {
     char *name;
     char *resources;                  /* the decoded resource folder (unused by the model), or NULL */
     fmi2CallbackFunctions callbacks;
-    int logging;
+    int logging;                      /* debug logging on (fmi2Instantiate's loggingOn, fmi2SetDebugLogging) */
+    int logging_at_instantiation;     /* what fmi2Reset restores */
+    unsigned categories;              /* the declared categories debug logging is on for (a bit per CATEGORIES) */
     Mode mode;
     int n_parameters, n_outputs, n_real_outputs;
     double *parameters;               /* as set, table order (Integer ones as whole doubles) */
@@ -74,15 +69,34 @@ typedef struct {
 
 /* --- logging ------------------------------------------------------------------------------------ */
 
+/* the bit of a declared category in Instance.categories (0 for a name the FMU does not declare) */
+static unsigned category_bit(const char *name)
+{
+    unsigned m;
+    for (m = 0; m < N_CATEGORIES; m++)
+        if (strcmp(name, CATEGORIES[m]) == 0)
+            return 1u << m;
+    return 0;
+}
+
+/* whether a message of this status reaches the logger (the rule at the top of this file) */
+static int wanted(const Instance *inst, fmi2Status status)
+{
+    unsigned enabled = inst->categories & (category_bit(STATUS_CATEGORIES[status]) | category_bit("logAll"));
+    if (status >= fmi2Discard)
+        return 1;
+    if (!inst->logging)
+        return status == fmi2Warning;
+    return enabled != 0;
+}
+
 static void log_message(const Instance *inst, fmi2Status status, const char *format, ...)
 {
     char text[2 * FOSUSP_MESSAGE_SIZE], escaped[4 * FOSUSP_MESSAGE_SIZE + 1];
-    const char *category = status == fmi2OK ? "logAll" : status == fmi2Warning ? "logStatusWarning"
-                         : status == fmi2Discard ? "logStatusDiscard" : status == fmi2Error ? "logStatusError"
-                         : "logStatusFatal";
+    const char *category = STATUS_CATEGORIES[status >= fmi2OK && status <= fmi2Fatal ? status : fmi2Fatal];
     size_t i, j = 0;
     va_list args;
-    if (inst->callbacks.logger == NULL || (status == fmi2OK && !inst->logging))
+    if (inst->callbacks.logger == NULL || !wanted(inst, status))
         return;
     va_start(args, format);
     vsnprintf(text, sizeof text, format, args);
@@ -190,22 +204,15 @@ static int check_references(Instance *inst, const char *function, const fmi2Valu
 }
 
 /* The outputs of the present state and input; before initialisation those of the model at rest with the
-   parameters as set so far (the defaults while those are not a valid set), as the pythonfmu FMU gives. */
+   parameters as set so far.  0 (the core's message in inst->message) while those are not a valid set: the
+   outputs of other parameters than the ones set would be wrong values, so none are given. */
 static int update_outputs(Instance *inst)
 {
     FosuspModel *model = inst->model;
     if (inst->outputs_current)
         return 1;
     if (model == NULL) {
-        double *defaults = malloc((size_t)inst->n_parameters * sizeof *defaults);
-        int i;
         model = fosusp_model_new(inst->parameters, inst->start_time, inst->message, sizeof inst->message);
-        if (model == NULL && defaults != NULL) {
-            for (i = 0; i < inst->n_parameters; i++)
-                defaults[i] = fosusp_parameter(i)->start;
-            model = fosusp_model_new(defaults, inst->start_time, inst->message, sizeof inst->message);
-        }
-        free(defaults);
         if (model == NULL)
             return 0;
     }
@@ -245,8 +252,12 @@ static fmi2Status get_values(Instance *inst, const char *function, const fmi2Val
     if (!check_references(inst, function, vr, nvr, reals != NULL ? (void *)reals : (void *)integers,
                           reals != NULL ? FOSUSP_REAL : FOSUSP_INTEGER, reals != NULL ? "a Real" : "an Integer"))
         return fmi2Error;
-    if (needs_outputs(inst, vr, nvr) && !update_outputs(inst))
-        return fail(inst, "the outputs cannot be computed: %s", inst->message);
+    if (needs_outputs(inst, vr, nvr) && !update_outputs(inst)) {
+        log_message(inst, fmi2Error, "%s: the outputs cannot be computed from the parameters set so far: %s",
+                    function, inst->message);
+        inst->mode = ERROR;
+        return fmi2Error;
+    }
     for (k = 0; k < nvr; k++) {
         if (reals != NULL)
             reals[k] = value_of(inst, vr[k]);
@@ -411,7 +422,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         return NULL;
     }
     inst->callbacks = *functions;
-    inst->logging = loggingOn != fmi2False;
+    inst->logging = inst->logging_at_instantiation = loggingOn != fmi2False;
+    inst->categories = ALL_CATEGORIES;
     inst->mode = INSTANTIATED;
     inst->n_parameters = fosusp_parameter_count();
     inst->n_outputs = fosusp_output_count();
@@ -455,19 +467,22 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
                                const fmi2String categories[])
 {
     size_t k, m;
+    unsigned enabled = 0;
     INSTANCE(c, "fmi2SetDebugLogging")
     if (nCategories > 0 && categories == NULL)
         return fail(inst, "%s called with categories = NULL", "fmi2SetDebugLogging");
-    for (k = 0; k < nCategories; k++) {
-        for (m = 0; m < N_CATEGORIES; m++)
-            if (categories[k] != NULL && strcmp(categories[k], CATEGORIES[m]) == 0)
+    for (k = 0; k < nCategories; k++) {   /* all checked before any is applied */
+        for (m = 0; m < N_STANDARD_CATEGORIES; m++)
+            if (categories[k] != NULL && strcmp(categories[k], STANDARD_CATEGORIES[m]) == 0)
                 break;
-        if (m == N_CATEGORIES)
-            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU has logStatusWarning, "
-                        "logStatusDiscard, logStatusError, logStatusFatal, logAll)",
+        if (categories[k] == NULL || (category_bit(categories[k]) == 0 && m == N_STANDARD_CATEGORIES))
+            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU declares " CATEGORY_LIST
+                        "; the other FMI 2.0 standard categories are accepted, nothing is logged under them)",
                         categories[k] != NULL ? categories[k] : "NULL");
+        enabled |= category_bit(categories[k]);   /* a standard category the FMU does not declare selects nothing */
     }
     inst->logging = loggingOn != fmi2False;
+    inst->categories = nCategories == 0 ? ALL_CATEGORIES : enabled;
     return fmi2OK;
 }
 
@@ -514,6 +529,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
         return fail(inst, "parameter refused: %s", inst->message);
     inst->mode = STEPPING;
     inst->outputs_current = 0;
+    log_message(inst, fmi2OK, "fmi2ExitInitializationMode: initialised at start time %.17g s", inst->start_time);
     return fmi2OK;
 }
 
@@ -523,6 +539,7 @@ fmi2Status fmi2Terminate(fmi2Component c)
     if (!allowed(inst, IN(STEPPING), "fmi2Terminate"))
         return fmi2Error;
     inst->mode = TERMINATED;
+    log_message(inst, fmi2OK, "fmi2Terminate: terminated at %.17g s", fosusp_model_time(inst->model));
     return fmi2OK;
 }
 
@@ -533,6 +550,9 @@ fmi2Status fmi2Reset(fmi2Component c)
     inst->model = NULL;
     set_defaults(inst);
     inst->mode = INSTANTIATED;
+    inst->logging = inst->logging_at_instantiation;   /* as instantiated: fmi2Reset undoes fmi2SetDebugLogging too */
+    inst->categories = ALL_CATEGORIES;
+    log_message(inst, fmi2OK, "fmi2Reset: instantiated again (the parameters at their start values)");
     return fmi2OK;
 }
 
@@ -896,8 +916,6 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     }
     memcpy(saved->bytes, serializedState, size);
     saved->size = size;
-    if (*FMUstate != NULL)
-        fmi2FreeFMUstate(c, FMUstate);
-    *FMUstate = saved;
+    *FMUstate = saved;   /* an output (FMI 2.0): whatever it held is not read, nor freed */
     return fmi2OK;
 }

@@ -7,11 +7,17 @@ defaults, model structure, log categories and documentation are the same by cons
 from the core's tables through the pythonfmu FMU's build.  The binaries are built by ``zig cc``
 (:mod:`fosusp_fmu.packaging.zig_cc`) for every platform of :data:`NATIVE_PLATFORMS` and link libc and libm only; the FMI 2.0
 headers are the ones the installed fmpy package carries (``fmpy/c-code/``).
+
+The build is reproducible: the same sources (and zig) give a byte-identical FMU.  Its GUID derives from the
+sources' digest; its ``generationDateAndTime`` and every archive entry's date are :func:`build_time`
+(``SOURCE_DATE_EPOCH`` when set, else a fixed date), never the clock; the libraries carry no time stamp and
+no build path (:mod:`fosusp_fmu.packaging.zig_cc`).
 """
 from __future__ import annotations
 
 import hashlib
 import os
+import importlib.util
 import tempfile
 import time
 import uuid
@@ -25,6 +31,10 @@ from .zig_cc import PLATFORMS, compile_library, zig_version
 NATIVE_NAME = "SAFOIBSuspensionNative"
 NATIVE_FMU_NAME = NATIVE_NAME + ".fmu"
 GLUE = SOURCE / "native" / "fmi2_native.c"
+#: the table of the glue's constants (modes, phases, log categories) the C header is generated from
+GLUE_TABLE = SOURCE / "fmi2_glue_table.py"
+#: the date a build records when SOURCE_DATE_EPOCH is not set (a fixed one: the same sources, the same FMU)
+FIXED_BUILD_EPOCH = 1735689600   # 2025-01-01T00:00:00Z
 #: the binaries/ folders the native FMU carries: the FMI 2.0 platforms, and aarch64 under the FMI 3 names
 #: (FMI 2.0 names no ARM platform; tools that read FMI 3 platform tuples find them there)
 NATIVE_PLATFORMS = ("linux64", "win64", "darwin64", "aarch64-linux", "aarch64-darwin")
@@ -53,6 +63,36 @@ def native_digest() -> str:
     return digest.hexdigest()
 
 
+def build_time() -> time.struct_time:
+    """The date a build records (modelDescription's generationDateAndTime, the archive entries' dates):
+    ``SOURCE_DATE_EPOCH`` (seconds since 1970, the reproducible-builds convention) when set, else
+    :data:`FIXED_BUILD_EPOCH`.  Zip dates start in 1980: an earlier epoch is refused."""
+    text = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
+    if text and not text.isdigit():
+        raise RuntimeError(f"SOURCE_DATE_EPOCH = {text!r} is not allowed; allowed: whole seconds since 1970, "
+                           f"315532800 (1980-01-01) or later")
+    epoch = int(text) if text else FIXED_BUILD_EPOCH
+    if epoch < 315532800:
+        raise RuntimeError(f"SOURCE_DATE_EPOCH = {epoch} is not allowed; allowed: 315532800 (1980-01-01) or later "
+                           f"(a zip archive cannot record an earlier date)")
+    return time.gmtime(epoch)
+
+
+def glue_header() -> str:
+    """``fmi2_glue_table.h``: the C declarations of :data:`GLUE_TABLE`, which the pythonfmu FMU imports."""
+    spec = importlib.util.spec_from_file_location("_fosusp_fmi2_glue_table", GLUE_TABLE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.c_header()
+
+
+def _add(archive: zipfile.ZipFile, name: str, data: bytes, date: time.struct_time) -> None:
+    """One archive entry with a fixed date and permissions (nothing of the build machine recorded)."""
+    entry = zipfile.ZipInfo(name, date[:6])
+    entry.external_attr, entry.compress_type, entry.create_system = 0o644 << 16, zipfile.ZIP_DEFLATED, 3
+    archive.writestr(entry, data)
+
+
 def native_description(pythonfmu_description: bytes, guid: str) -> bytes:
     """The native FMU's modelDescription.xml from the pythonfmu FMU's: the packaging attributes changed,
     everything the model declares kept as it is."""
@@ -60,7 +100,7 @@ def native_description(pythonfmu_description: bytes, guid: str) -> bytes:
     root.set("modelName", NATIVE_NAME)
     root.set("guid", guid)
     root.set("generationTool", f"fosusp native build (zig cc {zig_version()})")
-    root.set("generationDateAndTime", time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()))
+    root.set("generationDateAndTime", time.strftime("%Y-%m-%dT%H:%M:%SZ", build_time()))
     cosimulation = root.find("CoSimulation")
     cosimulation.set("modelIdentifier", NATIVE_NAME)
     cosimulation.set("needsExecutionTool", "false")
@@ -85,6 +125,7 @@ def build_native_fmu(dest: Path = DIST) -> Path:
     dest = Path(dest)
     pythonfmu_fmu = ensure_fmu(dest)
     digest = native_digest()
+    date = build_time()
     guid = str(uuid.uuid5(_GUID_NAMESPACE, digest))
     with zipfile.ZipFile(pythonfmu_fmu) as archive:
         description = native_description(archive.read("modelDescription.xml"), guid)
@@ -92,24 +133,26 @@ def build_native_fmu(dest: Path = DIST) -> Path:
     with tempfile.TemporaryDirectory(dir=dest, prefix=".native-build-") as scratch:
         scratch = Path(scratch)
         core = core_sources(SOURCE)
+        generated = scratch / "include"
+        generated.mkdir()
+        (generated / "fmi2_glue_table.h").write_text(glue_header())
         binaries = []
         for folder in NATIVE_PLATFORMS:
             library = scratch / "binaries" / folder / (NATIVE_NAME + PLATFORMS[folder].suffix)
             library.parent.mkdir(parents=True)
-            compile_library([GLUE, *core.SOURCES], library, folder, include=[fmi_headers(), core.HERE],
+            compile_library([GLUE, *core.SOURCES], library, folder, include=[fmi_headers(), generated, core.HERE],
                             defines={"FOSUSP_NATIVE_GUID": f'"{guid}"', "FOSUSP_API": "",
                                      "FOSUSP_SOURCE_DIGEST": f'"{core.source_digest()}"'})
             binaries.append(library)
         built = scratch / NATIVE_FMU_NAME
         with zipfile.ZipFile(built, "w", zipfile.ZIP_DEFLATED) as archive:
-            entry = zipfile.ZipInfo("modelDescription.xml", time.gmtime()[:6])
-            entry.external_attr, entry.compress_type = 0o644 << 16, zipfile.ZIP_DEFLATED
-            archive.writestr(entry, description)
+            _add(archive, "modelDescription.xml", description, date)
             for library in binaries:
-                archive.write(library, library.relative_to(scratch).as_posix())
+                _add(archive, library.relative_to(scratch).as_posix(), library.read_bytes(), date)
             for page in sorted((SOURCE / "documentation").rglob("*")):
                 if page.is_file():
-                    archive.write(page, "documentation/" + page.relative_to(SOURCE / "documentation").as_posix())
+                    _add(archive, "documentation/" + page.relative_to(SOURCE / "documentation").as_posix(),
+                         page.read_bytes(), date)
         problems = validate_fmu(str(built))
         if problems:
             raise RuntimeError(f"fmpy validation of the native FMU reported {len(problems)} problem(s):\n"

@@ -27,7 +27,7 @@ FMU_NAME = "SAFOIBSuspension.fmu"
 
 
 #: what goes into the FMU (fmu_src/reference/ holds the cross-check result and is not packed)
-PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "documentation")
+PACKED = ("safoib_fmu.py", "safoib_core", "fmi_description.py", "fmi2_glue_table.py", "documentation")
 
 
 def core_sources(source: Path = SOURCE):
@@ -163,7 +163,7 @@ def build_fmu(dest: Path = DIST, source: Path = SOURCE) -> Path:
                            f"(pip install -e .) from a checkout")
     compile_kernel(source)
     return build_validated(
-        source / "safoib_fmu.py", dest / FMU_NAME, [source / "safoib_core", source / "fmi_description.py"],
+        source / "safoib_fmu.py", dest / FMU_NAME, [source / "safoib_core", source / "fmi_description.py", source / "fmi2_glue_table.py"],
         source_digest(source),
         documentation_folder=source / "documentation",
         canGetAndSetFMUstate=True, canSerializeFMUstate=True, canHandleVariableCommunicationStepSize=True)

@@ -21,7 +21,7 @@ from ..roads.road_profile import read_profile_csv
 ROAD_SCRIPT = ROOT / "fmu_src" / "road" / "iso8608_road.py"
 ROADS = Path(__file__).resolve().parents[1] / "roads"
 PACKED_MODULES = (ROADS / "iso8608_ou.py", ROADS / "road_profile.py",
-                  ROOT / "fmu_src" / "fmi_description.py")
+                  ROOT / "fmu_src" / "fmi_description.py", ROOT / "fmu_src" / "fmi2_glue_table.py")
 """The modules the FMU's script imports, packed beside it."""
 PROFILE_FILE = "profile.csv"
 ROAD_FMU_NAME = "ISO8608Road.fmu"

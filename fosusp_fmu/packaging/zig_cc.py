@@ -4,7 +4,12 @@ The ``ziglang`` package (a dependency of fosusp) carries ``zig cc``, a clang tha
 against an old glibc, for Windows (MinGW) and for macOS, so building the FMUs needs no system compiler.
 Every library is built with the same IEEE flags (no fast-math, no contraction into fused multiply-adds):
 results then depend only on the C library's ``exp``, ``pow`` and ``lgamma``, never on the compiler's choices.
-The Linux libraries target glibc 2.17 (RHEL 7 and later) and need libc and libm only.
+The Linux libraries target glibc 2.17 (RHEL 7 and later) and need libc and libm only; the macOS ones macOS
+:data:`MACOS_MINIMUM` (recorded as the minimum OS version in their Mach-O header).
+
+The libraries are reproducible: the same sources give the same bytes.  No debug information (it would
+record the build folder), no time stamp in a Windows DLL (``--no-insert-timestamp``), and a macOS library's
+install name is ``@rpath/<its file name>``, not the path it was built at.
 """
 from __future__ import annotations
 
@@ -25,16 +30,28 @@ class Platform(NamedTuple):
     suffix: str
 
 
+#: the oldest macOS the macOS libraries run on (Big Sur, the first with Apple silicon)
+MACOS_MINIMUM = "11.0"
+
 #: every platform the native FMU carries (the FMI 2.0 names; aarch64 under the FMI 3 names fmpy also reads)
 PLATFORMS = {p.folder: p for p in (
     Platform("linux64", "x86_64-linux-gnu.2.17", ".so"),
     Platform("win64", "x86_64-windows-gnu", ".dll"),
-    Platform("darwin64", "x86_64-macos", ".dylib"),
+    Platform("darwin64", f"x86_64-macos.{MACOS_MINIMUM}", ".dylib"),
     Platform("aarch64-linux", "aarch64-linux-gnu.2.17", ".so"),
-    Platform("aarch64-darwin", "aarch64-macos", ".dylib"),
+    Platform("aarch64-darwin", f"aarch64-macos.{MACOS_MINIMUM}", ".dylib"),
 )}
 
-FLAGS = ("-O2", "-std=c99", "-ffp-contract=off", "-fno-fast-math", "-fPIC", "-shared", "-fvisibility=hidden")
+FLAGS = ("-O2", "-std=c99", "-ffp-contract=off", "-fno-fast-math", "-fPIC", "-shared", "-fvisibility=hidden", "-g0")
+
+
+def reproducible_flags(target: str, name: str) -> list:
+    """The link flags that keep the build machine out of a library for ``target`` named ``name``."""
+    if "windows" in target:
+        return ["-Wl,--no-insert-timestamp"]
+    if "macos" in target:
+        return [f"-Wl,-install_name,@rpath/{name}"]
+    return []
 
 
 @functools.lru_cache(maxsize=None)
@@ -63,6 +80,7 @@ def compile_library(sources: Iterable[Path], output: Path, platform: str, includ
         command = [sys.executable, "-m", "ziglang", "cc", "-target", target, *FLAGS,
                    *(f"-I{folder}" for folder in include), *(f"-D{k}={v}" for k, v in defines.items()),
                    "-o", str(built), *(str(s) for s in sources)]
+        command += reproducible_flags(target, output.name)
         if "linux" in target:
             command.append("-lm")
         environment = {**os.environ, "ZIG_LOCAL_CACHE_DIR": str(Path(scratch) / "cache")}
