@@ -19,6 +19,19 @@ MODES = (
 INSTANTIATED, INITIALISATION, STEPPING, TERMINATED, ERROR = range(len(MODES))
 MODE_NAMES = tuple(name for _, name in MODES)
 
+#: the modes in which the FMI functions are accepted, by group (the C header defines each as a bit set)
+ACCEPTED = {
+    "BEFORE_INITIALISATION": (INSTANTIATED,),                      # fmi2SetupExperiment, fmi2EnterInitializationMode
+    "INITIALISATION_ONLY": (INITIALISATION,),                      # fmi2ExitInitializationMode
+    "STEPPING_ONLY": (STEPPING,),                                  # fmi2DoStep, fmi2Terminate
+    "SETTERS": (INSTANTIATED, INITIALISATION, STEPPING),           # fmi2Set* (the parameters not when stepping)
+    "GETTERS": (INITIALISATION, STEPPING, TERMINATED, ERROR),      # fmi2Get*
+    "INPUT_DERIVATIVES": (INITIALISATION, STEPPING),               # fmi2SetRealInputDerivatives
+    "STATUS": (STEPPING, TERMINATED, ERROR),                       # fmi2Get*Status
+    "ANY_BUT_ERROR": (INSTANTIATED, INITIALISATION, STEPPING, TERMINATED),   # fmi2GetFMUstate
+    "ANY": (INSTANTIATED, INITIALISATION, STEPPING, TERMINATED, ERROR),      # the other FMU-state functions
+}
+
 #: the phase a serialised FMU state records (the core stores the integer; the glues give it its meaning)
 PHASES = (("PHASE_NOT_INITIALISED", 0), ("PHASE_INITIALISED", 1), ("PHASE_TERMINATED", 2))
 PHASE_NOT_INITIALISED, PHASE_INITIALISED, PHASE_TERMINATED = (value for _, value in PHASES)
@@ -55,6 +68,10 @@ def c_header() -> str:
         "/* the FMI 2.0 co-simulation state machine's modes, and their names in messages */",
         "typedef enum { " + ", ".join(f"{identifier} = {i}" for i, (identifier, _) in enumerate(MODES)) + " } Mode;",
         f"static const char *const MODE_NAMES[] = {_strings(MODE_NAMES)};",
+        "/* the modes in which a function is accepted (a bit per Mode) */",
+        "#define IN(mode) (1u << (mode))",
+        *(f"#define {group} (" + " | ".join(f"IN({MODES[m][0]})" for m in modes) + ")"
+          for group, modes in ACCEPTED.items()),
         "",
         "/* the phase a serialised FMU state records (shared with the pythonfmu FMU) */",
         "enum { " + ", ".join(f"{identifier} = {value}" for identifier, value in PHASES) + " };",

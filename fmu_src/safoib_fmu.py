@@ -24,7 +24,7 @@ from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variabili
 from pythonfmu.enums import Fmi2Status
 
 from fmi_description import add_units, escape_log, log_refusal
-from fmi2_glue_table import (INITIALISATION, INSTANTIATED, LOG_CATEGORIES, MODE_NAMES, PHASE_INITIALISED,
+from fmi2_glue_table import (ACCEPTED, INITIALISATION, INSTANTIATED, LOG_CATEGORIES, MODE_NAMES, PHASE_INITIALISED,
                              PHASE_NOT_INITIALISED, PHASE_TERMINATED, STATUS_CATEGORIES, STEPPING, TERMINATED)
 from safoib_core.parameters import NAMES, PARAMETERS, ParameterError, SuspensionParameters
 from safoib_core.kernel import VERSION
@@ -38,9 +38,10 @@ UNITS = {
     "m/s2": {"m": 1, "s": -2}, "1": {},
 }
 
-#: the modes in which the getters and the setters are accepted (as the native glue accepts them)
-GETTER_MODES = frozenset((INITIALISATION, STEPPING, TERMINATED))
-SETTER_MODES = frozenset((INSTANTIATED, INITIALISATION, STEPPING))
+#: the modes in which each group of functions is accepted (the native glue's table)
+GETTER_MODES, SETTER_MODES = frozenset(ACCEPTED["GETTERS"]), frozenset(ACCEPTED["SETTERS"])
+BEFORE_INITIALISATION, INITIALISATION_ONLY, STEPPING_ONLY = (
+    frozenset(ACCEPTED[group]) for group in ("BEFORE_INITIALISATION", "INITIALISATION_ONLY", "STEPPING_ONLY"))
 
 
 class Refused(RuntimeError):
@@ -228,10 +229,10 @@ class SAFOIBSuspension(Fmi2Slave):
             else:
                 getter = operator.itemgetter(*positions)
                 pick = lambda: list(getter(outputs(function)))  # noqa: E731
-        else:
-            variables = self.vars
-            pick = lambda: [outputs(function)[index[vr]] if vr in index else variables[vr].getter()  # noqa: E731
-                            for vr in vrs]
+        else:   # parameters and the input as pythonfmu's wrapper reads them (an int for an Integer)
+            variables, convert = self.vars, int if kind is Integer else float
+            pick = lambda: [outputs(function)[index[vr]] if vr in index  # noqa: E731
+                            else convert(variables[vr].getter()) for vr in vrs]
         if len(cache) >= 64:
             cache.clear()
         cache[vrs] = pick
@@ -252,7 +253,7 @@ class SAFOIBSuspension(Fmi2Slave):
 
     # --- FMI state machine -------------------------------------------------------------------------
     def setup_experiment(self, start_time: float, stop_time: Optional[float], tolerance: Optional[float]):
-        self._require((INSTANTIATED,), "fmi2SetupExperiment")
+        self._require(BEFORE_INITIALISATION, "fmi2SetupExperiment")
         if not math.isfinite(start_time):
             self._refuse(f"fmi2SetupExperiment: startTime = {start_time:g} is not a finite number")
         if stop_time is not None and not stop_time >= start_time:
@@ -262,11 +263,11 @@ class SAFOIBSuspension(Fmi2Slave):
         self._cache = None
 
     def enter_initialization_mode(self):
-        self._require((INSTANTIATED,), "fmi2EnterInitializationMode")
+        self._require(BEFORE_INITIALISATION, "fmi2EnterInitializationMode")
         self._mode = INITIALISATION
 
     def exit_initialization_mode(self):
-        self._require((INITIALISATION,), "fmi2ExitInitializationMode")
+        self._require(INITIALISATION_ONLY, "fmi2ExitInitializationMode")
         try:
             params = SuspensionParameters(**self._values)
         except ParameterError as exc:
@@ -280,13 +281,13 @@ class SAFOIBSuspension(Fmi2Slave):
         self._debug(f"fmi2ExitInitializationMode: initialised at start time {number(self._start_time)} s")
 
     def terminate(self):
-        self._require((STEPPING,), "fmi2Terminate")
+        self._require(STEPPING_ONLY, "fmi2Terminate")
         self._mode = TERMINATED
         self._debug(f"fmi2Terminate: terminated at {number(self._car.time)} s")
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         car = self._car
-        if self._mode != STEPPING:   # fmi2Discard: the only refusal pythonfmu returns without ending the instance
+        if self._mode not in STEPPING_ONLY:   # fmi2Discard: the only refusal pythonfmu returns without ending the instance
             self._discard(f"fmi2DoStep is not allowed in the state {MODE_NAMES[self._mode]} "
                           f"(FMI 2.0 co-simulation state machine)")
             return False

@@ -1,7 +1,7 @@
 """The status and category each refusal is logged with, seen by an FMI logger callback through fmpy.
 
-A call refused with fmi2Discard leaves the instance usable: its message is a warning (fmi2Warning,
-category logStatusDiscard).  A call that ends in fmi2Error or fmi2Fatal logs an error (fmi2Error,
+A call refused with fmi2Discard leaves the instance usable: its message has the status fmi2Discard
+(category logStatusDiscard), as the native FMU logs it.  A call that ends in fmi2Error or fmi2Fatal logs an error (fmi2Error,
 category logStatusError).  Both FMUs, the suspension and the road.
 """
 from __future__ import annotations
@@ -11,7 +11,7 @@ import ctypes
 import pytest
 from fmpy.fmi1 import calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard, fmi2Error, fmi2Warning)
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard, fmi2Error)
 
 from fosusp_fmu.fmi.session import FmuSession
 
@@ -56,12 +56,12 @@ def status_of(call) -> int:
     return 0
 
 
-def test_a_discarded_step_of_the_suspension_is_logged_as_a_warning(session):
+def test_a_discarded_step_of_the_suspension_is_logged_as_a_discard(session):
     host = RecordingHost(session)
     fmu = host.instance("discarded_step")
     fmu.exitInitializationMode()
     assert status_of(lambda: fmu.doStep(0.5, 1e-3)) == fmi2Discard
-    assert host.logged("doStep at current time 0.5 s, but the FMU is at 0.0 s") == [(fmi2Warning, "logStatusDiscard")]
+    assert host.logged("doStep at current time 0.5 s, but the FMU is at 0.0 s") == [(fmi2Discard, "logStatusDiscard")]
     fmu.doStep(0.0, 1e-3)   # the instance is still usable after a discarded step
     fmu.terminate()
     fmu.freeInstance()
@@ -77,12 +77,12 @@ def test_a_fatal_refusal_of_the_suspension_is_logged_as_an_error(session):
     # an instance that returned fmi2Fatal may not be called again, not even freed: abandoned
 
 
-def test_a_discarded_step_of_the_road_is_logged_as_a_warning(road_session):
+def test_a_discarded_step_of_the_road_is_logged_as_a_discard(road_session):
     host = RecordingHost(road_session)
     fmu = host.instance("road_discarded_step")
     fmu.exitInitializationMode()
     assert status_of(lambda: fmu.doStep(0.0, 2e-3)) == fmi2Discard
-    assert host.logged("doStep with communication step 0.002 s") == [(fmi2Warning, "logStatusDiscard")]
+    assert host.logged("doStep with communication step 0.002 s") == [(fmi2Discard, "logStatusDiscard")]
     fmu.terminate()
     fmu.freeInstance()
 

@@ -5,7 +5,8 @@ zero, negative and too-short steps, setReal of a fixed parameter after initialis
 corrupted states; they are not repeated):
 
 * FMI calls out of order: doStep before and during initialisation, setInteger of a fixed parameter
-  after initialisation, a second exitInitializationMode, doStep after terminate;
+  after initialisation, doStep after terminate (the other calls out of order are in the table of
+  tests/test_call_sequences.py, run against both FMUs);
 * unknown and type-mismatched value references;
 * more corrupted serialised states, including ones with a valid checksum but bad content;
 * a step into a non-finite state (divergence), and recovering from it;
@@ -141,7 +142,7 @@ def test_do_step_before_initialisation_is_discarded_and_the_instance_carries_on(
     fmu.enterInitializationMode()
     expect_discard(fmu.doStep, 0.0, 1e-3)                     # in initialisation mode
     log = host.messages()
-    assert len(log) == 2 and all("doStep called before initialisation finished" in m for m in log), log
+    assert len(log) == 2 and all("fmi2DoStep is not allowed in the state" in m for m in log), log
     fmu.exitInitializationMode()
     assert np.array_equal(host.run(fmu, 100), expected)       # the refused calls changed nothing
     host.free(fmu)
@@ -162,21 +163,6 @@ def test_fixed_integer_parameter_cannot_be_set_after_initialisation(host):
     host.free(fresh)
 
 
-def test_a_second_exit_initialisation_mode_keeps_the_state_with_a_warning(host):
-    """Outside initialisation mode the call is illegal: the FMU warns and keeps its state, instead of the
-    silent re-initialisation to the start time found here first; the run then carries on undisturbed."""
-    reference = host.ready()
-    expected = host.run(reference, 60)
-    host.free(reference)
-    fmu = host.ready()
-    first = host.run(fmu, 50)
-    host.messages()
-    fmu.exitInitializationMode()
-    assert any("exitInitializationMode called again after initialisation; ignored" in m for m in host.messages())
-    assert np.array_equal(np.vstack([first, host.run(fmu, 10, t0=50e-3)]), expected)
-    host.free(fmu)
-
-
 def test_do_step_after_terminate_is_discarded_with_a_message(host):
     fmu = host.ready()
     host.run(fmu, 10)
@@ -184,7 +170,7 @@ def test_do_step_after_terminate_is_discarded_with_a_message(host):
     host.messages()
     try:
         expect_discard(fmu.doStep, 10e-3, 1e-3)
-        assert any("doStep called after fmi2Terminate" in m for m in host.messages())
+        assert any("fmi2DoStep is not allowed in the state terminated" in m for m in host.messages())
         fmu.reset()                                   # what FMI allows after terminate: reset, re-initialise
         host.init(fmu)
         host.run(fmu, 10)
@@ -220,13 +206,13 @@ def test_unknown_value_reference_message_names_it(host):
 
 
 @pytest.mark.parametrize("call, name, value, words", [
-    ("setReal", "control", 1.0, "valueReference={vr} is not of type Real"),
-    ("getInteger", "x1", None, "valueReference={vr} is not of type Integer"),
-    ("getBoolean", "m1", None, "valueReference={vr} is not of type Boolean"),
+    ("setReal", "control", 1.0, "fmi2SetReal: value reference {vr} (control) is an Integer, not a Real"),
+    ("getInteger", "x1", None, "fmi2GetInteger: value reference {vr} (x1) is a Real, not an Integer"),
+    ("getBoolean", "m1", None, "fmi2GetBoolean: value reference {vr} (m1) is a Real, not a Boolean"),
 ])
 def test_value_reference_of_the_wrong_type_is_fatal_with_a_message(host, call, name, value, words):
-    """pythonfmu's own message (a TypeError naming the value reference and the type) is clear enough."""
-    fmu = host.new(name=f"type_{call}")
+    """The native FMU's message, naming the value reference, its variable and both types."""
+    fmu = host.ready(name=f"type_{call}")
     host.messages()
     vr = host.vr[name]
     expect_fatal(getattr(fmu, call), *(([vr],) if value is None else ([vr], [value])))
@@ -694,14 +680,17 @@ def test_reset_restores_start_values_and_logging_goes_on(host):
     fmu.setReal([host.vr["x0"]], [1e4])
     expect_discard(fmu.doStep, 50e-3, 1e-3)            # reset also from after a refused step
     fmu.reset()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()                      # the getters' first mode after fmi2Reset
     assert fmu.getReal([host.vr["mu"], host.vr["c"], host.vr["x1"]]) == [1.7, 1500.0, 0.0]
     assert fmu.getInteger([host.vr["fractional_memory"]]) == [0]
-    host.init(fmu)
+    fmu.exitInitializationMode()
     assert np.array_equal(host.run(fmu, 200), expected)
     host.messages()
     expect_discard(fmu.doStep, 0.0, 1e-3)              # time mismatch, logged by the new Python object
     log = host.messages()
-    assert any(m.startswith(f"[{SHOWN_NAME}] doStep at current time 0.0 s") for m in log), log
+    assert any(m.startswith(f"[{SHOWN_NAME}] fmi2DoStep refused (the state is kept): doStep at current time 0.0 s")
+               for m in log), log
     host.free(fmu)
 
 
@@ -732,8 +721,7 @@ def test_log_messages_are_escaped_for_printf_hosts(host):
     refused = host.new(name=NASTY_NAME)
     refused.setupExperiment(startTime=0.0)
     refused.enterInitializationMode()
-    refused.setReal([host.vr["mu"]], [2.5])
-    expect_fatal(refused.exitInitializationMode)                    # refused parameter (abandoned)
+    expect_fatal(refused.setReal, [host.vr["mu"]], [2.5])           # refused parameter (abandoned)
     state = host.new(name=NASTY_NAME)
     expect_fatal(state.setFMUstate, state.deSerializeFMUstate(b"garbage"))   # refused state (abandoned)
     ours = [m for m in host.messages() if not m.startswith("Fatal py exception")]

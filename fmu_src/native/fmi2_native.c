@@ -17,7 +17,8 @@
    category of its status (logStatusDiscard, logStatusError); a warning is logged unless debug logging is on
    for categories without it; the debug messages (fmi2OK, logAll) only while debug logging is on for logAll.
    Messages are escaped for printf-style loggers (% as %%, # as ##).  The modes, phases and categories come
-   from fmi2_glue_table.h, which the build generates from fmu_src/fmi2_glue_table.py (the pythonfmu FMU's). */
+   from fmi2_glue_table.h, which the build generates from fmu_src/fmi2_glue_table.py (the pythonfmu FMU's),
+   as do the modes in which each function is accepted (BEFORE_INITIALISATION, SETTERS, GETTERS, ...). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -32,11 +33,6 @@
 #error "the build defines FOSUSP_NATIVE_GUID, the GUID of the modelDescription.xml it writes"
 #endif
 
-/* the modes in which a function is accepted (a bit per Mode) */
-#define IN(mode) (1u << (mode))
-#define ANY_BUT_ERROR (IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED))
-#define ANY (ANY_BUT_ERROR | IN(ERROR))
-#define GETTERS (IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED) | IN(ERROR))
 
 /* every declared category enabled (a bit per entry of CATEGORIES) */
 #define ALL_CATEGORIES ((1u << N_CATEGORIES) - 1u)
@@ -273,7 +269,7 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
 {
     size_t k;
     int i;
-    if (!allowed(inst, IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), function))
+    if (!allowed(inst, SETTERS, function))
         return fmi2Error;
     if (!check_references(inst, function, vr, nvr, reals != NULL ? (const void *)reals : (const void *)integers,
                           reals != NULL ? FOSUSP_REAL : FOSUSP_INTEGER, reals != NULL ? "a Real" : "an Integer"))
@@ -492,7 +488,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     INSTANCE(c, "fmi2SetupExperiment")
     (void)toleranceDefined;
     (void)tolerance;
-    if (!allowed(inst, IN(INSTANTIATED), "fmi2SetupExperiment"))
+    if (!allowed(inst, BEFORE_INITIALISATION, "fmi2SetupExperiment"))
         return fmi2Error;
     if (!isfinite(startTime)) {
         log_message(inst, fmi2Error, "fmi2SetupExperiment: startTime = %g is not a finite number", startTime);
@@ -513,7 +509,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     INSTANCE(c, "fmi2EnterInitializationMode")
-    if (!allowed(inst, IN(INSTANTIATED), "fmi2EnterInitializationMode"))
+    if (!allowed(inst, BEFORE_INITIALISATION, "fmi2EnterInitializationMode"))
         return fmi2Error;
     inst->mode = INITIALISATION;
     return fmi2OK;
@@ -522,7 +518,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     INSTANCE(c, "fmi2ExitInitializationMode")
-    if (!allowed(inst, IN(INITIALISATION), "fmi2ExitInitializationMode"))
+    if (!allowed(inst, INITIALISATION_ONLY, "fmi2ExitInitializationMode"))
         return fmi2Error;
     inst->model = fosusp_model_new(inst->parameters, inst->start_time, inst->message, sizeof inst->message);
     if (inst->model == NULL)
@@ -536,7 +532,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 fmi2Status fmi2Terminate(fmi2Component c)
 {
     INSTANCE(c, "fmi2Terminate")
-    if (!allowed(inst, IN(STEPPING), "fmi2Terminate"))
+    if (!allowed(inst, STEPPING_ONLY, "fmi2Terminate"))
         return fmi2Error;
     inst->mode = TERMINATED;
     log_message(inst, fmi2OK, "fmi2Terminate: terminated at %.17g s", fosusp_model_time(inst->model));
@@ -608,14 +604,14 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
 {
     INSTANCE(c, "fmi2SetBoolean")
-    return no_variables(inst, "fmi2SetBoolean", IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), vr, nvr,
+    return no_variables(inst, "fmi2SetBoolean", SETTERS, vr, nvr,
                         value, "a Boolean");
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
 {
     INSTANCE(c, "fmi2SetString")
-    return no_variables(inst, "fmi2SetString", IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), vr, nvr,
+    return no_variables(inst, "fmi2SetString", SETTERS, vr, nvr,
                         value, "a String");
 }
 
@@ -627,7 +623,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     int status;
     INSTANCE(c, "fmi2DoStep")
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!allowed(inst, IN(STEPPING), "fmi2DoStep"))
+    if (!allowed(inst, STEPPING_ONLY, "fmi2DoStep"))
         return fmi2Error;
     status = fosusp_model_align_time(inst->model, currentCommunicationPoint, inst->message, sizeof inst->message);
     if (status == FOSUSP_OK && isnan(inst->slope))
@@ -657,7 +653,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
 {
     size_t k;
     INSTANCE(c, "fmi2SetRealInputDerivatives")
-    if (!allowed(inst, IN(INITIALISATION) | IN(STEPPING), "fmi2SetRealInputDerivatives"))
+    if (!allowed(inst, INPUT_DERIVATIVES, "fmi2SetRealInputDerivatives"))
         return fmi2Error;
     if (nvr > 0 && (vr == NULL || order == NULL || value == NULL))
         return fail(inst, "%s called with a NULL array", "fmi2SetRealInputDerivatives");
@@ -704,7 +700,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 static fmi2Status no_status(Instance *inst, const char *function, const void *value)
 {
-    if (!allowed(inst, IN(STEPPING) | IN(TERMINATED) | IN(ERROR), function))
+    if (!allowed(inst, STATUS, function))
         return fmi2Error;
     if (value == NULL)
         return fail(inst, "%s called with value = NULL", function);
