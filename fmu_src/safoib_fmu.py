@@ -339,7 +339,11 @@ class SAFOIBSuspension(Fmi2Slave):
     # --- model description -------------------------------------------------------------------------
     def to_xml(self, model_options: Dict[str, str] = dict()) -> Element:
         """pythonfmu's description plus units, unit definitions, output dependencies and initial unknowns."""
-        root = super().to_xml(model_options)
+        mode, self._mode = self._mode, INITIALISATION   # pythonfmu reads the start values through the getters
+        try:
+            root = super().to_xml(model_options)
+        finally:
+            self._mode = mode
         root.set("numberOfEventIndicators", "0")
         units = {spec.name: spec.unit for spec in PARAMETERS}
         units["x0"] = "m"

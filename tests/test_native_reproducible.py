@@ -1,6 +1,6 @@
 """The native FMU's build is reproducible, and its macOS libraries state their minimum macOS.
 
-Two builds of the same sources into two folders give byte-identical libraries and FMU archives (no time
+Two builds of the same sources into two folders (dist/ and another) give byte-identical libraries and FMU archives (no time
 stamp, no build path inside); the modelDescription's generationDateAndTime and the archive's entry dates are
 the build time (SOURCE_DATE_EPOCH, else a fixed date).  The macOS libraries record macOS 11.0 as their
 minimum in the Mach-O header (LC_BUILD_VERSION) and an install name without the build folder.
@@ -27,18 +27,17 @@ LC_ID_DYLIB, LC_BUILD_VERSION = 0xD, 0x32
 
 @pytest.fixture(scope="module")
 def two_builds(tmp_path_factory):
-    """The native FMU built twice, into two folders (each beside a copy of the current pythonfmu FMU, which
-    the native build reads its description from), with SOURCE_DATE_EPOCH unset."""
+    """The native FMU of dist/ (built now if stale) and a second build of the same sources into another
+    folder (beside a copy of the current pythonfmu FMU, which the native build reads its description from),
+    both with SOURCE_DATE_EPOCH unset.  (A native build takes minutes here: one more, not two.)"""
     pythonfmu_fmu = ensure_fmu()
-    builds = []
     with pytest.MonkeyPatch.context() as patch:
         patch.delenv("SOURCE_DATE_EPOCH", raising=False)
-        for name in ("first", "second"):
-            folder = tmp_path_factory.mktemp(name)
-            for path in (pythonfmu_fmu, pythonfmu_fmu.with_name(FMU_NAME + ".sha256")):
-                shutil.copy2(path, folder / path.name)
-            builds.append(build_native_fmu(folder))
-    return builds
+        first = ensure_native_fmu()
+        folder = tmp_path_factory.mktemp("second")
+        for path in (pythonfmu_fmu, pythonfmu_fmu.with_name(FMU_NAME + ".sha256")):
+            shutil.copy2(path, folder / path.name)
+        return first, build_native_fmu(folder)
 
 
 def test_two_builds_are_byte_identical(two_builds):
