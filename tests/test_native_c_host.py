@@ -46,6 +46,8 @@ STATE_AT = 437          # the step whose state is saved: mid-run, the valve has 
 ALTERATIONS = {0: 'is not a serialised state of this model (it does not start with "FOSUSPST")',
                8: "is of model version", 12: "was written on a machine of another byte order",
                None: "fails its checksum (truncated or altered)", -1: "fails its checksum (truncated or altered)"}
+#: the debug messages (loggingOn, category logAll) the native glue logs at its transitions
+TRANSITIONS = ("fmi2ExitInitializationMode: initialised at start time ", "fmi2Terminate: terminated at ")
 VALGRIND = ["--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect",
             "--show-leak-kinds=definite,indirect", "-q"]
 
@@ -85,8 +87,10 @@ def test_native_fmu_runs_in_a_c_host_without_python_from_a_non_ascii_folder(host
     assert "%25" in uri and "%23" in uri and "%C3%A4" in uri    # the URI is percent-encoded
     proc, data, logs, _ = run_native(host, awkward_folder, native)
     assert proc.returncode == 0 and "DONE" in proc.stdout, describe(proc)
-    # loggingOn: the one message is the instantiation's, with the resource folder decoded from the URI
-    assert logs == [f"instantiated (model version {VERSION}, resources {awkward_folder / 'resources'})"], logs
+    # loggingOn: the instantiation's message, with the resource folder decoded from the URI, then the debug
+    # messages of the transitions
+    assert logs[0] == f"instantiated (model version {VERSION}, resources {awkward_folder / 'resources'})", logs
+    assert all(m.startswith(TRANSITIONS) for m in logs[1:]), logs
     assert np.max(np.abs(data["x1"])) > 1e-3 and len(set(data["inertance"])) >= 2   # not trivial
     expected = fmpy_run(native, CASE, data)
     for name in OUTPUTS:
@@ -213,7 +217,8 @@ def test_native_fmu_takes_every_file_uri_form_and_survives_another_scheme(host, 
         assert logs[0] == (f"fmi2Instantiate: the resource location {uri} is not a local file URI (file:///path, "
                            f"with %XX escapes); the model needs no resources"), logs
     else:
-        assert logs == [f"instantiated (model version {VERSION}, resources {awkward_folder / 'resources'})"], logs
+        assert logs[0] == f"instantiated (model version {VERSION}, resources {awkward_folder / 'resources'})", logs
+        assert all(m.startswith(TRANSITIONS) for m in logs[1:]), logs
 
 
 AARCH64_SYSROOT = Path("/usr/aarch64-linux-gnu")   # Debian's libc6-arm64-cross
