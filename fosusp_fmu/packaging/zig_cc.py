@@ -8,9 +8,10 @@ The Linux libraries target glibc 2.17 (RHEL 7 and later) and need libc and libm 
 :data:`MACOS_MINIMUM` (recorded as the minimum OS version in their Mach-O header).
 
 The libraries are reproducible: the same sources give the same bytes.  No debug information (it would
-record the build folder); zig's linker writes no time stamp into a Windows DLL (it accepts no option for it
-and needs none: measured by two builds, ``tests/test_native_reproducible.py``); a macOS library's install
-name is ``@rpath/<its file name>``, not the path it was built at.
+record the build folder); a Windows DLL is linked without a PDB (``-s``: zig's linker writes a PDB by default,
+whose signature varies with the build folder and is hashed into the DLL's time stamp, measured by two
+builds, ``tests/test_native_reproducible.py``); a macOS library's install name is ``@rpath/<its file name>``,
+not the path it was built at.
 """
 from __future__ import annotations
 
@@ -48,6 +49,8 @@ FLAGS = ("-O2", "-std=c99", "-ffp-contract=off", "-fno-fast-math", "-fPIC", "-sh
 
 def reproducible_flags(target: str, name: str) -> list:
     """The link flags that keep the build machine out of a library for ``target`` named ``name``."""
+    if "windows" in target:   # no PDB: its signature (hashed into the DLL's time stamp) varies with the build folder
+        return ["-s"]
     if "macos" in target:
         return [f"-Wl,-install_name,@rpath/{name}"]
     return []
