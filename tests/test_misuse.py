@@ -725,7 +725,7 @@ def test_log_messages_are_escaped_for_printf_hosts(host):
     state = host.new(name=NASTY_NAME)
     expect_fatal(state.setFMUstate, state.deSerializeFMUstate(b"garbage"))   # refused state (abandoned)
     ours = [m for m in host.messages() if not m.startswith("Fatal py exception")]
-    assert len(ours) == 8, ours    # 7 refusals and the debug message of the initialisation
+    assert len(ours) == 7, ours
     for message in ours:
         assert message.startswith(shown + " "), message
 

@@ -69,7 +69,10 @@ class Result:
 
 
 def _dispatch_message(component, instance_name, status, category, message) -> None:
-    """The process's one FMI logger: hands each message to the log of the instance's session."""
+    """The process's one FMI logger: hands each message to the log of the instance's session, but for the debug
+    messages (fmi2OK: the FMUs' transitions), which would only pad the refusals a session reports."""
+    if status == 0:
+        return
     text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
     name = instance_name.decode("utf-8", "replace") if isinstance(instance_name, bytes) else str(instance_name)
     log = _LOGS.get(name)
