@@ -11,7 +11,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
 from fosusp_fmu.fmi.session import FmuSession
-from fosusp_fmu.packaging.native_fmu import NATIVE_NAME, ensure_native_fmu
+from fosusp_fmu.packaging.native_fmu import ensure_native_fmu
 from safoib_core.parameters import PARAMETERS
 
 from test_call_sequences import Recorder

@@ -33,7 +33,6 @@
 #error "the build defines FOSUSP_NATIVE_GUID, the GUID of the modelDescription.xml it writes"
 #endif
 
-
 /* every declared category enabled (a bit per entry of CATEGORIES) */
 #define ALL_CATEGORIES ((1u << N_CATEGORIES) - 1u)
 
@@ -78,12 +77,11 @@ static unsigned category_bit(const char *name)
 /* whether a message of this status reaches the logger (the rule at the top of this file) */
 static int wanted(const Instance *inst, fmi2Status status)
 {
-    unsigned enabled = inst->categories & (category_bit(STATUS_CATEGORIES[status]) | category_bit("logAll"));
     if (status >= fmi2Discard)
         return 1;
     if (!inst->logging)
         return status == fmi2Warning;
-    return enabled != 0;
+    return (inst->categories & (category_bit(STATUS_CATEGORIES[status]) | category_bit("logAll"))) != 0;
 }
 
 static void log_message(const Instance *inst, fmi2Status status, const char *format, ...)
