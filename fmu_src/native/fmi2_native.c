@@ -14,8 +14,12 @@
    the state as it was, so the instance stays in stepping and the step may be retried.  In the error state
    only the getters, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance are accepted.
 
-   Every refusal is logged, whatever loggingOn says, with the category of its status (logStatusDiscard,
-   logStatusError); messages are escaped for printf-style loggers (% as %%, # as ##). */
+   Every refusal (fmi2Discard, fmi2Error) is logged, whatever loggingOn and the categories say, with the
+   category of its status (logStatusDiscard, logStatusError); a warning is logged unless debug logging is on
+   for categories without it; the debug messages (fmi2OK, logAll) only while debug logging is on for logAll.
+   Messages are escaped for printf-style loggers (% as %%, # as ##).  The modes, phases and categories come
+   from fmi2_glue_table.h and glue_constants.h, which the build generates from fmu_src/fmi2_glue_table.py (the
+   pythonfmu FMU's), as do the modes in which each function is accepted (BEFORE_INITIALISATION, SETTERS, ...). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -23,28 +27,23 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "fmi2_glue_table.h"
 #include "glue_common.h"
 
 #ifndef FOSUSP_NATIVE_GUID
 #error "the build defines FOSUSP_NATIVE_GUID, the GUID of the modelDescription.xml it writes"
 #endif
 
-typedef enum { INSTANTIATED, INITIALISATION, STEPPING, TERMINATED, ERROR } Mode;
-
-static const char *const MODE_NAMES[] = {"instantiated", "initialisation mode", "stepping (initialised)",
-                                         "terminated", "error"};
-
-/* the modes in which a function is accepted (a bit per Mode) */
-#define IN(mode) (1u << (mode))
-#define ANY_BUT_ERROR (IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED))
-#define ANY (ANY_BUT_ERROR | IN(ERROR))
-#define GETTERS (IN(INITIALISATION) | IN(STEPPING) | IN(TERMINATED) | IN(ERROR))
+/* every declared category enabled (a bit per entry of CATEGORIES) */
+#define ALL_CATEGORIES ((1u << N_CATEGORIES) - 1u)
 
 typedef struct {
     char *name;
     char *resources;                  /* the decoded resource folder (unused by the model), or NULL */
     fmi2CallbackFunctions callbacks;
-    int logging;
+    int logging;                      /* debug logging on (fmi2Instantiate's loggingOn, fmi2SetDebugLogging) */
+    int logging_at_instantiation;     /* what fmi2Reset restores */
+    unsigned categories;              /* the declared categories debug logging is on for (a bit per CATEGORIES) */
     Mode mode;
     int n_parameters, n_outputs, n_real_outputs;
     double *parameters;               /* as set, table order (Integer ones as whole doubles) */
@@ -66,13 +65,33 @@ typedef struct {
 
 /* --- logging ------------------------------------------------------------------------------------ */
 
+/* the bit of a declared category in Instance.categories (0 for a name the FMU does not declare) */
+static unsigned category_bit(const char *name)
+{
+    unsigned m;
+    for (m = 0; m < N_CATEGORIES; m++)
+        if (strcmp(name, CATEGORIES[m]) == 0)
+            return 1u << m;
+    return 0;
+}
+
+/* whether a message of this status reaches the logger (the rule at the top of this file) */
+static int wanted(const Instance *inst, fmi2Status status)
+{
+    if (status >= fmi2Discard)
+        return 1;
+    if (!inst->logging)
+        return status == fmi2Warning;
+    return (inst->categories & (category_bit(glue_category((int)status)) | category_bit("logAll"))) != 0;
+}
+
 static void log_message(const Instance *inst, fmi2Status status, const char *format, ...)
 {
     char text[2 * FOSUSP_MESSAGE_SIZE], escaped[4 * FOSUSP_MESSAGE_SIZE + 1];
     const char *category = glue_category((int)status);
     size_t i, j = 0;
     va_list args;
-    if (inst->callbacks.logger == NULL || (status == fmi2OK && !inst->logging))
+    if (inst->callbacks.logger == NULL || !wanted(inst, status))
         return;
     va_start(args, format);
     vsnprintf(text, sizeof text, format, args);
@@ -139,7 +158,8 @@ static int check_references(Instance *inst, const char *function, const fmi2Valu
 }
 
 /* The outputs of the present state and input; before initialisation those of the model at rest with the
-   parameters as set so far (the defaults while those are not a valid set), as the pythonfmu FMU gives. */
+   parameters as set so far.  0 (the core's message in inst->message) while those are not a valid set: the
+   outputs of other parameters than the ones set would be wrong values, so none are given. */
 static int update_outputs(Instance *inst)
 {
     if (inst->outputs_current)
@@ -180,8 +200,12 @@ static fmi2Status get_values(Instance *inst, const char *function, const fmi2Val
     if (!check_references(inst, function, vr, nvr, reals != NULL ? (void *)reals : (void *)integers,
                           reals != NULL ? FOSUSP_REAL : FOSUSP_INTEGER, reals != NULL ? "a Real" : "an Integer"))
         return fmi2Error;
-    if (needs_outputs(inst, vr, nvr) && !update_outputs(inst))
-        return fail(inst, "the outputs cannot be computed: %s", inst->message);
+    if (needs_outputs(inst, vr, nvr) && !update_outputs(inst)) {
+        log_message(inst, fmi2Error, "%s: the outputs cannot be computed from the parameters set so far: %s",
+                    function, inst->message);
+        inst->mode = ERROR;
+        return fmi2Error;
+    }
     for (k = 0; k < nvr; k++) {
         if (reals != NULL)
             reals[k] = value_of(inst, vr[k]);
@@ -197,7 +221,7 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
 {
     size_t k;
     int i;
-    if (!allowed(inst, IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), function))
+    if (!allowed(inst, SETTERS, function))
         return fmi2Error;
     if (!check_references(inst, function, vr, nvr, reals != NULL ? (const void *)reals : (const void *)integers,
                           reals != NULL ? FOSUSP_REAL : FOSUSP_INTEGER, reals != NULL ? "a Real" : "an Integer"))
@@ -346,7 +370,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         return NULL;
     }
     inst->callbacks = *functions;
-    inst->logging = loggingOn != fmi2False;
+    inst->logging = inst->logging_at_instantiation = loggingOn != fmi2False;
+    inst->categories = ALL_CATEGORIES;
     inst->mode = INSTANTIATED;
     inst->n_parameters = fosusp_parameter_count();
     inst->n_outputs = fosusp_output_count();
@@ -389,16 +414,23 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    size_t k;
+    size_t k, m;
+    unsigned enabled = 0;
     INSTANCE(c, "fmi2SetDebugLogging")
     if (nCategories > 0 && categories == NULL)
         return fail(inst, "%s called with categories = NULL", "fmi2SetDebugLogging");
-    for (k = 0; k < nCategories; k++) {
-        if (!glue_known_category(categories[k]))
-            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU has " GLUE_CATEGORY_LIST ")",
+    for (k = 0; k < nCategories; k++) {   /* all checked before any is applied */
+        for (m = 0; m < N_STANDARD_CATEGORIES; m++)
+            if (categories[k] != NULL && strcmp(categories[k], STANDARD_CATEGORIES[m]) == 0)
+                break;
+        if (categories[k] == NULL || (!glue_known_category(categories[k]) && m == N_STANDARD_CATEGORIES))
+            return fail(inst, "fmi2SetDebugLogging: unknown log category %s (this FMU declares " CATEGORY_LIST
+                        "; the other FMI 2.0 standard categories are accepted, nothing is logged under them)",
                         categories[k] != NULL ? categories[k] : "NULL");
+        enabled |= category_bit(categories[k]);   /* a standard category the FMU does not declare selects nothing */
     }
     inst->logging = loggingOn != fmi2False;
+    inst->categories = nCategories == 0 ? ALL_CATEGORIES : enabled;
     return fmi2OK;
 }
 
@@ -408,7 +440,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     INSTANCE(c, "fmi2SetupExperiment")
     (void)toleranceDefined;
     (void)tolerance;
-    if (!allowed(inst, IN(INSTANTIATED), "fmi2SetupExperiment"))
+    if (!allowed(inst, BEFORE_INITIALISATION, "fmi2SetupExperiment"))
         return fmi2Error;
     if (!isfinite(startTime)) {
         log_message(inst, fmi2Error, "fmi2SetupExperiment: startTime = %g is not a finite number", startTime);
@@ -429,7 +461,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     INSTANCE(c, "fmi2EnterInitializationMode")
-    if (!allowed(inst, IN(INSTANTIATED), "fmi2EnterInitializationMode"))
+    if (!allowed(inst, BEFORE_INITIALISATION, "fmi2EnterInitializationMode"))
         return fmi2Error;
     inst->mode = INITIALISATION;
     return fmi2OK;
@@ -438,22 +470,24 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     INSTANCE(c, "fmi2ExitInitializationMode")
-    if (!allowed(inst, IN(INITIALISATION), "fmi2ExitInitializationMode"))
+    if (!allowed(inst, INITIALISATION_ONLY, "fmi2ExitInitializationMode"))
         return fmi2Error;
     inst->model = fosusp_model_new(inst->parameters, inst->start_time, inst->message, sizeof inst->message);
     if (inst->model == NULL)
         return fail(inst, "parameter refused: %s", inst->message);
     inst->mode = STEPPING;
     inst->outputs_current = 0;
+    log_message(inst, fmi2OK, "fmi2ExitInitializationMode: initialised at start time %.17g s", inst->start_time);
     return fmi2OK;
 }
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
     INSTANCE(c, "fmi2Terminate")
-    if (!allowed(inst, IN(STEPPING), "fmi2Terminate"))
+    if (!allowed(inst, STEPPING_ONLY, "fmi2Terminate"))
         return fmi2Error;
     inst->mode = TERMINATED;
+    log_message(inst, fmi2OK, "fmi2Terminate: terminated at %.17g s", fosusp_model_time(inst->model));
     return fmi2OK;
 }
 
@@ -464,6 +498,9 @@ fmi2Status fmi2Reset(fmi2Component c)
     inst->model = NULL;
     set_defaults(inst);
     inst->mode = INSTANTIATED;
+    inst->logging = inst->logging_at_instantiation;   /* as instantiated: fmi2Reset undoes fmi2SetDebugLogging too */
+    inst->categories = ALL_CATEGORIES;
+    log_message(inst, fmi2OK, "fmi2Reset: instantiated again (the parameters at their start values)");
     return fmi2OK;
 }
 
@@ -519,14 +556,14 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
 {
     INSTANCE(c, "fmi2SetBoolean")
-    return no_variables(inst, "fmi2SetBoolean", IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), vr, nvr,
+    return no_variables(inst, "fmi2SetBoolean", SETTERS, vr, nvr,
                         value, "a Boolean");
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
 {
     INSTANCE(c, "fmi2SetString")
-    return no_variables(inst, "fmi2SetString", IN(INSTANTIATED) | IN(INITIALISATION) | IN(STEPPING), vr, nvr,
+    return no_variables(inst, "fmi2SetString", SETTERS, vr, nvr,
                         value, "a String");
 }
 
@@ -538,7 +575,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     int status;
     INSTANCE(c, "fmi2DoStep")
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!allowed(inst, IN(STEPPING), "fmi2DoStep"))
+    if (!allowed(inst, STEPPING_ONLY, "fmi2DoStep"))
         return fmi2Error;
     status = fosusp_model_align_time(inst->model, currentCommunicationPoint, inst->message, sizeof inst->message);
     if (status == FOSUSP_OK && isnan(inst->slope))
@@ -568,7 +605,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
 {
     size_t k;
     INSTANCE(c, "fmi2SetRealInputDerivatives")
-    if (!allowed(inst, IN(INITIALISATION) | IN(STEPPING), "fmi2SetRealInputDerivatives"))
+    if (!allowed(inst, INPUT_DERIVATIVES, "fmi2SetRealInputDerivatives"))
         return fmi2Error;
     if (nvr > 0 && (vr == NULL || order == NULL || value == NULL))
         return fail(inst, "%s called with a NULL array", "fmi2SetRealInputDerivatives");
@@ -615,7 +652,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 static fmi2Status no_status(Instance *inst, const char *function, const void *value)
 {
-    if (!allowed(inst, IN(STEPPING) | IN(TERMINATED) | IN(ERROR), function))
+    if (!allowed(inst, STATUS, function))
         return fmi2Error;
     if (value == NULL)
         return fail(inst, "%s called with value = NULL", function);
@@ -816,8 +853,6 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     }
     memcpy(saved->bytes, serializedState, size);
     saved->size = size;
-    if (*FMUstate != NULL)
-        fmi2FreeFMUstate(c, FMUstate);
-    *FMUstate = saved;
+    *FMUstate = saved;   /* an output (FMI 2.0): whatever it held is not read, nor freed */
     return fmi2OK;
 }

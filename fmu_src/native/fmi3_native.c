@@ -433,7 +433,7 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, siz
         return fail(inst, "%s called with categories = NULL", "fmi3SetDebugLogging");
     for (k = 0; k < nCategories; k++) {
         if (!glue_known_category(categories[k]))
-            return fail(inst, "fmi3SetDebugLogging: unknown log category %s (this FMU has " GLUE_CATEGORY_LIST ")",
+            return fail(inst, "fmi3SetDebugLogging: unknown log category %s (this FMU has " CATEGORY_LIST ")",
                         categories[k] != NULL ? categories[k] : "NULL");
     }
     inst->logging = loggingOn != fmi3False;

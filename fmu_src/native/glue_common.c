@@ -51,18 +51,15 @@ unsigned glue_last_reference(void)
     return (unsigned)(fosusp_parameter_count() + fosusp_output_count());
 }
 
-static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard", "logStatusError",
-                                         "logStatusFatal", "logAll"};
-
 const char *glue_category(int status)
 {
-    return status >= 1 && status <= 4 ? CATEGORIES[status - 1] : "logAll";
+    return STATUS_CATEGORIES[status >= 0 && status <= 4 ? status : 4];
 }
 
 int glue_known_category(const char *name)
 {
     size_t m;
-    for (m = 0; name != NULL && m < sizeof CATEGORIES / sizeof CATEGORIES[0]; m++)
+    for (m = 0; name != NULL && m < N_CATEGORIES; m++)
         if (strcmp(name, CATEGORIES[m]) == 0)
             return 1;
     return 0;
@@ -73,15 +70,7 @@ int glue_outputs(const double *parameters, const FosuspModel *model, double star
 {
     FosuspModel *at_rest = NULL;
     if (model == NULL) {
-        int n = fosusp_parameter_count(), i;
-        double *defaults = malloc((size_t)n * sizeof *defaults);
         at_rest = fosusp_model_new(parameters, start_time, message, size);
-        if (at_rest == NULL && defaults != NULL) {
-            for (i = 0; i < n; i++)
-                defaults[i] = fosusp_parameter(i)->start;
-            at_rest = fosusp_model_new(defaults, start_time, message, size);
-        }
-        free(defaults);
         if (at_rest == NULL)
             return 0;
         model = at_rest;

@@ -9,11 +9,8 @@
 
 #include <stddef.h>
 
+#include "glue_constants.h"   /* the phases and log categories, generated from fmu_src/fmi2_glue_table.py */
 #include "model.h"
-
-/* The phase a serialised state records (shared with the pythonfmu FMU): not initialised yet,
-   initialised (stepping), terminated. */
-enum { PHASE_NOT_INITIALISED = 0, PHASE_INITIALISED = 1, PHASE_TERMINATED = 2 };
 
 /* what a value reference names */
 enum { KIND_PARAMETER, KIND_INPUT, KIND_OUTPUT, KIND_UNKNOWN };
@@ -27,17 +24,15 @@ int glue_type_of(unsigned vr);
 /* The last value reference of the core's tables (P + O). */
 unsigned glue_last_reference(void);
 
-/* The log categories modelDescription.xml declares, as one text for messages, and the category of a status
-   (0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal: the same values in FMI 2.0 and 3.0). */
-#define GLUE_CATEGORY_LIST "logStatusWarning, logStatusDiscard, logStatusError, logStatusFatal, logAll"
+/* The category of a status (0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal: the same values in FMI 2.0 and
+   3.0); CATEGORY_LIST (glue_constants.h) names the declared ones for messages. */
 const char *glue_category(int status);
 /* 1 when name is one of the declared categories. */
 int glue_known_category(const char *name);
 
 /* The outputs of model with the input x0 into reals and integers (table order); when model is NULL (before
-   initialisation) those of the model at rest at start_time with the parameters as set so far, or with the
-   defaults while those are not a valid set, as the pythonfmu FMU gives.  0 (message written) when even the
-   model at rest cannot be made. */
+   initialisation) those of the model at rest at start_time with the parameters as set so far.  0 (the core's
+   message written) while those are not a valid set: outputs of other parameters would be wrong values. */
 int glue_outputs(const double *parameters, const FosuspModel *model, double start_time, double x0, double *reals,
                  int *integers, char *message, size_t size);
 

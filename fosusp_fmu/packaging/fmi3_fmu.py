@@ -18,7 +18,7 @@ from pathlib import Path
 from xml.etree import ElementTree
 from xml.etree.ElementTree import Element, SubElement
 
-from .native_fmu import NATIVE_PLATFORMS, glue_digest, package_native
+from .native_fmu import NATIVE_PLATFORMS, build_time, glue_digest, package_native
 from .pythonfmu_fmu import DIST, SOURCE, ensure_fmu, is_current, write_stamp
 from .zig_cc import zig_version
 
@@ -50,7 +50,7 @@ def fmi3_description(pythonfmu_description: bytes, token: str) -> bytes:
         if old.get(name) is not None:
             attributes[name] = old.get(name)
     attributes["generationTool"] = f"fosusp FMI 3.0 build (zig cc {zig_version()})"
-    attributes["generationDateAndTime"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    attributes["generationDateAndTime"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", build_time())
     root = Element("fmiModelDescription", attributes)
     SubElement(root, "CoSimulation", {
         "modelIdentifier": FMI3_NAME, "needsExecutionTool": "false", "canBeInstantiatedOnlyOncePerProcess": "false",

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Optional
 from xml.etree.ElementTree import Element, SubElement, indent, tostring
 
-from .native_fmu import NATIVE_PLATFORMS, fmi_headers
+from .native_fmu import NATIVE_PLATFORMS, add_entry, build_time, fmi_headers
 from .pythonfmu_fmu import DIST, SOURCE, is_current, write_stamp
 from .zig_cc import PLATFORMS, compile_library, zig_version
 from . import ziggurat_tables
@@ -98,7 +98,7 @@ def model_description(guid: str) -> bytes:
                                "the midpoint of the coming step (native: no Python inside)",
                    author="fosusp developers", version="0.3.0", license="MIT",
                    generationTool=f"fosusp native build (zig cc {zig_version()})",
-                   generationDateAndTime=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                   generationDateAndTime=time.strftime("%Y-%m-%dT%H:%M:%SZ", build_time()),
                    variableNamingConvention="flat", numberOfEventIndicators="0")
     SubElement(root, "CoSimulation", modelIdentifier=NATIVE_ROAD_NAME, needsExecutionTool="false",
                canHandleVariableCommunicationStepSize="false", canInterpolateInputs="false",
@@ -187,14 +187,13 @@ def build_native_road_fmu(dest: Path = DIST, profile: Optional[Path] = None, pla
             library.parent.mkdir(parents=True)
             binaries.append(compile_road_library(library, folder, scratch / "generated", guid))
         built = scratch / NATIVE_ROAD_FMU_NAME
+        date = build_time()
         with zipfile.ZipFile(built, "w", zipfile.ZIP_DEFLATED) as archive:
-            entry = zipfile.ZipInfo("modelDescription.xml", time.gmtime()[:6])
-            entry.external_attr, entry.compress_type = 0o644 << 16, zipfile.ZIP_DEFLATED
-            archive.writestr(entry, model_description(guid))
+            add_entry(archive, "modelDescription.xml", model_description(guid), date)
             for library in binaries:
-                archive.write(library, library.relative_to(scratch).as_posix())
+                add_entry(archive, library.relative_to(scratch).as_posix(), library.read_bytes(), date)
             if profile is not None:
-                archive.write(profile, f"resources/{PROFILE_FILE}")
+                add_entry(archive, f"resources/{PROFILE_FILE}", Path(profile).read_bytes(), date)
         problems = validate_fmu(str(built))
         if problems:
             raise RuntimeError(f"fmpy validation of the native road FMU reported {len(problems)} problem(s):\n"
