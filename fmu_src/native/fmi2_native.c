@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "file_uri.h"
 #include "fmi2_glue_table.h"
 #include "glue_common.h"
 
@@ -265,52 +266,6 @@ static fmi2Status set_values(Instance *inst, const char *function, const fmi2Val
     return fmi2OK;
 }
 
-/* --- resource URI ------------------------------------------------------------------------------- */
-
-static int hex_digit(char c)
-{
-    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
-}
-
-/* The local path of a file URI (file:///p, file:/p, file://localhost/p; on Windows file:///C:/p gives
-   C:/p), every %XX escape decoded.  NULL for another scheme or host or a malformed escape. */
-static char *decode_file_uri(const char *uri)
-{
-    const char *path;
-    char *out;
-    size_t j = 0;
-    if (strncmp(uri, "file://localhost/", 17) == 0)
-        path = uri + 16;
-    else if (strncmp(uri, "file:///", 8) == 0)
-        path = uri + 7;
-    else if (strncmp(uri, "file:/", 6) == 0 && uri[6] != '/')
-        path = uri + 5;
-    else
-        return NULL;
-#ifdef _WIN32
-    if (path[0] == '/' && path[1] != '\0' && path[2] == ':')
-        path++;
-#endif
-    out = malloc(strlen(path) + 1);
-    if (out == NULL)
-        return NULL;
-    for (; *path != '\0'; path++) {
-        if (*path == '%') {
-            int high = hex_digit(path[1]), low = high < 0 ? -1 : hex_digit(path[2]);
-            if (high < 0 || low < 0 || (high == 0 && low == 0)) {
-                free(out);
-                return NULL;
-            }
-            out[j++] = (char)(high * 16 + low);
-            path += 2;
-        } else {
-            out[j++] = *path;
-        }
-    }
-    out[j] = '\0';
-    return out;
-}
-
 /* --- life cycle --------------------------------------------------------------------------------- */
 
 static void set_defaults(Instance *inst)
@@ -387,7 +342,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     }
     strcpy(inst->name, name);
     if (fmuResourceLocation != NULL) {
-        inst->resources = decode_file_uri(fmuResourceLocation);
+        inst->resources = file_uri_path(fmuResourceLocation);
         if (inst->resources == NULL) /* the model reads no resources: carry on */
             log_message(inst, fmi2Warning, "fmi2Instantiate: the resource location %s is not a local file URI "
                         "(file:///path, with %%XX escapes); the model needs no resources", fmuResourceLocation);

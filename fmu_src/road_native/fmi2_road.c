@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "file_uri.h"
 #include "fmi2Functions.h"
 #include "iso8608_grid.h"
 #include "road_profile.h"
@@ -148,47 +149,13 @@ static void advance(Road *r)
 
 /* --- resources ------------------------------------------------------------------------------------- */
 
-static int hex_value(char c)
-{
-    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
-}
-
-/* The local folder of a file URI (file:///p, file:/p, file://localhost/p; file:///C:/p is C:/p on
-   Windows), %XX escapes decoded, without a trailing slash; NULL for anything else. */
+/* The local folder of the resource location (file_uri_path), without a trailing slash; NULL for anything else. */
 static char *resources_folder(const char *uri)
 {
-    const char *path;
-    char *out;
-    size_t j = 0;
-    if (uri == NULL)
-        return NULL;
-    if (strncmp(uri, "file://localhost/", 17) == 0)
-        path = uri + 16;
-    else if (strncmp(uri, "file:///", 8) == 0)
-        path = uri + 7;
-    else if (strncmp(uri, "file:/", 6) == 0)
-        path = uri + 5;
-    else
-        return NULL;
-#ifdef _WIN32
-    if (path[0] == '/' && path[1] != '\0' && path[2] == ':')
-        path++;
-#endif
-    out = malloc(strlen(path) + 1);
-    if (out == NULL)
-        return NULL;
-    for (; *path != '\0'; path++) {
-        int high = *path == '%' ? hex_value(path[1]) : -1, low = high < 0 ? -1 : hex_value(path[2]);
-        if (*path == '%' && (high < 0 || low < 0)) {
-            free(out);
-            return NULL;
-        }
-        out[j++] = *path == '%' ? (char)(high * 16 + low) : *path;
-        path += *path == '%' ? 2 : 0;
-    }
+    char *out = file_uri_path(uri);
+    size_t j = out != NULL ? strlen(out) : 0;
     while (j > 1 && out[j - 1] == '/')
-        j--;
-    out[j] = '\0';
+        out[--j] = '\0';
     return out;
 }
 
