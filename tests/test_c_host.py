@@ -112,7 +112,9 @@ def run_host(host, unzip_dir, session, params, env, instance="car", extra=(), n_
     args += list(extra)
     proc = subprocess.run(list(prefix) + args, env=env, capture_output=True, text=True, timeout=TIMEOUT)
     data = host_rows(proc.stdout)
-    logs = [line.split(": ", 1)[1] for line in proc.stderr.splitlines() if line.startswith("LOG ")]
+    # the messages the FMU logs, but its debug messages (status ok, category logAll: logged with loggingOn)
+    logs = [line.split(": ", 1)[1] for line in proc.stderr.splitlines()
+            if line.startswith("LOG ") and not line.startswith("LOG status=ok ")]
     discards = [int(line.split()[1]) for line in proc.stdout.splitlines() if line.startswith("DISCARD ")]
     return proc, data, logs, discards
 
@@ -215,20 +217,21 @@ def test_c_host_logger_gets_escaped_messages_and_the_instance_survives_a_discard
     assert discards == [3, 250]
     assert len(logs) == 2, logs
     for message in logs:
-        assert message.startswith(f"[{instance}] road input x0 = 10000.0 is not allowed"), message
+        assert message.startswith(f"[{instance}] fmi2DoStep refused (the state is kept): road input x0 = 10000.0 "
+                                  f"is not allowed"), message
     _, undisturbed, _, _ = run_host(host, unzip_dir, session, params, host_environment, n_steps=300)
     for name in OUTPUTS:
         np.testing.assert_array_equal(data[name], undisturbed[name], err_msg=name)
 
 
 def test_c_host_sees_a_refused_parameter_with_its_message(host, unzip_dir, session, host_environment):
-    """mu = 2.5 is refused at fmi2ExitInitializationMode (fmi2Fatal, pythonfmu's only route there); the
-    host gets the FMU's message, abandons the instance (FMI allows no further call) and exits normally."""
+    """mu = 2.5 is refused when it is set (fmi2SetReal; fmi2Fatal, pythonfmu's only route there); the host gets
+    the FMU's message, abandons the instance (FMI allows no further call) and exits normally."""
     instance = "bad%s%d#car"
     proc, data, logs, _ = run_host(host, unzip_dir, session, {**Suspension().as_dict(), "mu": 2.5},
                                    host_environment, instance=instance)
     assert proc.returncode == 3, describe(proc)  # 3: the host's exit status for an fmi2Error/fmi2Fatal
-    assert "STATUS fmi2ExitInitializationMode fatal" in proc.stdout, describe(proc)
+    assert "STATUS fmi2SetReal fatal" in proc.stdout, describe(proc)
     assert data is None
     ours = [m for m in logs if m.startswith(f"[{instance}] parameter refused")]
     assert ours and "mu = 2.5 is not allowed; allowed: " in ours[0] and "mu <= 2" in ours[0], logs
