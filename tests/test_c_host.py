@@ -100,9 +100,11 @@ def host_environment():
     return env
 
 
-def run_host(host, unzip_dir, session, params, env, instance="car", extra=(), n_steps=N_STEPS, prefix=()):
+def run_host(host, unzip_dir, session, params, env, instance="car", extra=(), n_steps=N_STEPS, prefix=(),
+             debug_messages=False):
     """Run the C host (after the command ``prefix``, if any); return (process, data dict or None, logged
-    messages, discarded steps)."""
+    messages, discarded steps).  The FMU's debug messages (status ok, category logAll: logged with loggingOn)
+    are among the messages only with ``debug_messages``."""
     vr, types = session.vr, session.types
     args = [str(host), str(unzip_dir), session.model_description.guid, instance, repr(STEP), str(n_steps),
             repr(AMPLITUDE), repr(FREQUENCY), str(vr["x0"]), ",".join(str(vr[o]) for o in OUTPUTS)]
@@ -112,9 +114,8 @@ def run_host(host, unzip_dir, session, params, env, instance="car", extra=(), n_
     args += list(extra)
     proc = subprocess.run(list(prefix) + args, env=env, capture_output=True, text=True, timeout=TIMEOUT)
     data = host_rows(proc.stdout)
-    # the messages the FMU logs, but its debug messages (status ok, category logAll: logged with loggingOn)
     logs = [line.split(": ", 1)[1] for line in proc.stderr.splitlines()
-            if line.startswith("LOG ") and not line.startswith("LOG status=ok ")]
+            if line.startswith("LOG ") and (debug_messages or not line.startswith("LOG status=ok "))]
     discards = [int(line.split()[1]) for line in proc.stdout.splitlines() if line.startswith("DISCARD ")]
     return proc, data, logs, discards
 

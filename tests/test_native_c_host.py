@@ -71,7 +71,7 @@ def run_native(host, folder, native, instance="car", extra=(), n_steps=1000, pre
     uri = uri if uri is not None else (folder / "resources").as_uri()
     return run_host(host, folder, native, {**CASE.as_dict(), **(numerics or {})}, BARE, instance=instance,
                     n_steps=n_steps, prefix=prefix, extra=["--model-identifier", NATIVE_NAME, "--resources-uri", uri,
-                                                           *extra])
+                                                           *extra], debug_messages=True)
 
 
 def valgrind_prefix():

@@ -18,15 +18,13 @@ from __future__ import annotations
 
 import ctypes
 import functools
-import hashlib
-import sys
 from pathlib import Path
 from typing import Callable, Optional, Sequence
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-SOURCE = HERE / "stepping_loop.c"
+from ..packaging.stepping_loop import LIBRARY, SOURCE, source_digest
+
 #: the Python loop returns to the session (progress, Ctrl-C) every this many steps
 REPORT_EVERY = 16
 #: the compiled loop returns to the session every this many steps (1 s of a 1 ms record; about 1 ms of work
@@ -37,20 +35,6 @@ STEPPINGS = ("auto", "compiled", "python")
 
 AT_POINT, AT_STEP = 0, 1
 """Which group of calls failed: setting x0(t_k) or reading the outputs at t_k; setting the held value or the step."""
-
-
-def library_suffix() -> str:
-    """The shared-library suffix of this platform."""
-    return ".dll" if sys.platform == "win32" else ".dylib" if sys.platform == "darwin" else ".so"
-
-
-LIBRARY = HERE / ("_stepping_loop" + library_suffix())
-"""The compiled loop of this platform (built by :func:`fosusp_fmu.packaging.stepping_loop.build_stepping_loop`)."""
-
-
-def source_digest() -> str:
-    """SHA-256 of ``stepping_loop.c``; the library embeds the digest of the source it was built from."""
-    return hashlib.sha256(SOURCE.read_bytes()).hexdigest()
 
 
 class _Run(ctypes.Structure):

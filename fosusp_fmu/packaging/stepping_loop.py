@@ -1,6 +1,6 @@
 """Build the harness's compiled stepping loop (``fosusp_fmu/fmi/stepping_loop.c``) for this platform.
 
-A small shared library beside its source (:data:`fosusp_fmu.fmi.stepping.LIBRARY`), compiled by ``zig cc``
+A small shared library beside its source (:data:`LIBRARY`, which :mod:`fosusp_fmu.fmi.stepping` loads), compiled by ``zig cc``
 with the flags of every other library of the project (:mod:`fosusp_fmu.packaging.zig_cc`) and the FMI 2.0
 headers fmpy carries.  It embeds the SHA-256 of its source, which the loader compares; a stamp beside it
 records what it was built from (source, compiler module, zig version), so the build is skipped when current.
@@ -9,11 +9,29 @@ records what it was built from (source, compiler module, zig version), so the bu
 from __future__ import annotations
 
 import hashlib
+import sys
 from pathlib import Path
 
-from ..fmi.stepping import LIBRARY, SOURCE, source_digest
 from .native_fmu import fmi_headers
 from .zig_cc import compile_library, zig_version
+
+#: the loop's source, in the harness's fmi group that runs it
+SOURCE = Path(__file__).resolve().parents[1] / "fmi" / "stepping_loop.c"
+
+
+def library_suffix() -> str:
+    """The shared-library suffix of this platform."""
+    return ".dll" if sys.platform == "win32" else ".dylib" if sys.platform == "darwin" else ".so"
+
+
+LIBRARY = SOURCE.with_name("_stepping_loop" + library_suffix())
+"""The compiled loop of this platform, beside its source (built by :func:`build_stepping_loop`)."""
+
+
+def source_digest() -> str:
+    """SHA-256 of ``stepping_loop.c``; the library embeds the digest of the source it was built from."""
+    return hashlib.sha256(SOURCE.read_bytes()).hexdigest()
+
 
 #: the zig_cc platform of each (sys.platform prefix, machine) this library is built for
 _HOST_PLATFORMS = {("linux", "x86_64"): "linux64", ("win32", "amd64"): "win64", ("win32", "x86_64"): "win64",
