@@ -27,7 +27,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
-#include "file_uri.h"
+#include "fmi2_conventions.h"
 #include "fmi2_glue_table.h"
 #include "glue_common.h"
 
@@ -90,19 +90,13 @@ static void log_message(const Instance *inst, fmi2Status status, const char *for
 {
     char text[2 * FOSUSP_MESSAGE_SIZE], escaped[4 * FOSUSP_MESSAGE_SIZE + 1];
     const char *category = glue_category((int)status);
-    size_t i, j = 0;
     va_list args;
     if (inst->callbacks.logger == NULL || !wanted(inst, status))
         return;
     va_start(args, format);
     vsnprintf(text, sizeof text, format, args);
     va_end(args);
-    for (i = 0; text[i] != '\0' && j + 2 < sizeof escaped; i++) {
-        if (text[i] == '%' || text[i] == '#')
-            escaped[j++] = text[i];
-        escaped[j++] = text[i];
-    }
-    escaped[j] = '\0';
+    escape_log_message(text, escaped, sizeof escaped);
     inst->callbacks.logger(inst->callbacks.componentEnvironment, inst->name, status, category, escaped);
 }
 

@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "file_uri.h"
+#include "fmi2_conventions.h"
 #include "fmi2Functions.h"
 #include "iso8608_grid.h"
 #include "road_profile.h"
@@ -51,19 +51,13 @@ typedef struct {
 static void log_message(Road *r, fmi2Status status, const char *format, ...)
 {
     char text[MESSAGE_SIZE], escaped[2 * MESSAGE_SIZE + 1];
-    size_t i, j = 0;
     va_list args;
     if (r->callbacks.logger == NULL)
         return;
     va_start(args, format);
     vsnprintf(text, sizeof text, format, args);
     va_end(args);
-    for (i = 0; text[i] != '\0' && j + 2 < sizeof escaped; i++) {
-        if (text[i] == '%' || text[i] == '#')
-            escaped[j++] = text[i];
-        escaped[j++] = text[i];
-    }
-    escaped[j] = '\0';
+    escape_log_message(text, escaped, sizeof escaped);
     r->callbacks.logger(r->callbacks.componentEnvironment, r->name, status,
                         status == fmi2Discard ? "logStatusDiscard" : "logStatusError", escaped);
 }

@@ -33,8 +33,9 @@ NATIVE_FMU_NAME = NATIVE_NAME + ".fmu"
 GLUE = SOURCE / "native" / "fmi2_native.c"
 #: the C both FMI glues share (value references, log categories, outputs before initialisation, FMU state)
 GLUE_COMMON = (SOURCE / "native" / "glue_common.c", SOURCE / "native" / "glue_common.h")
-#: the decoding of an FMI 2.0 resource location, which every native FMI 2.0 glue uses (the road FMU's too)
-FILE_URI = (SOURCE / "native" / "file_uri.c", SOURCE / "native" / "file_uri.h")
+#: FMI 2.0's conventions (resource location, printf-escaped log messages) every native FMI 2.0 glue uses,
+#: the road FMU's too
+FMI2_CONVENTIONS = (SOURCE / "native" / "fmi2_conventions.c", SOURCE / "native" / "fmi2_conventions.h")
 #: the table of the glue's constants (modes, phases, log categories) the C header is generated from
 GLUE_TABLE = SOURCE / "fmi2_glue_table.py"
 #: the date a build records when SOURCE_DATE_EPOCH is not set (a fixed one: the same sources, the same FMU)
@@ -63,7 +64,7 @@ def glue_digest(glue: Path, module: Path) -> str:
     version."""
     digest = hashlib.sha256(source_digest().encode())
     here = Path(__file__).resolve()
-    for path in (glue, *GLUE_COMMON, *FILE_URI, GLUE_TABLE, Path(module).resolve(), here, here.with_name("zig_cc.py")):
+    for path in (glue, *GLUE_COMMON, *FMI2_CONVENTIONS, GLUE_TABLE, Path(module).resolve(), here, here.with_name("zig_cc.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     digest.update(zig_version().encode())
     return digest.hexdigest()
@@ -159,7 +160,7 @@ def compile_binaries(scratch: Path, glue: Path, name: str, folders: dict, guid: 
     for folder, platform in folders.items():
         library = scratch / "binaries" / folder / (name + PLATFORMS[platform].suffix)
         library.parent.mkdir(parents=True)
-        compile_library([glue, GLUE_COMMON[0], FILE_URI[0], *core.SOURCES], library, platform,
+        compile_library([glue, GLUE_COMMON[0], FMI2_CONVENTIONS[0], *core.SOURCES], library, platform,
                         include=[fmi_headers(), generated, core.HERE, GLUE_COMMON[0].parent],
                         defines={"FOSUSP_NATIVE_GUID": f'"{guid}"', "FOSUSP_API": "",
                                  "FOSUSP_SOURCE_DIGEST": f'"{core.source_digest()}"'})

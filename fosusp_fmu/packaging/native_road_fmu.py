@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Optional
 from xml.etree.ElementTree import Element, SubElement, indent, tostring
 
-from .native_fmu import FILE_URI, NATIVE_PLATFORMS, add_entry, build_time, fmi_headers
+from .native_fmu import FMI2_CONVENTIONS, NATIVE_PLATFORMS, add_entry, build_time, fmi_headers
 from .pythonfmu_fmu import DIST, SOURCE, is_current, write_stamp
 from .zig_cc import PLATFORMS, compile_library, zig_version
 from . import ziggurat_tables
@@ -137,14 +137,14 @@ def model_description(guid: str) -> bytes:
 
 
 def _sources():
-    return [GLUE, FILE_URI[0], *sorted(CORE.glob("*.c"))]
+    return [GLUE, FMI2_CONVENTIONS[0], *sorted(CORE.glob("*.c"))]
 
 
 def native_road_digest(profile: Optional[Path] = None) -> str:
     """SHA-256 over what the FMU is built from: its C sources and headers, the build modules, the compiler's
     version and, if given, the packed profile."""
     digest = hashlib.sha256()
-    files = [*_sources(), FILE_URI[1], *sorted(CORE.glob("*.h")), Path(__file__).resolve(), Path(ziggurat_tables.__file__).resolve(),
+    files = [*_sources(), FMI2_CONVENTIONS[1], *sorted(CORE.glob("*.h")), Path(__file__).resolve(), Path(ziggurat_tables.__file__).resolve(),
              Path(__file__).resolve().with_name("zig_cc.py")]
     for path in files + ([Path(profile)] if profile is not None else []):
         digest.update(path.name.encode() + b"\0" + Path(path).read_bytes() + b"\0")
@@ -159,7 +159,7 @@ def compile_road_library(output: Path, platform: str, generated: Path, guid: str
     ziggurat_tables.write_header(generated)
     (Path(generated) / "road_variables.h").write_text(variables_header())
     sources = _sources() if guid else sorted(CORE.glob("*.c"))
-    return compile_library(sources, output, platform, include=[fmi_headers(), CORE, FILE_URI[0].parent, Path(generated)],
+    return compile_library(sources, output, platform, include=[fmi_headers(), CORE, FMI2_CONVENTIONS[0].parent, Path(generated)],
                            defines={"ROAD_GUID": f'"{guid}"', **(defines or {})})
 
 

@@ -1,9 +1,9 @@
-/* Decoding the resource location of an FMI 2.0 master (file_uri.h): the URI is decoded in full (every %XX,
-   non-ASCII letters, '%' and '#' in folder names), where pythonfmu's wrapper decodes %20 only. */
+/* FMI 2.0's conventions for the native glues (fmi2_conventions.h).  The resource location is decoded in full
+   (every %XX: non-ASCII letters, '%' and '#' in folder names), where pythonfmu's wrapper decodes %20 only. */
 #include <stdlib.h>
 #include <string.h>
 
-#include "file_uri.h"
+#include "fmi2_conventions.h"
 
 static int hex_digit(char c)
 {
@@ -47,4 +47,15 @@ char *file_uri_path(const char *uri)
     }
     out[j] = '\0';
     return out;
+}
+
+void escape_log_message(const char *text, char *out, size_t size)
+{
+    size_t i, j = 0;
+    for (i = 0; text[i] != '\0' && j + 2 < size; i++) {
+        if (text[i] == '%' || text[i] == '#')
+            out[j++] = text[i];
+        out[j++] = text[i];
+    }
+    out[j] = '\0';
 }
