@@ -142,6 +142,29 @@ double memory_history(const Memory *m, double dt)
     return history;
 }
 
+/* Keep what a step may change (MemoryMark) and put it back. */
+void memory_mark(Memory *m, MemoryMark *mark)
+{
+    size_t bytes = (size_t)m->recent * sizeof(double);
+    mark->recent = m->recent;
+    memcpy(mark->length, m->length, bytes);
+    memcpy(mark->start, m->start, bytes);
+    memcpy(mark->end, m->end, bytes);
+    memcpy(mark->age, m->age, bytes);
+    memcpy(m->backup, m->u, (size_t)m->size * sizeof(double));
+}
+
+void memory_rewind(Memory *m, const MemoryMark *mark)
+{
+    size_t bytes = (size_t)mark->recent * sizeof(double);
+    m->recent = mark->recent;
+    memcpy(m->length, mark->length, bytes);
+    memcpy(m->start, mark->start, bytes);
+    memcpy(m->end, mark->end, bytes);
+    memcpy(m->age, mark->age, bytes);
+    memcpy(m->u, m->backup, (size_t)m->size * sizeof(double));
+}
+
 /* Remove recent interval j (the later ones move up). */
 static void drop_recent(Memory *m, int j)
 {
@@ -426,12 +449,10 @@ int car_advance(Car *car)
 {
     long long n = car->substeps;
     Car before = *car;
-    Memory *memory = car->memory, memory_before;
+    MemoryMark mark;
     long long exact_before = car->exact ? car->exact->steps : 0;
-    if (memory) {   /* the record (recent intervals included) and the history vector it points to */
-        memory_before = *memory;
-        memcpy(memory->backup, memory->u, (size_t)memory->size * sizeof(double));
-    }
+    if (car->memory)
+        memory_mark(car->memory, &mark);
     for (long long j = 0; j < n; j++)
         substep(car, j);
     car->x0_previous = car->input_x0;
@@ -441,10 +462,8 @@ int car_advance(Car *car)
     if (status != STEP_OK) {
         double time = car->time, x1 = car->x1, x2 = car->x2;
         *car = before;
-        if (memory) {
-            *memory = memory_before;
-            memcpy(memory->u, memory->backup, (size_t)memory->size * sizeof(double));
-        }
+        if (car->memory)
+            memory_rewind(car->memory, &mark);
         if (car->exact)
             car->exact->steps = exact_before;
         car->failed_time = time;

@@ -51,6 +51,14 @@ typedef struct {
     double length[RECENT_CAPACITY], start[RECENT_CAPACITY], end[RECENT_CAPACITY], age[RECENT_CAPACITY];
 } Memory;
 
+/* What a step may change in a fast memory, kept to undo a diverged step: the recent intervals (only the
+   first `recent` entries are copied, usually one) with, in the memory's own backup, the history vector.
+   Copying the whole Memory record instead (2.7 kB) was a third of the cost of a communication step. */
+typedef struct {
+    int recent;
+    double length[RECENT_CAPACITY], start[RECENT_CAPACITY], end[RECENT_CAPACITY], age[RECENT_CAPACITY];
+} MemoryMark;
+
 /* The exact memory: every interval (length, mean and slope of g), integrated against the exact kernel at
    every substep; cost and storage grow with the step count.  The reference the fast memory is tested by. */
 typedef struct {
@@ -95,6 +103,8 @@ void interval_weights(double alpha, double gamma1, double near, double length, d
 void soe_coefficients(const Memory *m, double dt, Coefficients *c);
 double memory_history(const Memory *m, double dt);
 void memory_push(Memory *m, double dt, double start, double end);
+void memory_mark(Memory *m, MemoryMark *mark);
+void memory_rewind(Memory *m, const MemoryMark *mark);
 double exact_history(const ExactMemory *e, double dt);
 void exact_push(ExactMemory *e, double dt, double start, double end);
 void fosusp_right_limit(const Car *car, double x0, double b, double weight, double *out);
