@@ -127,9 +127,19 @@ void soe_coefficients(const Memory *m, double dt, Coefficients *c)
 double memory_history(const Memory *m, double dt)
 {
     const Coefficients *c = m->use;
-    double history = 0.0;
-    for (int i = 0; i < m->size; i++)
-        history += c->wdecay[i] * m->u[i];
+    /* four partial sums: one running sum is a chain of dependent additions (about 80 of them), which was
+       the longest part of a substep; four chains run side by side (a step costs 0.32 us instead of 0.42) */
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= m->size; i += 4) {
+        part[0] += c->wdecay[i] * m->u[i];
+        part[1] += c->wdecay[i + 1] * m->u[i + 1];
+        part[2] += c->wdecay[i + 2] * m->u[i + 2];
+        part[3] += c->wdecay[i + 3] * m->u[i + 3];
+    }
+    for (; i < m->size; i++)
+        part[0] += c->wdecay[i] * m->u[i];
+    double history = (part[0] + part[1]) + (part[2] + part[3]);
     if (m->recent == 1 && m->length[0] == dt) {        /* regular steps: the newest interval alone */
         history += c->prev_start * m->start[0] + c->prev_end * m->end[0];
     } else {

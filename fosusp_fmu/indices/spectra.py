@@ -6,7 +6,7 @@ from scipy.signal import welch
 
 from .rms import window
 
-__all__ = ["psd"]
+__all__ = ["psd", "batch_psd"]
 
 
 def psd(t, x, transient: float = 0.0, segment_duration: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
@@ -20,6 +20,25 @@ def psd(t, x, transient: float = 0.0, segment_duration: float = 20.0) -> tuple[n
     dt = np.diff(t)
     if not np.allclose(dt, dt[0], rtol=1e-6, atol=0.0):
         raise ValueError("psd needs a uniform time grid")
-    fs = 1.0 / dt[0]
-    nperseg = min(x.size, max(8, int(round(segment_duration * fs))))
-    return welch(x, fs=fs, window="hann", nperseg=nperseg, detrend=False, scaling="density")
+    return _welch(x, 1.0 / dt[0], segment_duration)
+
+
+def batch_psd(t, x, batches: int, segment_duration: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
+    """The PSD :func:`psd` gives of each of ``batches`` equal consecutive parts of x (a trailing remainder is
+    dropped; no transient is cut): returns (f [Hz], P) with one row of P per part.  One Welch call over
+    all parts, not one per part: SciPy's per-call set-up cost more than the spectra themselves."""
+    t, x = window(t, x, 0.0, caller="batch_psd")
+    if not (isinstance(batches, (int, np.integer)) and 1 <= batches <= x.size // 2):
+        raise ValueError(f"batch_psd: batches = {batches!r} is not allowed; it must be an integer from 1 to "
+                         f"{x.size // 2} (half the {x.size} samples)")
+    n = x.size // batches
+    dt = np.diff(t[:n])
+    if not np.allclose(dt, dt[0], rtol=1e-6, atol=0.0):
+        raise ValueError("batch_psd needs a uniform time grid")
+    return _welch(x[:batches * n].reshape(batches, n), 1.0 / dt[0], segment_duration)
+
+
+def _welch(x: np.ndarray, fs: float, segment_duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """Welch's estimate along the last axis of ``x`` with the settings :func:`psd` states."""
+    nperseg = min(x.shape[-1], max(8, int(round(segment_duration * fs))))
+    return welch(x, fs=fs, window="hann", nperseg=nperseg, detrend=False, scaling="density", axis=-1)

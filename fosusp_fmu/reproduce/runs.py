@@ -21,6 +21,7 @@ from ..studies.batch import Task, run_many
 from ..indices.comfort import weighted_rms
 from ..fmi.session import Result
 from ..indices import INDICES, psd
+from ..indices.spectra import batch_psd
 from ..indices.valve_duty import VALVE_OUTPUTS, ValveDuty, valve_duty
 from ..roads import RandomRoad
 from ..suspension import Suspension
@@ -67,9 +68,8 @@ def _first_bin(x: float) -> int:
 def batch_band_powers(time: np.ndarray, x: np.ndarray, batches: int, segment: float,
                       bands: Sequence[Band] = PSD_BANDS) -> Dict[Band, np.ndarray]:
     """Each band's power in each of ``batches`` equal consecutive parts of a record (Welch PSD of each part)."""
-    n = len(x) // batches
-    spectra = [psd(time[k * n:(k + 1) * n], x[k * n:(k + 1) * n], 0.0, segment) for k in range(batches)]
-    return {b: np.array([band_power(f, p, b) for f, p in spectra]) for b in bands}
+    f, p = batch_psd(time, x, batches, segment)
+    return {b: np.array([band_power(f, row, b) for row in p]) for b in bands}
 
 
 def reduce_road_run(result: Result, batches: int, psd_segment: float) -> RoadRun:
