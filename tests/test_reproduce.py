@@ -46,19 +46,21 @@ and each legend's entries with whether it overlaps a panel (filled by the ``repo
 
 
 def _recording(save):
-    """plots._save that first records what the figure shows (see DRAWN)."""
+    """plots._save that first records what the figure shows (see DRAWN) in a JSON file beside the PNG: the
+    report draws its figures in worker processes, so the record has to come back through a file."""
     def record(fig, path):
         fig.canvas.draw()
         legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
-        DRAWN[Path(path).stem] = {
+        drawn = {
             "panels": [{"title": ax.get_title(), "xscale": ax.get_xscale(), "yscale": ax.get_yscale(),
-                        "ylabel": ax.get_ylabel(), "ylim": ax.get_ylim(),
-                        "yticks": [t for t in ax.get_yticks() if min(ax.get_ylim()) <= t <= max(ax.get_ylim())],
+                        "ylabel": ax.get_ylabel(), "ylim": [float(y) for y in ax.get_ylim()],
+                        "yticks": [float(t) for t in ax.get_yticks() if min(ax.get_ylim()) <= t <= max(ax.get_ylim())],
                         "lines": len(ax.get_lines())}
                        for ax in fig.axes],
             "legends": [[text.get_text() for text in legend.get_texts()] for legend in legends],
-            "covering": [legend.get_window_extent().overlaps(ax.get_window_extent())
+            "covering": [bool(legend.get_window_extent().overlaps(ax.get_window_extent()))
                          for legend in legends for ax in fig.axes]}
+        Path(path).with_suffix(".drawn.json").write_text(json.dumps(drawn))
         return save(fig, path)
     return record
 
@@ -73,6 +75,9 @@ def report(tmp_path_factory):
     with contextlib.redirect_stdout(printed), pytest.MonkeyPatch.context() as patch:
         patch.setattr(plots, "_save", _recording(plots._save))
         assert main(["reproduce", "--quick", "--workers", "2", "--json", "--out", str(out)]) == 0
+    for record in out.glob("*.drawn.json"):
+        DRAWN[record.name[:-len(".drawn.json")]] = json.loads(record.read_text())
+        record.unlink()
     return out, json.loads(printed.getvalue())
 
 

@@ -119,6 +119,7 @@ def reproduce(out_dir: Path, quick: bool = False, workers: Optional[int] = None,
         layout.random_road_section(report, road, settings)
         layout.design_section(report, design, settings)
         layout.ours_section(report, match, harmonic)
+        report.draw_figures(workers, progress)
 
     clock.run("report (figures and tables)", lay_out, progress)
     total = round(time.perf_counter() - start, 2)

@@ -3,6 +3,9 @@
 Numbers enter the prose only through :meth:`Report.n`, which formats a computed value and records the
 text it produced (``summary.json`` lists them), so a test can check that every number in a sentence of
 ``report.md`` was computed.  Tables carry their values to CSV unformatted.
+
+Figures are drawn last, all at once (:meth:`Report.draw_figures`), in worker processes when there are
+several: Matplotlib draws on one core, and the report's figures took 20 s of it.
 """
 from __future__ import annotations
 
@@ -13,6 +16,9 @@ from pathlib import Path
 from typing import Callable, List, Sequence, Set, Tuple
 
 import numpy as np
+from tqdm import tqdm
+
+from ..studies.worker_pool import map_in_workers
 
 
 def _cell(value, spec: str) -> str:
@@ -40,6 +46,10 @@ def _csv_value(value):
     return "" if value is None or (isinstance(value, float) and math.isnan(value)) else value
 
 
+def _draw(draw: Callable[[Path], object], path: Path) -> None:
+    draw(path)
+
+
 class Report:
     """Writes ``report.md`` with its figures and CSV files into ``out_dir``."""
 
@@ -50,6 +60,7 @@ class Report:
         self.tables: List[str] = []
         self.data: List[str] = []
         self.numbers: Set[str] = set()
+        self.pending: List[Tuple[Callable[[Path], object], Path]] = []
 
     def n(self, value: float, spec: str = ".4g") -> str:
         """A computed number for the prose, formatted by ``spec`` (and recorded)."""
@@ -77,9 +88,11 @@ class Report:
 
     def figure(self, name: str, draw: Callable[[Path], object], caption: str, header: Sequence[str],
                rows: Sequence[Sequence]) -> None:
-        """Draw ``name``.png, write its data to ``name``.csv and embed both."""
+        """Write the data of ``name``.png to ``name``.csv and embed both; ``draw(path)`` draws the PNG when
+        :meth:`draw_figures` runs (``draw`` a module-level function or a partial of one: it may travel to a
+        worker process)."""
         png = f"{name}.png"
-        draw(self.out_dir / png)
+        self.pending.append((draw, self.out_dir / png))
         data = self.csv(name, header, rows)
         self.figures.append(png)
         self.data.append(data)
@@ -100,8 +113,25 @@ class Report:
                        for row in rows]
         self.lines.append("")
 
+    def draw_figures(self, workers: int = 1, progress: bool = False) -> None:
+        """Draw every figure not drawn yet, in ``workers`` processes (1: in this one), with a progress bar."""
+        jobs, self.pending = self.pending, []
+        workers = min(workers, len(jobs))
+        bar = tqdm(total=len(jobs), desc="figures", disable=not progress, unit="figure")
+        try:
+            if workers > 1:
+                map_in_workers(_draw, jobs, workers, bar.update)
+            else:
+                for job in jobs:
+                    _draw(*job)
+                    bar.update()
+        finally:
+            bar.close()
+
     def write(self, summary: dict) -> None:
-        """Write report.md and summary.json (with the numbers the prose carries)."""
+        """Draw the figures still to be drawn (in this process), then write report.md and summary.json
+        (with the numbers the prose carries)."""
+        self.draw_figures()
         summary["prose_numbers"] = sorted(self.numbers)
         (self.out_dir / "report.md").write_text("\n".join(self.lines) + "\n")
         (self.out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")

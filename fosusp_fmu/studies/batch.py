@@ -5,36 +5,25 @@ optionally, a ``reduce`` function applied to the :class:`~fosusp_fmu.fmi.session
 worker so that only what is needed (an RMS table, a few gains) travels back between processes.
 
 Each worker process opens one :class:`~fosusp_fmu.fmi.session.FmuSession` (extracting the FMU once)
-and reuses it for all the tasks it gets.  Workers are forked where the platform can (so scripts need
-no ``if __name__ == "__main__"`` guard and start-up costs milliseconds; a worker never touches FMU
-instances it inherited), spawned elsewhere.  Results come back in task order and do not depend on the
-number of workers: each run is deterministic.
-
-Ctrl-C: workers ignore SIGINT (a terminal sends it to the whole process group; the FMU's Python code
-must never see it, see :mod:`fosusp_fmu.fmi.interrupts`) and end at once on SIGTERM (the default action, not the
-parent's handler they inherit), and both are blocked while they are forked so none can arrive before
-that is set.  The parent handles the interrupt: it cancels what is queued and
-terminates its workers before the exception leaves :func:`run_many`, so nothing keeps running.
+and reuses it for all the tasks it gets (a worker never touches FMU instances it inherited).  Results come
+back in task order and do not depend on the number of workers: each run is deterministic.  How workers are
+started and ended (Ctrl-C, SIGTERM, a killed parent) is :mod:`.worker_pool`'s.
 """
 from __future__ import annotations
 
-import ctypes
-import multiprocessing
 import os
-import signal
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, List, Mapping, Optional, Sequence, Tuple
 
 from tqdm import tqdm
 
 from ..fmi.fmu_choice import process_fmu
 from ..fmi.session import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuError, FmuSession, Result
 from ..fmi.interruptible import InterruptibleSession
-from ..fmi.interrupts import STOP_SIGNALS
 from ..roads import Road
 from ..suspension import Suspension
+from .worker_pool import map_in_workers
 
 __all__ = ["Task", "TaskFailure", "default_workers", "run_many", "run_task"]
 
@@ -70,33 +59,10 @@ def _open_session(fmu_path: Optional[str]) -> FmuSession:
     return _SESSION
 
 
-def _end_with_parent() -> None:
-    """Linux: have the kernel end this worker when its parent dies, so a killed run leaves no orphans."""
-    try:
-        ctypes.CDLL(None).prctl(1, signal.SIGTERM)  # 1 = PR_SET_PDEATHSIG
-    except (OSError, AttributeError):  # not Linux: the pool's own shutdown is all there is
-        pass
-
-
 def _worker_init(fmu_path: str) -> None:
-    """A forked worker ignores Ctrl-C (its parent ends it), ends on SIGTERM and gets its own session."""
+    """A worker's own session on the FMU."""
     global _SESSION
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, set(STOP_SIGNALS))
-    _end_with_parent()
     _SESSION = FmuSession(Path(fmu_path))
-
-
-def _terminate(workers: Sequence[multiprocessing.process.BaseProcess], grace: float = 5.0) -> None:
-    """End worker processes: SIGTERM, then SIGKILL for any still alive after ``grace`` seconds."""
-    for process in workers:
-        process.terminate()
-    for process in workers:
-        process.join(grace)
-        if process.is_alive():
-            process.kill()
-            process.join()
 
 
 def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "raise") -> Any:
@@ -117,33 +83,6 @@ def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "ra
 
 def _worker_run(task: Task, errors: str) -> Any:
     return run_task(task, errors=errors)
-
-
-def _run_in_pool(tasks: Sequence[Task], workers: int, fmu_path: str, errors: str, results: Dict[int, Any],
-                 done: Callable[[], Any]) -> None:
-    """Run ``tasks`` on a pool of forked (or spawned) workers, storing ``results[i]``, calling ``done()``
-    after each; on any exception (Ctrl-C included) cancel the rest and terminate the workers first."""
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init, initargs=(fmu_path,))
-    before = set(multiprocessing.active_children())
-    pool_workers: List[multiprocessing.process.BaseProcess] = []
-    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, set(STOP_SIGNALS))
-    try:
-        try:  # the first submit forks every worker; a signal meanwhile waits until their policy is set
-            futures = {pool.submit(_worker_run, task, errors): i for i, task in enumerate(tasks)}
-        finally:
-            pool_workers = [p for p in multiprocessing.active_children() if p not in before]
-            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
-        for future in as_completed(futures):
-            results[futures[future]] = future.result()
-            done()
-        pool.shutdown(wait=True)
-    except BaseException:  # Ctrl-C or a failure: stop the rest now and leave no worker running
-        pool.shutdown(wait=False, cancel_futures=True)
-        _terminate(pool_workers)
-        pool.shutdown(wait=True)
-        raise
 
 
 def default_workers() -> int:
@@ -170,15 +109,16 @@ def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: boo
     workers = min(workers, max(1, len(tasks)))
     fmu_path = str(process_fmu())  # located once per process, before any worker looks for it
     bar = tqdm(total=len(tasks), desc=description, disable=not progress, unit="run")
-    results: Dict[int, Any] = {}
     try:
         if workers == 1:
             session = _open_session(fmu_path)
-            for i, task in enumerate(tasks):
-                results[i] = run_task(task, session, errors)
+            results = []
+            for task in tasks:
+                results.append(run_task(task, session, errors))
                 bar.update()
         else:
-            _run_in_pool(tasks, workers, fmu_path, errors, results, bar.update)
+            results = map_in_workers(_worker_run, [(task, errors) for task in tasks], workers, bar.update,
+                                     _worker_init, (fmu_path,))
     finally:
         bar.close()
-    return [results[i] for i in range(len(tasks))]
+    return results

@@ -28,6 +28,7 @@ The errors are measured on the run's own data (:func:`exact_peak_tolerance`,
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Callable, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple
 
@@ -102,9 +103,16 @@ class Peaks:
     errors: Mapping[Key, float]
 
 
+@functools.lru_cache(maxsize=None)
+def _exact_table(s: Suspension) -> hs.PeakTable:
+    """The exact peaks of ``s`` on the report's frequency grid, computed once per suspension (the rules ask
+    for the same ones hundreds of times: 544 calls for about 100 suspensions)."""
+    return hs.peaks_of(HARMONIC_FREQUENCIES, hs.gains(s))
+
+
 def exact_peaks(s: Suspension, tolerance: float) -> Peaks:
     """The exact peaks of a linear suspension, each with the exact peaks' grid error."""
-    table = hs.peaks_of(HARMONIC_FREQUENCIES, hs.gains(s))
+    table = _exact_table(s)
     values = {(n, b): _peak(table, n, b) for n in INDICES for b in BANDS}
     return Peaks(values, {k: tolerance for k in values})
 
