@@ -78,7 +78,7 @@ def test_refusals_name_the_method_and_quote_the_fmu(session):
             run.deserialize_state(b"not a state")
         forged = run.serialize_state()[:21] + b"\x00" * 16   # our header, then bytes the FMU did not write
         # the native FMU refuses them when reading them back, the pythonfmu FMU when restoring them
-        with pytest.raises(FmuError, match=r"SteppedRun\.(deserialize|set)_state failed: fmi2\w+ failed with status "
+        with pytest.raises(FmuError, match=r"SteppedRun\.(deserialize|set)_state: fmi2\w+ failed with status "
                                            r"\d \(\w+\)\. -- FMU said: .*FMU state refused: the buffer of 16 bytes is "
                                            r"not a serialised state of this model"):
             run.set_state(run.deserialize_state(forged))

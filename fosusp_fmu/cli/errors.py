@@ -58,7 +58,7 @@ def exit_status(parse: Callable[[], argparse.Namespace]) -> int:
             except (UsageError, FmuChoiceError) as exc:
                 return _error(str(exc))
             except _fmu_errors() as exc:
-                return _error(f"the FMU refused the run: {exc}")
+                return _error(f"the FMU refused the run: {exc.reason}")   # the run named in the command's words
             except BrokenPipeError:
                 return _closed_stdout()
             except StdoutError as exc:

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any, Dict, List, Optional, Protocol, Sequence,
 
 import numpy as np
 
-from ..studies.batch import Task, run_many, run_task
+from ..studies.batch import Task, check_workers, run_many, run_task
 from .problem import Outcome, SuspensionDesignProblem
 from ..fmi.fmu_choice import process_fmu
 from ..fmi.session import FmuSession
@@ -63,6 +63,7 @@ class LocalEngine(_ClosingEngine):
     """
 
     def __init__(self, workers: Optional[int] = None):
+        check_workers(workers, "LocalEngine")   # refused here, not at the first generation
         self.workers = workers
 
     def run(self, tasks: Sequence[Task]) -> List[Any]:

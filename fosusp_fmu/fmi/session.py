@@ -52,7 +52,20 @@ INTEGER_OUTPUT_NAMES = ("inertance_state", "valve_sliding", "switch_count")
 
 
 class FmuError(RuntimeError):
-    """The FMU refused a call; the message carries what the FMU logged."""
+    """The FMU refused a call: ``str(error)`` is ``"{where}: {reason}"``.
+
+    ``where`` is the public function or method the user called (``FmuSession.run``, ``SteppedRun.advance``,
+    ``run_many``, ...), ``reason`` the call that failed with what the FMU logged (its refusal names the
+    value and what is allowed).  A caller that names the run in its own words (the command line, a
+    :class:`~fosusp_fmu.studies.batch.TaskFailure`) quotes ``reason`` alone.
+    """
+
+    def __init__(self, where: str, reason: str):
+        super().__init__(where, reason)   # both in args: the error pickles back from a worker process
+        self.where, self.reason = where, reason
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.reason}"
 
 
 def _dispatch_message(component, instance_name, status, category, message) -> None:
@@ -131,14 +144,15 @@ class FmuSession:
         self.close()
 
     # --- instances ---------------------------------------------------------------------------------
-    def instantiate(self, parameters: Mapping[str, float]) -> FMU2Slave:
+    def instantiate(self, parameters: Mapping[str, float], *, caller: str = "FmuSession.instantiate") -> FMU2Slave:
         """A new initialised instance with ``parameters`` (FMU variable name -> value) set.
 
-        Raises :class:`FmuError` with the FMU's logged message when it refuses the parameters.
+        Raises KeyError for a name the FMU does not have and :class:`FmuError` with the FMU's logged message
+        when it refuses the parameters; both name ``caller``, the method the user called.
         """
         unknown = sorted(set(parameters) - set(self.vr))
         if unknown:
-            raise KeyError(f"the FMU has no variable(s) {unknown}; known: {sorted(self.vr)}")
+            raise KeyError(f"{caller}: the FMU has no variable(s) {unknown}; known: {sorted(self.vr)}")
         self.log.clear()
         fmu = self.new_instance()
         try:
@@ -150,7 +164,7 @@ class FmuSession:
             # The FMU refuses through fmi2Fatal (pythonfmu's only error route outside doStep).  FMI forbids
             # any further call on the instance, fmi2FreeInstance included, and pythonfmu 0.7.0 corrupts
             # the interpreter if it is freed: the instance is abandoned.
-            raise FmuError(self._message(exc)) from None
+            raise self.error(caller, exc) from None
         return fmu
 
     def new_instance(self, name: Optional[str] = None, logging: bool = True) -> FMU2Slave:
@@ -181,9 +195,10 @@ class FmuSession:
         logged = "; ".join(own or log) or "no message logged"
         return f"{exc} -- FMU said: {logged}"
 
-    def error(self, what: str, exc, since: int = 0) -> FmuError:
-        """The :class:`FmuError` for a refused call: ``what`` failed, with ``exc`` and the FMU's own message."""
-        return FmuError(f"{what}: {self._message(exc, since)}")
+    def error(self, where: str, exc, since: int = 0) -> FmuError:
+        """The :class:`FmuError` from ``where`` (the method the user called) for a refused call: ``exc`` (the
+        call that failed) with the FMU's own message."""
+        return FmuError(where, self._message(exc, since))
 
     def set(self, fmu: FMU2Slave, values: Mapping[str, float]) -> None:
         """Set variables by name (Real or Integer)."""
@@ -232,21 +247,24 @@ class FmuSession:
         return units
 
     def start(self, suspension: Suspension, road: RoadSamples, numerics: Optional[Mapping[str, float]] = None,
-              outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES) -> SteppedRun:
+              outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES, *,
+              caller: str = "FmuSession.start") -> SteppedRun:
         """A new instance with ``suspension``'s parameters and ``numerics``, at rest, to step over ``road``
         piece by piece and save, restore or serialise its state (:class:`~fosusp_fmu.fmi.stepped_run.SteppedRun`).
 
         Arguments as for :meth:`run`; close it (or use ``with``) when done.
         """
-        return SteppedRun(self, suspension, road, numerics, outputs)
+        return SteppedRun(self, suspension, road, numerics, outputs, caller)
 
     def run(self, suspension: Suspension, road: RoadSamples, numerics: Optional[Mapping[str, float]] = None,
-            outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES) -> Result:
+            outputs: Iterable[str] = OUTPUT_NAMES + INTEGER_OUTPUT_NAMES, *, caller: str = "FmuSession.run") -> Result:
         """Simulate from rest over the grid of ``road`` (one communication step per grid step).
 
         ``road.value[k]`` is the road at ``t_k`` (set when the outputs there are read), ``road.midpoint[k]``
         the value held over ``[t_k, t_k+1]``.  ``numerics`` sets the FMU's numerics parameters
         (internal_step, fractional_memory, ...); ``outputs`` names the outputs to record (default: all).
+        Refusals (a bad record or output name, the FMU's :class:`FmuError`) name ``caller``: this method, or
+        the public function that runs it (:func:`~fosusp_fmu.studies.batch.run_many`).
         """
-        with self.start(suspension, road, numerics, self.check_outputs(outputs, "FmuSession.run")) as run:
-            return run.advance()
+        with self.start(suspension, road, numerics, outputs, caller=caller) as run:
+            return run.advance(caller=caller)

@@ -10,11 +10,12 @@ split that way gives the same bits as the uninterrupted :meth:`~fosusp_fmu.fmi.s
 (which is one :meth:`SteppedRun.advance` over the whole record).
 
 A refused call raises :class:`~fosusp_fmu.fmi.session.FmuError` with what the FMU logged, naming the
-method that was called.
+method that was called (:meth:`FmuSession.run <fosusp_fmu.fmi.session.FmuSession.run>` for a whole run).
 """
 from __future__ import annotations
 
 import math
+import numbers
 import struct
 from dataclasses import dataclass
 from typing import Optional
@@ -23,6 +24,8 @@ import numpy as np
 from fmpy.fmi1 import FMICallException
 
 from .result import Result
+from ..roads import RoadSamples
+from ..suspension import Suspension
 from .stepping import AT_POINT, Failure, RunBuffers
 
 __all__ = ["SavedState", "SteppedRun"]
@@ -46,15 +49,21 @@ class SavedState:
 
 class SteppedRun:
     """An initialised instance stepped over ``road`` (see the module doc); use as a context manager or
-    call :meth:`close`.  Made by :meth:`FmuSession.start <fosusp_fmu.fmi.session.FmuSession.start>`."""
+    call :meth:`close`.  Made by :meth:`FmuSession.start <fosusp_fmu.fmi.session.FmuSession.start>`; refusals
+    of its arguments name ``caller``, the method the user called (``FmuSession.start`` or ``FmuSession.run``)."""
 
-    def __init__(self, session, suspension, road, numerics, outputs):
+    def __init__(self, session, suspension, road, numerics, outputs, caller: str = "FmuSession.start"):
+        if not isinstance(suspension, Suspension):
+            raise TypeError(f"{caller}: suspension must be a Suspension, not {type(suspension).__name__}")
+        if not isinstance(road, RoadSamples):
+            raise TypeError(f"{caller}: road must be a RoadSamples record (Road.sample_steps(step, duration)), "
+                            f"not {type(road).__name__}")
         x0_points = np.asarray(road.value, dtype=float)
         x0_held = np.asarray(road.midpoint, dtype=float)
-        if x0_points.size != x0_held.size + 1:
-            raise ValueError(f"FmuSession.start: the road has {x0_points.size} grid values and {x0_held.size} "
-                             f"midpoints; a record needs len(value) = len(midpoint) + 1 (RoadSamples)")
-        self.outputs = session.check_outputs(outputs, "FmuSession.start")
+        if x0_held.size < 1 or x0_points.size != x0_held.size + 1:
+            raise ValueError(f"{caller}: the road has {x0_points.size} grid values and {x0_held.size} "
+                             f"midpoints; a record needs len(value) = len(midpoint) + 1 >= 2 (RoadSamples)")
+        self.outputs = session.check_outputs(outputs, caller)
         self._session, self.suspension, self.road = session, suspension, road
         self.step, self.n = road.step, x0_held.size
         self.numerics = dict(numerics or {})
@@ -62,7 +71,7 @@ class SteppedRun:
         self._ints = [o for o in self.outputs if session.types[o] == "Integer"]
         self._buffers = RunBuffers(x0_points, x0_held, session.vr["x0"], [session.vr[o] for o in self._reals],
                                    [session.vr[o] for o in self._ints], self.step)
-        self.fmu = session.instantiate({**suspension.as_dict(), **self.numerics})
+        self.fmu = session.instantiate({**suspension.as_dict(), **self.numerics}, caller=caller)
         self._stepper = session._stepper(self.fmu, self._buffers)
         self.point = 0       # the next grid point to read
         self._status = 0     # the status of a failed call, if any
@@ -79,16 +88,18 @@ class SteppedRun:
         """Whether every grid point of the road has been read."""
         return self.point > self.n
 
-    def advance(self, until: Optional[float] = None) -> Result:
+    def advance(self, until: Optional[float] = None, *, caller: str = "SteppedRun.advance") -> Result:
         """Step up to time ``until`` [s] (a grid point; default: the end of the road) and return the points read.
 
         Reads the grid points from :attr:`time` up to but excluding ``until`` (at the road's end: including
-        it), stepping over each; the next call continues at ``until``.
+        it), stepping over each; the next call continues at ``until``.  Refusals name ``caller`` (this
+        method, or :meth:`FmuSession.run <fosusp_fmu.fmi.session.FmuSession.run>` that calls it).
         """
-        self._check_open("SteppedRun.advance")
-        end = self.n + 1 if until is None else self._grid_point(until) + (self._grid_point(until) == self.n)
+        self._check_open(caller)
+        end = self.n + 1 if until is None else self._grid_point(until, caller)
+        end += end == self.n   # the road's last point is read with the step before it
         if end < self.point:
-            raise ValueError(f"SteppedRun.advance: until = {until!r} s lies before the time reached, {self.time!r} s")
+            raise ValueError(f"{caller}: until = {until!r} s lies before the time reached, {self.time!r} s")
         begin, block = self.point, self._stepper.report_every
         try:
             for first in range(begin, end, block):
@@ -100,8 +111,8 @@ class SteppedRun:
         except Failure as failure:
             self._status = failure.status
             what = "setting x0 or reading the outputs" if failure.group == AT_POINT else "doStep"
-            raise self._session.error(f"{what} at t = {failure.point * self.step} s failed",
-                                      f"status {failure.status}") from None
+            raise self._session.error(caller, f"{what} at t = {failure.point * self.step} s failed: "
+                                              f"status {failure.status}") from None
         reals, ints = self._buffers.real_rows()[begin:end], self._buffers.int_rows()[begin:end]
         data = {o: reals[:, i] for i, o in enumerate(self._reals)}
         data.update({o: ints[:, i] for i, o in enumerate(self._ints)})
@@ -109,10 +120,12 @@ class SteppedRun:
         return Result(np.asarray(self.road.time, dtype=float)[begin:end], data, self.suspension, self.step,
                       self.numerics, self.road, self._session.units_of(("time", *self.outputs)))
 
-    def _grid_point(self, until: float) -> int:
+    def _grid_point(self, until: float, caller: str) -> int:
+        if isinstance(until, bool) or not isinstance(until, numbers.Real):
+            raise TypeError(f"{caller}: until must be a number of seconds, not {type(until).__name__}")
         k = round(until / self.step) if math.isfinite(until) else -1
         if not (0 <= k <= self.n and abs(k * self.step - until) <= 1e-9 * max(1.0, abs(until))):
-            raise ValueError(f"SteppedRun.advance: until = {until!r} s is not allowed; it must be a grid point "
+            raise ValueError(f"{caller}: until = {until!r} s is not allowed; it must be a grid point "
                              f"k * {self.step!r} s between 0 and {self.n * self.step!r} s")
         return k
 
@@ -163,7 +176,7 @@ class SteppedRun:
             return function(*args)
         except FMICallException as exc:
             self._status = exc.status
-            raise self._session.error(f"{method} failed", exc, since=mark) from None
+            raise self._session.error(method, exc, since=mark) from None
 
     # --- end ---------------------------------------------------------------------------------------
     def _check_open(self, method: str) -> None:

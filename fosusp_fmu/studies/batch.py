@@ -36,7 +36,7 @@ from ..fmi.interrupts import STOP_SIGNALS
 from ..roads import Road
 from ..suspension import Suspension
 
-__all__ = ["Task", "TaskFailure", "default_workers", "run_many", "run_task"]
+__all__ = ["Task", "TaskFailure", "check_errors", "check_workers", "default_workers", "run_many", "run_task"]
 
 
 @dataclass(frozen=True)
@@ -99,24 +99,27 @@ def _terminate(workers: Sequence[multiprocessing.process.BaseProcess], grace: fl
             process.join()
 
 
-def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "raise") -> Any:
+def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "raise", *,
+             caller: str = "run_task") -> Any:
     """Run one task (in this process) and return its result, reduced if the task says so.
 
-    With ``errors="return"`` an :class:`FmuError` becomes a :class:`TaskFailure` naming the task.
+    With ``errors="return"`` an :class:`FmuError` becomes a :class:`TaskFailure` naming the task (its
+    message is the FMU's reason); refusals name ``caller``, the function the user called.
     """
+    check_errors(errors, caller)
     session = session or _open_session(None)
     try:
         result = session.run(task.suspension, task.road.sample_steps(task.step, task.duration),
-                             numerics=task.numerics, outputs=task.outputs)
+                             numerics=task.numerics, outputs=task.outputs, caller=caller)
     except FmuError as exc:
         if errors == "return":
-            return TaskFailure(task, str(exc))
+            return TaskFailure(task, exc.reason)
         raise
     return task.reduce(result) if task.reduce is not None else result
 
 
 def _worker_run(task: Task, errors: str) -> Any:
-    return run_task(task, errors=errors)
+    return run_task(task, errors=errors, caller="run_many")
 
 
 def _run_in_pool(tasks: Sequence[Task], workers: int, fmu_path: str, errors: str, results: Dict[int, Any],
@@ -146,6 +149,19 @@ def _run_in_pool(tasks: Sequence[Task], workers: int, fmu_path: str, errors: str
         raise
 
 
+def check_errors(errors: str, caller: str) -> None:
+    """ValueError from ``caller`` unless ``errors`` is ``"raise"`` or ``"return"``."""
+    if errors not in ("raise", "return"):
+        raise ValueError(f"{caller}: errors = {errors!r} is not allowed; allowed: 'raise', 'return'")
+
+
+def check_workers(workers: Optional[int], caller: str) -> None:
+    """ValueError from ``caller`` unless ``workers`` is None (one per CPU) or an integer >= 1."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"{caller}: workers = {workers!r} is not allowed; it must be an integer >= 1 "
+                         f"(or None: one per CPU)")
+
+
 def default_workers() -> int:
     """Worker processes to use by default: the CPUs this process may run on."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
@@ -160,13 +176,11 @@ def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: boo
     ``"raise"`` (the first FMU failure raises :class:`FmuError`) or ``"return"`` (failures come back as
     :class:`TaskFailure` in their place).
     """
-    if errors not in ("raise", "return"):
-        raise ValueError(f"errors = {errors!r} is not allowed; allowed: 'raise', 'return'")
+    check_errors(errors, "run_many")
+    check_workers(workers, "run_many")
     tasks = list(tasks)
     if workers is None:
         workers = default_workers()
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ValueError(f"workers = {workers!r} is not allowed; it must be an integer >= 1")
     workers = min(workers, max(1, len(tasks)))
     fmu_path = str(process_fmu())  # located once per process, before any worker looks for it
     bar = tqdm(total=len(tasks), desc=description, disable=not progress, unit="run")
@@ -175,7 +189,7 @@ def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: boo
         if workers == 1:
             session = _open_session(fmu_path)
             for i, task in enumerate(tasks):
-                results[i] = run_task(task, session, errors)
+                results[i] = run_task(task, session, errors, caller="run_many")
                 bar.update()
         else:
             _run_in_pool(tasks, workers, fmu_path, errors, results, bar.update)
