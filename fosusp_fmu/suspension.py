@@ -2,13 +2,14 @@
 
 Names and defaults are those of the FMU's parameters (docs/model.md); a test checks that they
 agree with the start values in the built FMU's modelDescription.xml.  Validation of ranges is the
-FMU's job: the harness passes values through and reports what the FMU refuses.
+FMU's job: the harness passes values through and reports what the FMU refuses (naming the function the
+user called); :func:`check_suspension` refuses what is not a parameter set at all.
 """
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
-__all__ = ["Suspension"]
+__all__ = ["Suspension", "check_suspension"]
 
 
 @dataclass(frozen=True)
@@ -57,3 +58,11 @@ class Suspension:
     def as_dict(self) -> dict:
         """FMU variable name -> value."""
         return asdict(self)
+
+
+def check_suspension(s: object, caller: str) -> Suspension:
+    """``s``, or a TypeError from ``caller`` (the public function the user called) when it is not a
+    :class:`Suspension`."""
+    if not isinstance(s, Suspension):
+        raise TypeError(f"{caller}: the suspension must be a Suspension, not {type(s).__name__}")
+    return s

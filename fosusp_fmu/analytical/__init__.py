@@ -11,8 +11,8 @@ shared vocabulary (:mod:`fosusp_fmu.suspension`, :mod:`fosusp_fmu.performance`) 
 never an index module or the FMU, so the indices and the studies can check themselves against it.
 """
 from .averaging import SlowFlowResult, averaging_gains, describing_function, slow_flow
-from .linear import Gains, gains_from_impedance, linear_gains
+from .linear import Gains, check_frequencies, check_linear, gains_from_impedance, linear_gains
 from .random_road import lyapunov_rms, random_rms
 
-__all__ = ["Gains", "SlowFlowResult", "averaging_gains", "describing_function", "gains_from_impedance",
-           "linear_gains", "lyapunov_rms", "random_rms", "slow_flow"]
+__all__ = ["Gains", "SlowFlowResult", "averaging_gains", "check_frequencies", "check_linear", "describing_function",
+           "gains_from_impedance", "linear_gains", "lyapunov_rms", "random_rms", "slow_flow"]

@@ -6,18 +6,20 @@ gives the closed-form steady state (:func:`averaging_gains`) and slow-flow equat
 """
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..suspension import Suspension
-from .linear import Gains, gains_from_impedance
+from ..suspension import Suspension, check_suspension
+from .linear import Gains, check_frequencies, gains_from_impedance
 
 __all__ = ["SlowFlowResult", "averaging_gains", "describing_function", "slow_flow"]
 
 
-def describing_function(s: Suspension, f) -> np.ndarray:
+def describing_function(s: Suspension, f, *, caller: str = "describing_function") -> np.ndarray:
     """First-harmonic equivalent N(w) [N/m] of the inerter force b(t) D^mu xr, at f [Hz].
 
     For xr = a cos(phi) in steady state, D^mu xr = a w^mu cos(phi + mu pi/2) (the Weyl/steady-state
@@ -35,9 +37,10 @@ def describing_function(s: Suspension, f) -> np.ndarray:
     i.e. the formula of docs/model.md, confirmed: an added damping ``-(db/pi) w^(mu-1) cos(mu pi/2) >= 0``
     and a negative stiffness ``-(db/pi) w^mu sin(mu pi/2)``.  N does not depend on the amplitude or phase
     of xr (the AVS law is positively homogeneous and switches on xr's own phase).  A linear suspension
-    (passive, or lambda_max = lambda_min) returns exactly ``b_max (jw)^mu``.
+    (passive, or lambda_max = lambda_min) returns exactly ``b_max (jw)^mu``.  Refusals name ``caller``.
     """
-    f = np.atleast_1d(np.asarray(f, dtype=float))
+    check_suspension(s, caller)
+    f = check_frequencies(f, caller)
     if s.is_linear:
         return s.b_max * (2j * np.pi * f) ** s.mu
     w = 2.0 * np.pi * f
@@ -62,8 +65,9 @@ def averaging_gains(s: Suspension, f) -> Gains:
     (lambda_max = 0.1, mu = 1.7) and within 4 % for mu = 2; with lambda_max = 0.5 the gap grew to 7 %
     (mu = 1.7) and 22 % (mu = 2), largest near 3 Hz between the resonances.
     """
-    f = np.atleast_1d(np.asarray(f, dtype=float))
-    return gains_from_impedance(s, f, s.k1 + s.c * (2j * np.pi * f) + describing_function(s, f))
+    f = check_frequencies(f, "averaging_gains")
+    inerter = describing_function(s, f, caller="averaging_gains")
+    return gains_from_impedance(s, f, s.k1 + s.c * (2j * np.pi * f) + inerter)
 
 
 _T = np.array([[1.0, 0.0], [1.0, -1.0]])
@@ -149,13 +153,19 @@ def slow_flow(s: Suspension, f: float, amplitude: float, t_span: tuple[float, fl
     The slow flow is linear (N is amplitude independent); it is integrated with ``solve_ivp`` (DOP853,
     complex state) from ``initial`` (default rest).  ``atol`` defaults to 1e-12 times the amplitude.
     """
+    check_suspension(s, "slow_flow")
+    if isinstance(f, bool) or not (isinstance(f, numbers.Real) and math.isfinite(f) and f > 0.0):
+        raise ValueError(f"slow_flow: f = {f!r} Hz is not allowed; it must be a finite number > 0 [Hz]")
+    if isinstance(amplitude, bool) or not (isinstance(amplitude, numbers.Real) and math.isfinite(amplitude)
+                                           and amplitude > 0.0):
+        raise ValueError(f"slow_flow: amplitude = {amplitude!r} m is not allowed; it must be a finite number > 0 [m]")
     matrix, road = _slow_flow_system(s, f)
     forcing = road * amplitude
     solution = solve_ivp(lambda _t, y: matrix @ y + forcing, t_span, np.asarray(initial, dtype=complex),
                          method="DOP853", t_eval=t_eval, rtol=rtol,
                          atol=1e-12 * abs(amplitude) if atol is None else atol)
     if not solution.success:
-        raise RuntimeError(f"slow-flow integration failed: {solution.message}")
+        raise RuntimeError(f"slow_flow: the integration failed: {solution.message}")
     body, relative = solution.y
     w = 2.0 * np.pi * f
     gains = Gains(np.full(body.shape, float(f)), -w * w * body / amplitude, relative / amplitude,

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..performance import INDICES
-from ..suspension import Suspension
+from ..suspension import Suspension, check_suspension
 
-__all__ = ["Gains", "gains_from_impedance", "linear_gains"]
+__all__ = ["Gains", "check_frequencies", "check_linear", "gains_from_impedance", "linear_gains"]
 
 
 @dataclass(frozen=True)
@@ -37,9 +37,32 @@ class Gains:
     def __getitem__(self, index: str) -> np.ndarray:
         """The complex gain of one index by name; a KeyError lists the names."""
         if index not in INDICES:
-            raise KeyError(f"{index!r} is not an index of these gains; the indices are "
+            raise KeyError(f"Gains: {index!r} is not an index of these gains; the indices are "
                            + ", ".join(repr(n) for n in INDICES))
         return getattr(self, index)
+
+
+def check_linear(s: Suspension, caller: str, remedy: str, why: str = "") -> Suspension:
+    """``s``, or a ValueError from ``caller`` (the public function the user called) when it switches: an exact
+    linear reference needs a constant inertance.  ``why`` says what linearity gives ``caller`` (after a comma),
+    ``remedy`` what to use instead for a switching design."""
+    check_suspension(s, caller)
+    if not s.is_linear:
+        raise ValueError(f"{caller} needs a linear suspension (passive, or lambda_max = lambda_min){why}; {s} "
+                         f"switches: {remedy}")
+    return s
+
+
+def check_frequencies(f, caller: str) -> np.ndarray:
+    """``f`` [Hz] as a 1-D float array, or a ValueError from ``caller`` naming the values that are not finite
+    and >= 0 (a frequency response is defined on those)."""
+    f = np.atleast_1d(np.asarray(f, dtype=float))
+    bad = f[~(np.isfinite(f) & (f >= 0.0))]
+    if f.ndim != 1 or bad.size:
+        shown = f"shape {f.shape}" if f.ndim != 1 else ", ".join(map(repr, bad[:3].tolist()))
+        raise ValueError(f"{caller}: f = {shown} Hz is not allowed; the frequencies must be a 1-D array of finite "
+                         f"values >= 0 [Hz]")
+    return f
 
 
 def gains_from_impedance(s: Suspension, f: np.ndarray, z: np.ndarray) -> Gains:
@@ -57,10 +80,8 @@ def linear_gains(s: Suspension, f, inertance: float | None = None) -> Gains:
     Raises ValueError for a switching suspension (use the averaging solution there).
     """
     if inertance is None:
-        if not s.is_linear:
-            raise ValueError("linear_gains needs a linear suspension (control = 0 or lambda_max = lambda_min); "
-                             "use the averaging solution for the switching SA-FOIB")
+        check_linear(s, "linear_gains", "use the averaging solution (averaging_gains) for a switching design")
         inertance = s.b_max
-    f = np.atleast_1d(np.asarray(f, dtype=float))
+    f = check_frequencies(f, "linear_gains")
     jw = 2j * np.pi * f
     return gains_from_impedance(s, f, s.k1 + s.c * jw + inertance * jw ** s.mu)

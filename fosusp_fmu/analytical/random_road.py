@@ -13,9 +13,9 @@ from scipy.integrate import quad
 from scipy.linalg import solve_continuous_lyapunov
 
 from ..performance import INDICES, IndexRMS
-from ..roads import RandomRoad
+from ..roads import RandomRoad, check_random_road
 from ..suspension import Suspension
-from .linear import linear_gains
+from .linear import check_linear, linear_gains
 
 __all__ = ["lyapunov_rms", "random_rms"]
 
@@ -24,7 +24,7 @@ _BREAKS = np.geomspace(1e-2, 1e3, 16)
 """Quadrature breakpoints [Hz]: pieces of a factor 2.15 over the dynamics, then [0, 0.01] and [1e3, inf)."""
 
 
-def random_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
+def random_rms(s: Suspension, road: RandomRoad, *, caller: str = "random_rms") -> IndexRMS:
     """Exact stationary RMS of the three indices of the linear model on the OU random road.
 
     ``RMS^2 = integral_0^inf |H(j 2 pi f)|^2 G(f) df`` with H from :func:`linear_gains` (any mu, constant
@@ -38,10 +38,12 @@ def random_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
     pieces of a factor 2.15 up to 1e3 Hz and the infinite tail, each by adaptive Gauss-Kronrod ``quad``
     to a relative tolerance of 1e-11; against the exact Lyapunov solution (:func:`lyapunov_rms`) the
     result agreed to better than 1e-12 relative in every case tried (about 0.1 s per call).
-    Raises ValueError for a switching suspension.
+    Raises ValueError for a switching suspension and TypeError for another road than a :class:`RandomRoad`,
+    naming ``caller`` (the public function the user called).
     """
-    if not s.is_linear:
-        raise ValueError("random_rms needs a linear suspension (control = 0 or lambda_max = lambda_min)")
+    check_linear(s, caller, "its random-road RMS has no closed form; measure it with "
+                            "fosusp_fmu.indices.rms_interval (batch means)")
+    check_random_road(road, caller)
 
     def integrand(f: float, name: str) -> float:
         return abs(getattr(linear_gains(s, f), name)[0]) ** 2 * float(road.psd(f))
@@ -62,6 +64,7 @@ def lyapunov_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
     (BA = first acceleration row, SDD = x1 - x2, WDL = kt (x2 - x0)) and its variance c P c^T.
     Raises ValueError for other cases (use :func:`random_rms`).
     """
+    check_random_road(road, "lyapunov_rms")
     if not s.is_linear or not (s.mu == 2.0 or s.b_max == 0.0):
         raise ValueError(f"lyapunov_rms needs a linear suspension with mu = 2 or lambda_max = 0 "
                          f"(got mu = {s.mu!r}, lambda_max = {s.lambda_max!r}, lambda_min = {s.lambda_min!r}, "

@@ -104,6 +104,6 @@ def road_text(args, road) -> str:
 def road_samples(road, step: float, duration: float):
     """The road sampled on the communication steps of a run; a step or duration it refuses exits 2."""
     try:
-        return road.sample_steps(step, duration)
+        return road.sample_steps(step, duration, caller="argument --step/--duration")   # named as the options
     except ValueError as exc:
-        raise UsageError(f"argument --step/--duration: {exc}") from None
+        raise UsageError(str(exc)) from None

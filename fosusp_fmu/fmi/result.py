@@ -47,7 +47,7 @@ class Result(Mapping):
         if name == TIME:
             return self.time
         if name not in self.outputs:
-            raise KeyError(f"this run recorded no output {name!r}; it holds: {', '.join(self)}")
+            raise KeyError(f"Result: this run recorded no output {name!r}; it holds: {', '.join(self)}")
         return self.outputs[name]
 
     def __iter__(self) -> Iterator[str]:

@@ -113,10 +113,11 @@ class FmuSession:
 
     def __init__(self, fmu_path: Optional[Path] = None, stepping: str = "auto"):
         if stepping not in STEPPINGS:
-            raise ValueError(f"stepping = {stepping!r} is not allowed; allowed: {', '.join(map(repr, STEPPINGS))}")
+            raise ValueError(f"FmuSession: stepping = {stepping!r} is not allowed; allowed: "
+                             f"{', '.join(map(repr, STEPPINGS))}")
         self.compiled_loop = load_compiled_loop() if stepping != "python" else None
         if stepping == "compiled" and self.compiled_loop is None:
-            raise RuntimeError("stepping = 'compiled' needs the harness's compiled stepping loop, which is missing "
+            raise RuntimeError("FmuSession: stepping = 'compiled' needs the harness's compiled stepping loop, which is missing "
                                "or was built from other sources: run `fosusp build` (or build_scripts/build_fmu.py)")
         self.fmu_path = Path(fmu_path) if fmu_path is not None else process_fmu()
         self.model_description = read_model_description(str(self.fmu_path))

@@ -25,7 +25,7 @@ from fmpy.fmi1 import FMICallException
 
 from .result import Result
 from ..roads import RoadSamples
-from ..suspension import Suspension
+from ..suspension import check_suspension
 from .stepping import AT_POINT, Failure, RunBuffers
 
 __all__ = ["SavedState", "SteppedRun"]
@@ -53,8 +53,7 @@ class SteppedRun:
     of its arguments name ``caller``, the method the user called (``FmuSession.start`` or ``FmuSession.run``)."""
 
     def __init__(self, session, suspension, road, numerics, outputs, caller: str = "FmuSession.start"):
-        if not isinstance(suspension, Suspension):
-            raise TypeError(f"{caller}: suspension must be a Suspension, not {type(suspension).__name__}")
+        check_suspension(suspension, caller)
         if not isinstance(road, RoadSamples):
             raise TypeError(f"{caller}: road must be a RoadSamples record (Road.sample_steps(step, duration)), "
                             f"not {type(road).__name__}")

@@ -11,9 +11,9 @@ from typing import Mapping
 import numpy as np
 
 from ..performance import IndexRMS
-from ..suspension import Suspension
+from ..suspension import Suspension, check_suspension
 from .comfort import ComfortIndices, comfort_indices
-from .rms import index_rms
+from .rms import index_rms, run_series
 from .road_holding import RoadHolding, road_holding
 from .valve_duty import VALVE_OUTPUTS, ValveDuty, valve_duty
 
@@ -64,9 +64,12 @@ def run_indices(series: Mapping[str, np.ndarray], suspension: Suspension, transi
     road-holding indices of the wheel dynamic load for ``suspension`` (its masses give the static load)
     and, when the series holds the valve outputs, the valve duty; all over t >= t[0] + transient.
     """
-    t = series[time_key]
-    rms = index_rms(series, transient, time_key, caller="run_indices")   # first: its refusals name run_indices
-    valve = (valve_duty(series, transient, time_key) if all(name in series for name in VALVE_OUTPUTS) else None)
-    return RunIndices(rms=rms, comfort=comfort_indices(t, series["body_acceleration"], transient),
-                      road_holding=road_holding(t, series["wheel_dynamic_load"], suspension, transient),
-                      valve=valve)
+    caller = "run_indices"
+    check_suspension(suspension, caller)
+    rms = index_rms(series, transient, time_key, caller=caller)   # first: its refusals name run_indices
+    t = run_series(series, time_key, caller)
+    valve = (valve_duty(series, transient, time_key, caller=caller) if all(name in series for name in VALVE_OUTPUTS)
+             else None)
+    comfort = comfort_indices(t, run_series(series, "body_acceleration", caller), transient, caller=caller)
+    holding = road_holding(t, run_series(series, "wheel_dynamic_load", caller), suspension, transient, caller=caller)
+    return RunIndices(rms=rms, comfort=comfort, road_holding=holding, valve=valve)

@@ -111,16 +111,16 @@ def wk_response(f) -> np.ndarray:
     return response
 
 
-def wk_sos(step: float) -> np.ndarray:
+def wk_sos(step: float, *, caller: str = "wk_sos") -> np.ndarray:
     """Second-order sections (scipy ``sos`` layout) of the digital Wk filter for sampling step ``step`` [s].
 
     Bilinear transform of each analog section with prewarping at its corner frequency fp: the
     transform at the effective rate fp pi / tan(pi fp step) instead of 1/step makes the digital
     response equal the analog one exactly at fp.  The step must put the Nyquist frequency above the
-    100 Hz band limit (step < 5 ms).
+    100 Hz band limit (step < 5 ms); a refusal names ``caller``.
     """
     if not (math.isfinite(step) and 0.0 < step < 1.0 / (2.0 * F2)):
-        raise ValueError(f"step = {step!r} s is not allowed; the Wk filter needs 0 < step < {1.0 / (2.0 * F2)!r} s "
+        raise ValueError(f"{caller}: step = {step!r} s is not allowed; the Wk filter needs 0 < step < {1.0 / (2.0 * F2)!r} s "
                          f"(Nyquist frequency above the {F2:g} Hz band limit)")
     rows = []
     for num, den, fp in SECTIONS:
@@ -131,34 +131,37 @@ def wk_sos(step: float) -> np.ndarray:
     return np.array(rows)
 
 
-def _uniform_step(t: np.ndarray) -> float:
-    """The step of a uniform time grid (equal steps to 1e-6 relative), or ValueError."""
+def _uniform_step(t: np.ndarray, caller: str) -> float:
+    """The step of a uniform time grid (equal steps to 1e-6 relative), or ValueError from ``caller``."""
     dt = np.diff(t)
     if dt.size == 0 or not (dt[0] > 0.0 and np.allclose(dt, dt[0], rtol=1e-6, atol=0.0)):
-        raise ValueError("the Wk weighting needs at least 2 samples on a uniform, increasing time grid")
+        shown = f"{float(dt.min())!r} to {float(dt.max())!r} s" if dt.size else "none"
+        raise ValueError(f"{caller}: the time grid's steps ({shown}) are not allowed; the Wk weighting needs at "
+                         f"least 2 samples on a uniform, increasing time grid")
     return float(dt[0])
 
 
-def weighted_acceleration(t, acceleration) -> np.ndarray:
+def weighted_acceleration(t, acceleration, *, caller: str = "weighted_acceleration") -> np.ndarray:
     """The Wk-weighted acceleration [m/s^2] of a vertical acceleration series sampled on a uniform grid t [s].
 
     The filter starts from a zero state (the series is taken to start from rest); see the module
-    docstring for its accuracy and start-up transient.
+    docstring for its accuracy and start-up transient.  Refusals name ``caller``, the function the user called.
     """
     t = np.asarray(t, dtype=float)
     acceleration = np.asarray(acceleration, dtype=float)
     if t.shape != acceleration.shape or t.ndim != 1:
-        raise ValueError(f"time and acceleration must be 1-D arrays of equal length, got shapes {t.shape} and "
-                         f"{acceleration.shape}")
+        raise ValueError(f"{caller}: time and acceleration must be 1-D arrays of equal length, got shapes {t.shape} "
+                         f"and {acceleration.shape}")
     if not np.all(np.isfinite(acceleration)):
-        raise ValueError(f"acceleration has {np.count_nonzero(~np.isfinite(acceleration))} non-finite value(s); "
-                         f"the Wk weighting needs finite samples")
-    return sosfilt(wk_sos(_uniform_step(t)), acceleration)
+        raise ValueError(f"{caller}: acceleration has {np.count_nonzero(~np.isfinite(acceleration))} non-finite "
+                         f"value(s); the Wk weighting needs finite samples")
+    return sosfilt(wk_sos(_uniform_step(t, caller), caller=caller), acceleration)
 
 
 def weighted_rms(t, acceleration, transient: float = SETTLING_TIME) -> float:
     """a_w [m/s^2]: RMS of the Wk-weighted acceleration over t >= t[0] + transient (see :func:`comfort_indices`)."""
-    return stationary_rms(t, weighted_acceleration(t, acceleration), transient, caller="weighted_rms")
+    return stationary_rms(t, weighted_acceleration(t, acceleration, caller="weighted_rms"), transient,
+                          caller="weighted_rms")
 
 
 def comfort_reaction(a_w: float) -> str:
@@ -168,7 +171,7 @@ def comfort_reaction(a_w: float) -> str:
     changes at 0.315, 0.5, 0.8, 1.25 and 2 m/s^2 (a value on a boundary gets the more severe label).
     """
     if not (math.isfinite(a_w) and a_w >= 0.0):
-        raise ValueError(f"a_w = {a_w!r} m/s^2 is not allowed; it must be finite and >= 0")
+        raise ValueError(f"comfort_reaction: a_w = {a_w!r} m/s^2 is not allowed; it must be finite and >= 0")
     return [label for bound, label in COMFORT_SCALE if a_w >= bound][-1]
 
 
@@ -198,16 +201,18 @@ class ComfortIndices:
                 "reaction": self.reaction, "basic_method_sufficient": self.basic_method_sufficient}
 
 
-def comfort_indices(t, acceleration, transient: float = SETTLING_TIME) -> ComfortIndices:
+def comfort_indices(t, acceleration, transient: float = SETTLING_TIME, *,
+                    caller: str = "comfort_indices") -> ComfortIndices:
     """a_w, VDV, crest factor and comfort label of a vertical acceleration series [m/s^2] on a uniform grid t.
 
     The whole series is weighted from a zero state; the indices use the samples at t >= t[0] + transient
     (default :data:`SETTLING_TIME`, the filter's own start-up; use at least the transient of the run as
-    well).  VDV is the trapezoidal integral of a_w(t)^4 over that window, to the power 1/4.
+    well).  VDV is the trapezoidal integral of a_w(t)^4 over that window, to the power 1/4.  Refusals name
+    ``caller`` (this function, or :func:`~fosusp_fmu.indices.combined.run_indices`).
     """
-    weighted = weighted_acceleration(t, acceleration)
-    a_w = stationary_rms(t, weighted, transient, caller="comfort_indices")
-    window_t, window_a = window(t, weighted, transient, caller="comfort_indices")
+    weighted = weighted_acceleration(t, acceleration, caller=caller)
+    a_w = stationary_rms(t, weighted, transient, caller=caller)
+    window_t, window_a = window(t, weighted, transient, caller=caller)
     vdv = float(trapezoid(window_a ** 4, window_t)) ** 0.25
     peak = float(np.max(np.abs(window_a)))
     crest = peak / a_w if a_w > 0.0 else math.nan

@@ -43,8 +43,11 @@ import numpy as np
 from scipy import stats
 
 from ..analytical import random_rms
-from ..roads import RandomRoad
-from .rms import batch_mean_squares, same_record, window
+from ..performance import INDICES
+from ..roads import RandomRoad, check_random_road
+from ..roads.iso8608_ou import check_choice
+from ..roads.kinds import named_refusals
+from .rms import batch_mean_squares, check_confidence, run_series, same_record, window
 
 __all__ = ["BATCHES", "MAX_BATCHES", "MIN_BATCH_SECONDS", "ControlledMeanSquare", "batches_for",
            "control_variate_mean_square", "controlled_batch_mean", "controlled_index"]
@@ -105,57 +108,59 @@ def batches_for(window: float, controls: int = 1) -> int:
     return int(min(MAX_BATCHES, max(controls + 3, math.floor(window / MIN_BATCH_SECONDS))))
 
 
-def _check_batches(batches: int, controls: int, samples: int) -> None:
+def _check_batches(batches: int, controls: int, samples: int, caller: str) -> None:
     if isinstance(batches, bool) or not isinstance(batches, (int, np.integer)) or batches < controls + 3:
-        raise ValueError(f"batches = {batches!r} is not allowed; need an integer >= number of controls + 3 = "
-                         f"{controls + 3} (degrees of freedom >= 2)")
+        raise ValueError(f"{caller}: batches = {batches!r} is not allowed; need an integer >= number of controls + 3 "
+                         f"= {controls + 3} (degrees of freedom >= 2)")
     if samples < 2 * batches:
-        raise ValueError(f"{samples} samples cannot make {batches} batches of at least 2 samples; use fewer "
-                         f"batches or a longer record")
+        raise ValueError(f"{caller}: batches = {batches!r} is not allowed: {samples} samples cannot make {batches} "
+                         f"batches of at least 2 samples; use fewer batches or a longer record")
 
 
 def control_variate_mean_square(target, controls: Sequence, control_mean_squares: Sequence[float],
-                                batches: int = BATCHES, confidence: float = 0.95) -> ControlledMeanSquare:
+                                batches: int = BATCHES, confidence: float = 0.95, *,
+                                caller: str = "control_variate_mean_square") -> ControlledMeanSquare:
     """Mean square of ``target`` corrected by ``controls`` of exactly known mean squares (module doc).
 
     ``target`` and every control are samples on the same uniform grid over the same (stationary) window;
     ``control_mean_squares[j]`` is the exact stationary mean square of ``controls[j]``.  The samples are cut
     into ``batches`` batches of equal length (the few left over at the end of the window are dropped).
-    Raises ValueError for mismatched lengths, too few batches or samples, or a confidence outside (0, 1).
+    Raises ValueError for mismatched lengths, too few batches or samples, or a confidence outside (0, 1),
+    naming ``caller``.
     """
     y = np.asarray(target, dtype=float)
     x = np.atleast_2d(np.asarray(controls, dtype=float))
     m = np.asarray(control_mean_squares, dtype=float).ravel()
     if y.ndim != 1 or x.shape[1] != y.size or x.shape[0] != m.size or m.size == 0:
-        raise ValueError(f"target has shape {y.shape}, controls {x.shape}, their mean squares {m.shape}: need one "
-                         f"1-D target, q >= 1 controls of the same length and q mean squares")
+        raise ValueError(f"{caller}: target has shape {y.shape}, controls {x.shape}, their mean squares {m.shape}: "
+                         f"need one 1-D target, q >= 1 controls of the same length and q mean squares")
     if not np.all(np.isfinite(m)) or np.any(m < 0.0):
-        raise ValueError(f"control_mean_squares = {m.tolist()} is not allowed; they must be finite and >= 0")
-    _check_batches(batches, m.size, y.size)
-    return controlled_batch_mean(batch_mean_squares(y, batches), batch_mean_squares(x, batches), m, confidence)
+        raise ValueError(f"{caller}: control_mean_squares = {m.tolist()} is not allowed; they must be finite and >= 0")
+    _check_batches(batches, m.size, y.size, caller)
+    return controlled_batch_mean(batch_mean_squares(y, batches, caller=caller),
+                                 batch_mean_squares(x, batches, caller=caller), m, confidence, caller=caller)
 
 
 def controlled_batch_mean(target_batches, control_batches, control_means: Sequence[float],
-                          confidence: float = 0.95) -> ControlledMeanSquare:
+                          confidence: float = 0.95, *, caller: str = "controlled_batch_mean") -> ControlledMeanSquare:
     """The regression control-variate estimate (module doc) from batch values already formed.
 
     ``target_batches`` (B,) are the target's batch values (batch mean squares, or any linear combination
     of them, such as the linearised design objective), ``control_batches`` (q, B) the controls' batch
     mean squares and ``control_means`` (q,) their exact means.  The result's ``mean_square`` fields hold
     the estimate of the target's mean, whatever the batch values are.  Raises ValueError for mismatched
-    shapes, fewer than q + 3 batches or a confidence outside (0, 1).
+    shapes, fewer than q + 3 batches or a confidence outside (0, 1), naming ``caller``.
     """
     y_means = np.asarray(target_batches, dtype=float)
     x_means = np.atleast_2d(np.asarray(control_batches, dtype=float))
     m = np.asarray(control_means, dtype=float).ravel()
     if y_means.ndim != 1 or x_means.shape != (m.size, y_means.size) or m.size == 0:
-        raise ValueError(f"target batches have shape {y_means.shape}, control batches {x_means.shape}, their "
-                         f"means {m.shape}: need B target batches, (q, B) control batches and q means, q >= 1")
-    if not 0.0 < confidence < 1.0:
-        raise ValueError(f"confidence = {confidence!r} is not allowed; it must lie in (0, 1)")
+        raise ValueError(f"{caller}: target batches have shape {y_means.shape}, control batches {x_means.shape}, "
+                         f"their means {m.shape}: need B target batches, (q, B) control batches and q means, q >= 1")
+    check_confidence(confidence, caller)
     q, batches = m.size, y_means.size
     if batches < q + 3:
-        raise ValueError(f"{batches} batches are not allowed with {q} control(s); need >= {q + 3} "
+        raise ValueError(f"{caller}: {batches} batches are not allowed with {q} control(s); need >= {q + 3} "
                          f"(degrees of freedom >= 2)")
     x_means = x_means.T    # (batches, q)
     y_bar, x_bar = float(np.mean(y_means)), np.mean(x_means, axis=0)
@@ -185,20 +190,30 @@ def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, tr
     :func:`fosusp_fmu.analytical.random_rms`, or from ``exact``: control index -> mean square, to reuse
     values already computed).  ``name`` is an index of :data:`fosusp_fmu.performance.INDICES`; the first
     ``transient`` seconds are left out; ``batches`` defaults to :func:`batches_for` the window.  Raises ValueError when the runs do not share the time grid and the
-    road record, or a control is not linear.
+    road record, or a control is not linear, TypeError for another road than a random one; each names
+    ``controlled_index``.
     """
-    same_record((target, *controls), "controlled_index")
-    series = [window(run.time, run[name], transient, caller="controlled_index")[1] for run in (target, *controls)]
+    caller = "controlled_index"
+    with named_refusals(caller):
+        check_choice("name", name, INDICES)
+    controls = list(controls)
+    if not controls:
+        raise ValueError(f"{caller}: controls = [] is not allowed; give one or more runs of linear suspensions "
+                         f"on the target's record")
+    check_random_road(road, caller)
+    same_record((target, *controls), caller)
+    t = run_series(target, "time", caller)
+    series = [window(t, run_series(run, name, caller), transient, caller=caller)[1] for run in (target, *controls)]
     mean_squares = []
     for j, run in enumerate(controls):
         if exact is not None and j in exact:
             mean_squares.append(float(exact[j]))
             continue
         if not run.suspension.is_linear:
-            raise ValueError(f"control {j} is a switching suspension ({run.suspension}); a control needs an "
+            raise ValueError(f"{caller}: control {j} is a switching suspension ({run.suspension}); a control needs an "
                              f"exactly known mean square: use a linear one (passive(), traditional())")
-        mean_squares.append(getattr(random_rms(run.suspension, road), name) ** 2)
+        mean_squares.append(getattr(random_rms(run.suspension, road, caller=caller), name) ** 2)
     if batches is None:
-        kept = window(target.time, target.time, transient, caller="controlled_index")[0]
+        kept = window(t, t, transient, caller=caller)[0]
         batches = batches_for(float(kept[-1] - kept[0]), len(controls))
-    return control_variate_mean_square(series[0], series[1:], mean_squares, batches, confidence)
+    return control_variate_mean_square(series[0], series[1:], mean_squares, batches, confidence, caller=caller)

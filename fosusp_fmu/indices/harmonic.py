@@ -7,12 +7,15 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import trapezoid
 from scipy.optimize import minimize_scalar
 from scipy.signal import find_peaks
+
+from .rms import window
 
 __all__ = ["HarmonicAmplitude", "Peak", "ResonancePeaks", "harmonic_amplitude", "resonance_peaks"]
 
@@ -45,16 +48,19 @@ def harmonic_amplitude(t, x, frequency: float, periods: int | None = None) -> Ha
     the series (the second half as steady state).  The half peak-to-peak value over the same window
     includes the higher harmonics that the projection removes.
     """
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
-    if not (math.isfinite(frequency) and frequency > 0.0):
-        raise ValueError(f"frequency = {frequency!r} Hz is not allowed; it must be finite and > 0")
+    caller = "harmonic_amplitude"
+    t, x = window(t, x, 0.0, caller=caller)   # the series' shape checked, nothing left out
+    if isinstance(frequency, bool) or not (isinstance(frequency, numbers.Real) and math.isfinite(frequency)
+                                           and frequency > 0.0):
+        raise ValueError(f"{caller}: frequency = {frequency!r} Hz is not allowed; it must be finite and > 0")
     period = 1.0 / frequency
+    span = float(t[-1] - t[0])
     if periods is None:
-        periods = int(math.floor(0.5 * (t[-1] - t[0]) / period))
-    if periods < 1 or periods * period > (t[-1] - t[0]) * (1.0 + 1e-12):
-        raise ValueError(f"periods = {periods!r} is not allowed; the series spans {t[-1] - t[0]!r} s, which "
-                         f"holds at most {int((t[-1] - t[0]) / period)} whole periods of {period!r} s")
+        periods = int(math.floor(0.5 * span / period))
+    if isinstance(periods, bool) or not isinstance(periods, numbers.Integral) or periods < 1 \
+            or periods * period > span * (1.0 + 1e-12):
+        raise ValueError(f"{caller}: periods = {periods!r} is not allowed; the series spans {span!r} s, which "
+                         f"holds at most {int(span / period)} whole periods of {period!r} s (an integer >= 1)")
     start = t[-1] - periods * period
     inside = t > start
     tw = np.concatenate(([start], t[inside]))
@@ -106,15 +112,20 @@ def resonance_peaks(f, gain) -> ResonancePeaks:
     1e-6 and 5e-8; the larger errors for a lightly damped peak).
     Raises ValueError if the curve has fewer than two interior local maxima.
     """
+    caller = "resonance_peaks"
     f = np.asarray(f, dtype=float)
     g = np.abs(np.asarray(gain))
-    if f.shape != g.shape or f.ndim != 1 or np.any(np.diff(f) <= 0.0) or f[0] <= 0.0:
-        raise ValueError("f must be a 1-D array of increasing positive frequencies with one gain per frequency")
+    if f.shape != g.shape or f.ndim != 1 or f.size < 3 or np.any(np.diff(f) <= 0.0) or f[0] <= 0.0:
+        raise ValueError(f"{caller}: f = {np.array2string(f, threshold=6)} Hz with {g.size} gain(s) is not allowed; "
+                         f"f must be a 1-D array of at least 3 increasing positive frequencies with one gain per "
+                         f"frequency")
     if np.any(g <= 0.0) or not np.all(np.isfinite(g)):
-        raise ValueError("gain must be finite and nonzero")
+        bad = np.flatnonzero(~(np.isfinite(g) & (g > 0.0)))
+        raise ValueError(f"{caller}: the gain at f = {f[bad[0]]!r} Hz is {g[bad[0]]!r} (and {bad.size - 1} more); "
+                         f"the gains must be finite and nonzero")
     peaks, props = find_peaks(g, prominence=0.0)
     if peaks.size < 2:
-        raise ValueError(f"the gain curve has {peaks.size} interior local maximum(s) between {f[0]:g} and "
+        raise ValueError(f"{caller}: the gain curve has {peaks.size} interior local maximum(s) between {f[0]:g} and "
                          f"{f[-1]:g} Hz; two (body and wheel hop) are needed")
     first, second = np.sort(peaks[np.argsort(props["prominences"])[-2:]])
     split = first + int(np.argmin(g[first:second + 1]))

@@ -34,16 +34,16 @@ import numpy as np
 from scipy.stats import t as _student_t
 
 from ..performance import INDICES
-from ..suspension import Suspension
+from ..suspension import Suspension, check_suspension
 from .comfort import SETTLING_TIME, weighted_acceleration
 from .control_variate import batches_for
-from .rms import batch_mean_squares, batch_means
+from .rms import batch_mean_squares, batch_means, check_confidence
 from .road_holding import static_wheel_load
-from .rms import same_record, window
+from .rms import run_series, same_record, window
 
 __all__ = ["CONFIDENCE", "OBJECTIVE_TERMS", "BatchRecord", "Interval", "a_w_interval", "batch_mean_squares",
-           "batch_means", "liftoff_interval", "mean_interval", "objective_change", "objective_interval",
-           "paired_difference", "ratio_interval", "rms_interval", "rms_ratio", "root_interval", "same_record"]
+           "batch_means", "check_confidence", "liftoff_interval", "mean_interval", "objective_change",
+           "objective_interval", "paired_difference", "ratio_interval", "rms_interval", "rms_ratio", "root_interval", "same_record"]
 
 CONFIDENCE = 0.95
 """The default confidence level of every interval."""
@@ -85,34 +85,39 @@ class Interval:
         return [self.value, self.low, self.high]
 
 
-def mean_interval(samples: Sequence[float], confidence: float = CONFIDENCE) -> Interval:
-    """Student-t interval of the mean of independent samples (at least 2) at ``confidence``."""
+def mean_interval(samples: Sequence[float], confidence: float = CONFIDENCE, *,
+                  caller: str = "mean_interval") -> Interval:
+    """Student-t interval of the mean of independent samples (at least 2) at ``confidence``; refusals name
+    ``caller``."""
+    check_confidence(confidence, caller)
     x = np.asarray(samples, dtype=float)
     if x.ndim != 1 or x.size < 2:
-        raise ValueError(f"an interval of a mean needs at least 2 samples in a 1-D array, got shape {x.shape}")
-    if not 0.0 < confidence < 1.0:
-        raise ValueError(f"confidence = {confidence!r} is not allowed; it must lie in (0, 1)")
+        raise ValueError(f"{caller}: an interval of a mean needs at least 2 samples in a 1-D array, got shape "
+                         f"{x.shape}")
     mean = float(np.mean(x))
     half = float(_student_t.ppf(0.5 + 0.5 * confidence, x.size - 1) * np.std(x, ddof=1) / math.sqrt(x.size))
     return Interval(mean, mean - half, mean + half)
 
 
-def root_interval(mean_squares: Sequence[float], confidence: float = CONFIDENCE) -> Interval:
+def root_interval(mean_squares: Sequence[float], confidence: float = CONFIDENCE, *,
+                  caller: str = "root_interval") -> Interval:
     """RMS with its interval from batch mean squares: the square roots of the mean-square interval (its lower
     end floored at 0)."""
-    ms = mean_interval(mean_squares, confidence)
+    ms = mean_interval(mean_squares, confidence, caller=caller)
     return Interval(math.sqrt(ms.value), math.sqrt(max(ms.low, 0.0)), math.sqrt(ms.high))
 
 
-def paired_difference(a: Sequence[float], b: Sequence[float], confidence: float = CONFIDENCE) -> Interval:
+def paired_difference(a: Sequence[float], b: Sequence[float], confidence: float = CONFIDENCE, *,
+                      caller: str = "paired_difference") -> Interval:
     """Interval of the mean of a - b over paired batches (common random numbers)."""
-    return mean_interval(np.asarray(a, dtype=float) - np.asarray(b, dtype=float), confidence)
+    return mean_interval(np.asarray(a, dtype=float) - np.asarray(b, dtype=float), confidence, caller=caller)
 
 
-def ratio_interval(a: Sequence[float], b: Sequence[float], confidence: float = CONFIDENCE) -> Interval:
+def ratio_interval(a: Sequence[float], b: Sequence[float], confidence: float = CONFIDENCE, *,
+                   caller: str = "ratio_interval") -> Interval:
     """Ratio of the means of a and b over paired batches, with its interval: 1 + d / mean(b) at the paired
     difference d of the batches and at its interval's ends (common random numbers)."""
-    d, base = paired_difference(a, b, confidence), float(np.mean(b))
+    d, base = paired_difference(a, b, confidence, caller=caller), float(np.mean(b))
     return Interval(*(1.0 + x / base for x in (d.value, d.low, d.high)))
 
 
@@ -152,14 +157,16 @@ def _batches(t, transient: float, batches: Optional[int], caller: str) -> int:
 
 
 def _batch_mean_squares(run: Mapping, name: str, transient: float, batches: Optional[int], caller: str) -> np.ndarray:
-    return batch_mean_squares(window(run["time"], run[name], transient, caller=caller)[1],
-                              _batches(run["time"], transient, batches, caller))
+    t = run_series(run, "time", caller)
+    return batch_mean_squares(window(t, run_series(run, name, caller), transient, caller=caller)[1],
+                              _batches(t, transient, batches, caller), caller=caller)
 
 
 def rms_interval(run: Mapping, name: str, transient: float = 0.0, batches: Optional[int] = None,
                  confidence: float = CONFIDENCE) -> Interval:
     """RMS of output ``name`` of ``run`` over t >= t[0] + transient with its batch-means interval."""
-    return root_interval(_batch_mean_squares(run, name, transient, batches, "rms_interval"), confidence)
+    return root_interval(_batch_mean_squares(run, name, transient, batches, "rms_interval"), confidence,
+                         caller="rms_interval")
 
 
 def a_w_interval(run: Mapping, transient: float = SETTLING_TIME, batches: Optional[int] = None,
@@ -169,20 +176,23 @@ def a_w_interval(run: Mapping, transient: float = SETTLING_TIME, batches: Option
     The weighting (:func:`~fosusp_fmu.indices.comfort.weighted_acceleration`) runs over the whole record;
     the batches cover t >= t[0] + transient (at least the filter's :data:`~fosusp_fmu.indices.comfort.SETTLING_TIME`).
     """
-    t = run["time"]
-    weighted = window(t, weighted_acceleration(t, run["body_acceleration"]), transient, caller="a_w_interval")[1]
-    return root_interval(batch_mean_squares(weighted, _batches(t, transient, batches, "a_w_interval")), confidence)
+    t = run_series(run, "time", "a_w_interval")
+    weighted = weighted_acceleration(t, run_series(run, "body_acceleration", "a_w_interval"), caller="a_w_interval")
+    weighted = window(t, weighted, transient, caller="a_w_interval")[1]
+    return root_interval(batch_mean_squares(weighted, _batches(t, transient, batches, "a_w_interval"),
+                                            caller="a_w_interval"), confidence, caller="a_w_interval")
 
 
 def liftoff_interval(run: Mapping, suspension: Suspension, transient: float = 0.0, batches: Optional[int] = None,
                      confidence: float = CONFIDENCE) -> Interval:
     """Lift-off fraction (WDL > (m1 + m2) g) of ``run`` with its batch-means interval (the lower end floored
     at 0); ``suspension`` gives the static load (any design: switching ones too)."""
-    t = run["time"]
-    load = window(t, run["wheel_dynamic_load"], transient, caller="liftoff_interval")[1]
+    check_suspension(suspension, "liftoff_interval")
+    t = run_series(run, "time", "liftoff_interval")
+    load = window(t, run_series(run, "wheel_dynamic_load", "liftoff_interval"), transient, caller="liftoff_interval")[1]
     lifted = load > static_wheel_load(suspension)
-    m = mean_interval(batch_means(lifted.astype(float), _batches(t, transient, batches, "liftoff_interval")),
-                      confidence)
+    m = mean_interval(batch_means(lifted.astype(float), _batches(t, transient, batches, "liftoff_interval"),
+                                  caller="liftoff_interval"), confidence, caller="liftoff_interval")
     return Interval(m.value, max(m.low, 0.0), m.high)
 
 
@@ -192,12 +202,16 @@ def rms_ratio(run: Mapping, baseline: Mapping, name: str, transient: float = 0.0
     interval: the square roots of the mean squares' :func:`ratio_interval`."""
     same_record((run, baseline), "rms_ratio")
     r = ratio_interval(_batch_mean_squares(run, name, transient, batches, "rms_ratio"),
-                       _batch_mean_squares(baseline, name, transient, batches, "rms_ratio"), confidence)
+                       _batch_mean_squares(baseline, name, transient, batches, "rms_ratio"), confidence,
+                       caller="rms_ratio")
     return Interval(*(math.sqrt(max(x, 0.0)) for x in (r.value, r.low, r.high)))
 
 
 def _batch_objective(run: Mapping, reference: Mapping, terms: Sequence[str], transient: float,
                      batches: Optional[int], caller: str) -> np.ndarray:
+    if isinstance(terms, str) or not isinstance(terms, Sequence) or not terms:
+        raise ValueError(f"{caller}: terms = {terms!r} is not allowed; name one or more outputs in a sequence, "
+                         f"e.g. {OBJECTIVE_TERMS}")
     return sum(np.sqrt(_batch_mean_squares(run, n, transient, batches, caller) /
                        _batch_mean_squares(reference, n, transient, batches, caller)) for n in terms)
 
@@ -207,7 +221,8 @@ def objective_interval(run: Mapping, reference: Mapping, transient: float = 0.0,
     """The objective J = sum over ``terms`` of RMS / RMS of ``reference`` (the same road record; the paper's J
     with the traditional suspension as reference), formed batch by batch, with its interval."""
     same_record((run, reference), "objective_interval")
-    return mean_interval(_batch_objective(run, reference, terms, transient, batches, "objective_interval"), confidence)
+    return mean_interval(_batch_objective(run, reference, terms, transient, batches, "objective_interval"), confidence,
+                         caller="objective_interval")
 
 
 def objective_change(run: Mapping, other: Mapping, reference: Mapping, transient: float = 0.0,
@@ -218,4 +233,4 @@ def objective_change(run: Mapping, other: Mapping, reference: Mapping, transient
     same_record((run, other, reference), "objective_change")
     return paired_difference(_batch_objective(run, reference, terms, transient, batches, "objective_change"),
                              _batch_objective(other, reference, terms, transient, batches, "objective_change"),
-                             confidence)
+                             confidence, caller="objective_change")

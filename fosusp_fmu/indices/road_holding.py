@@ -17,15 +17,16 @@ the exact autocorrelation of WDL, which says how long a run must be to measure t
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.special import erfc
 
-from ..analytical import linear_gains, random_rms
+from ..analytical import check_linear, linear_gains, random_rms
 from .rms import stationary_rms, window
-from ..roads import RandomRoad
-from ..suspension import Suspension
+from ..roads import RandomRoad, check_random_road
+from ..suspension import Suspension, check_suspension
 
 __all__ = ["STANDARD_GRAVITY", "RoadHolding", "exact_road_holding", "exceedance_covariance", "gaussian_exceedance",
            "liftoff_fraction_standard_error", "road_holding", "static_wheel_load", "wheel_load_autocorrelation"]
@@ -51,14 +52,16 @@ class RoadHolding:
         return {"dynamic_load_coefficient": self.dynamic_load_coefficient, "liftoff_fraction": self.liftoff_fraction}
 
 
-def road_holding(t, wheel_dynamic_load, s: Suspension, transient: float = 0.0) -> RoadHolding:
+def road_holding(t, wheel_dynamic_load, s: Suspension, transient: float = 0.0, *,
+                 caller: str = "road_holding") -> RoadHolding:
     """Road-holding indices of a WDL series [N] over the samples at t >= t[0] + transient (uniform grid).
 
-    The lift-off fraction is the fraction of those samples with WDL > (m1 + m2) g.
+    The lift-off fraction is the fraction of those samples with WDL > (m1 + m2) g.  Refusals name ``caller``.
     """
-    _, load = window(t, wheel_dynamic_load, transient, caller="road_holding")
+    check_suspension(s, caller)
+    _, load = window(t, wheel_dynamic_load, transient, caller=caller)
     static = static_wheel_load(s)
-    rms = stationary_rms(t, wheel_dynamic_load, transient, caller="road_holding")
+    rms = stationary_rms(t, wheel_dynamic_load, transient, caller=caller)
     return RoadHolding(dynamic_load_coefficient=rms / static,
                        liftoff_fraction=float(np.mean(load > static)))
 
@@ -68,17 +71,18 @@ def gaussian_exceedance(level: float) -> float:
     return 0.5 * float(erfc(level / math.sqrt(2.0)))
 
 
-def _check_linear(s: Suspension, caller: str) -> None:
-    if not s.is_linear:
-        raise ValueError(f"{caller} needs a linear suspension (passive, or lambda_max = lambda_min), whose wheel load "
-                         f"is Gaussian; {s} switches: measure its lift-off with "
-                         f"fosusp_fmu.indices.liftoff_interval (batch means) instead")
+def _check_gaussian(s: Suspension, road: RandomRoad, caller: str) -> None:
+    """The Gaussian wheel load the exact values need: a linear suspension on the random road, or a refusal
+    from ``caller``."""
+    check_linear(s, caller, "measure its lift-off with fosusp_fmu.indices.liftoff_interval (batch means) instead",
+                 why=", whose wheel load is Gaussian")
+    check_random_road(road, caller)
 
 
-def exact_road_holding(s: Suspension, road: RandomRoad) -> RoadHolding:
+def exact_road_holding(s: Suspension, road: RandomRoad, *, caller: str = "exact_road_holding") -> RoadHolding:
     """Exact stationary indices of a linear suspension on the Gaussian random road: DLC and Q(1/DLC)."""
-    _check_linear(s, "exact_road_holding")
-    dlc = random_rms(s, road).wheel_dynamic_load / static_wheel_load(s)
+    _check_gaussian(s, road, caller)
+    dlc = random_rms(s, road, caller=caller).wheel_dynamic_load / static_wheel_load(s)
     return RoadHolding(dynamic_load_coefficient=dlc, liftoff_fraction=gaussian_exceedance(1.0 / dlc))
 
 
@@ -95,14 +99,16 @@ def exceedance_covariance(level: float, correlation) -> np.ndarray:
     """
     rho = np.clip(np.asarray(correlation, dtype=float), -1.0, 1.0)
     if not np.all(np.abs(np.asarray(correlation, dtype=float)) <= 1.0 + 1e-12):
-        raise ValueError("correlations must lie in [-1, 1]")
+        raise ValueError(f"exceedance_covariance: correlation = {np.array2string(np.asarray(correlation), threshold=6)} "
+                         f"is not allowed; correlations must lie in [-1, 1]")
     upper = np.arcsin(rho)[..., None]
     theta = 0.5 * upper * (_NODES + 1.0)
     integrand = np.exp(-level * level / (1.0 + np.sin(theta)))
     return (0.5 * upper[..., 0] * (integrand @ _WEIGHTS)) / (2.0 * math.pi)
 
 
-def wheel_load_autocorrelation(s: Suspension, road: RandomRoad, step: float, lags: int) -> np.ndarray:
+def wheel_load_autocorrelation(s: Suspension, road: RandomRoad, step: float, lags: int, *,
+                               caller: str = "wheel_load_autocorrelation") -> np.ndarray:
     """Exact autocorrelation rho(k step), k = 0 .. lags - 1, of the stationary WDL of a linear suspension.
 
     rho(tau) = integral_0^inf |H_WDL(f)|^2 G(f) cos(2 pi f tau) df / sigma^2, as a Riemann sum on the
@@ -110,20 +116,23 @@ def wheel_load_autocorrelation(s: Suspension, road: RandomRoad, step: float, lag
     rho(0) = 1 by definition.  Neglected: the wrap-around of lags beyond M step / 2 and the spectrum above
     1 / step (0.3 % of the variance for the default suspension on class D at 15 m/s and a 1 ms step; at
     a 0.25 ms step rho changes by 1e-4).  Raises ValueError if that part exceeds 1 % of the variance
-    (the step is too coarse for the wheel-hop band).
+    (the step is too coarse for the wheel-hop band).  Refusals name ``caller``.
     """
-    if not (isinstance(lags, int) and lags >= 1):
-        raise ValueError(f"lags = {lags!r} is not allowed; it must be an integer >= 1")
+    _check_gaussian(s, road, caller)
+    if isinstance(lags, bool) or not (isinstance(lags, int) and lags >= 1):
+        raise ValueError(f"{caller}: lags = {lags!r} is not allowed; it must be an integer >= 1")
+    if isinstance(step, bool) or not (isinstance(step, numbers.Real) and math.isfinite(step) and step > 0.0):
+        raise ValueError(f"{caller}: step = {step!r} s is not allowed; it must be a finite number > 0 [s]")
     size = 1 << max(1, (2 * lags - 1).bit_length())
     df = 1.0 / (size * step)
     f = df * np.arange(size)
     spectrum = np.abs(linear_gains(s, f, s.b_max).wheel_dynamic_load) ** 2 * road.psd(f)
     spectrum[0] = 0.0  # H_WDL vanishes at f = 0
     covariance = df * np.real(np.fft.fft(spectrum))[:lags]
-    variance = random_rms(s, road).wheel_dynamic_load ** 2
+    variance = random_rms(s, road, caller=caller).wheel_dynamic_load ** 2
     neglected = 1.0 - covariance[0] / variance
     if neglected > 0.01:
-        raise ValueError(f"step = {step!r} s is too coarse: {100 * neglected:.1f} % of the wheel-load variance "
+        raise ValueError(f"{caller}: step = {step!r} s is too coarse: {100 * neglected:.1f} % of the wheel-load variance "
                          f"lies above 1/step = {1.0 / step:g} Hz (at most 1 % allowed); use a smaller step")
     rho = covariance / variance
     rho[0] = 1.0
@@ -137,13 +146,15 @@ def liftoff_fraction_standard_error(s: Suspension, road: RandomRoad, step: float
     c the indicator covariance :func:`exceedance_covariance` at the exact WDL autocorrelation
     (:func:`wheel_load_autocorrelation`) and level 1/DLC.  Needs a linear suspension.
     """
-    _check_linear(s, "liftoff_fraction_standard_error")
-    if not (math.isfinite(duration) and duration >= step > 0.0):
-        raise ValueError(f"liftoff_fraction_standard_error: step = {step!r} s and duration = {duration!r} s are not "
-                         f"allowed; need 0 < step <= duration")
+    caller = "liftoff_fraction_standard_error"
+    _check_gaussian(s, road, caller)
+    if not all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in (step, duration)) or not (
+            math.isfinite(duration) and duration >= step > 0.0):
+        raise ValueError(f"{caller}: step = {step!r} s and duration = {duration!r} s are not allowed; need "
+                         f"0 < step <= duration, both finite")
     n = int(round(duration / step)) + 1
-    level = 1.0 / exact_road_holding(s, road).dynamic_load_coefficient
-    c = exceedance_covariance(level, wheel_load_autocorrelation(s, road, step, n))
+    level = 1.0 / exact_road_holding(s, road, caller=caller).dynamic_load_coefficient
+    c = exceedance_covariance(level, wheel_load_autocorrelation(s, road, step, n, caller=caller))
     k = np.arange(n)
     variance = (c[0] + 2.0 * np.sum((1.0 - k[1:] / n) * c[1:])) / n
     return math.sqrt(variance)

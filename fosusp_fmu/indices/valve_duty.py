@@ -45,35 +45,36 @@ class ValveDuty:
         return asdict(self)
 
 
-def _flag(series: Mapping[str, np.ndarray], name: str, keep: np.ndarray) -> np.ndarray:
+def _flag(series: Mapping[str, np.ndarray], name: str, keep: np.ndarray, caller: str) -> np.ndarray:
     values = np.asarray(series[name])[keep]
     if not np.all((values == 0) | (values == 1)):
-        raise ValueError(f"valve_duty: {name} must be 0 or 1 at every sample; found "
+        raise ValueError(f"{caller}: {name} must be 0 or 1 at every sample; found "
                          f"{sorted(set(np.unique(values)) - {0, 1})}")
     return values.astype(bool)
 
 
-def valve_duty(series: Mapping[str, np.ndarray], transient: float = 0.0, time_key: str = "time") -> ValveDuty:
+def valve_duty(series: Mapping[str, np.ndarray], transient: float = 0.0, time_key: str = "time", *,
+               caller: str = "valve_duty") -> ValveDuty:
     """Valve duty from a time-series mapping holding ``time_key`` and :data:`VALVE_OUTPUTS`.
 
     Uses the samples at t >= t[0] + transient (at least 2, strictly increasing times; any grid).
     """
     missing = [name for name in (time_key, *VALVE_OUTPUTS) if name not in series]
     if missing:
-        raise KeyError(f"valve_duty needs the series {list(VALVE_OUTPUTS)} and {time_key!r}; missing {missing}")
+        raise KeyError(f"{caller} needs the series {list(VALVE_OUTPUTS)} and {time_key!r}; missing {missing}")
     t = np.asarray(series[time_key], dtype=float)
     if not (math.isfinite(transient) and transient >= 0.0):
-        raise ValueError(f"valve_duty: transient = {transient!r} s is not allowed; it must be finite and >= 0")
+        raise ValueError(f"{caller}: transient = {transient!r} s is not allowed; it must be finite and >= 0")
     keep = t >= t[0] + transient
     if np.count_nonzero(keep) < 2 or np.any(np.diff(t) <= 0.0):
-        raise ValueError(f"valve_duty: transient = {transient!r} s must leave at least 2 samples of strictly "
+        raise ValueError(f"{caller}: transient = {transient!r} s must leave at least 2 samples of strictly "
                          f"increasing times "
                          f"(the series spans {t[-1] - t[0]!r} s)")
     t = t[keep]
-    at_max = _flag(series, "inertance_state", keep)
-    sliding = _flag(series, "valve_sliding", keep)
+    at_max = _flag(series, "inertance_state", keep, caller)
+    sliding = _flag(series, "valve_sliding", keep, caller)
     if np.any(at_max & sliding):
-        raise ValueError("valve_duty: inertance_state and valve_sliding are both 1 at some sample; the valve is at "
+        raise ValueError(f"{caller}: inertance_state and valve_sliding are both 1 at some sample; the valve is at "
                          "b_max "
                          "or sliding, not both")
     count = np.asarray(series["switch_count"])[keep]

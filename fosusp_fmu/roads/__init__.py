@@ -10,9 +10,9 @@ conventions (``"unit"`` and ``"iso"``) and its PSD are explained in :mod:`.kinds
 """
 from .iso8608_ou import (CONVENTIONS, CUTOFF_SPATIAL_FREQUENCY, N0, ROAD_CLASSES, STARTS, ISO8608Process,
                          check_speed, iso8608_gq)
-from .kinds import HarmonicRoad, MeasuredRoad, RandomRoad, Road, RoadSamples
+from .kinds import HarmonicRoad, MeasuredRoad, RandomRoad, Road, RoadSamples, check_random_road
 from .road_profile import profile_duration, profile_elevation, read_profile_csv
 
 __all__ = ["CONVENTIONS", "CUTOFF_SPATIAL_FREQUENCY", "HarmonicRoad", "ISO8608Process", "MeasuredRoad", "N0",
-           "ROAD_CLASSES", "RandomRoad", "Road", "RoadSamples", "STARTS", "check_speed", "iso8608_gq",
-           "profile_duration", "profile_elevation", "read_profile_csv"]
+           "ROAD_CLASSES", "RandomRoad", "Road", "RoadSamples", "STARTS", "check_random_road", "check_speed",
+           "iso8608_gq", "profile_duration", "profile_elevation", "read_profile_csv"]

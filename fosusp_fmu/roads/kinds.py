@@ -9,13 +9,20 @@ seed the ``"unit"`` path is exactly sqrt(2) times the ``"iso"`` path.
 
 The reference paper does not say which intensity it used; ``"unit"`` is the usual choice in the suspension
 literature.
+
+Refusals name the class or method the user called (``RandomRoad: speed = -1 is not allowed; ...``).  The
+modules the road FMU packs import nothing from the package and word their refusals without it; the classes
+here add it (:func:`named_refusals`).
 """
 from __future__ import annotations
 
 import math
+import numbers
 from abc import ABC, abstractmethod
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Iterator, Optional
 
 import numpy as np
 
@@ -24,7 +31,18 @@ from .iso8608_ou import (CONVENTIONS, CUTOFF_SPATIAL_FREQUENCY, N0, ROAD_CLASSES
 from .road_profile import profile_duration, profile_elevation, read_profile_csv
 
 __all__ = ["CONVENTIONS", "CUTOFF_SPATIAL_FREQUENCY", "N0", "ROAD_CLASSES", "STARTS", "iso8608_gq",
-           "RoadSamples", "Road", "RandomRoad", "HarmonicRoad", "MeasuredRoad"]
+           "RoadSamples", "Road", "RandomRoad", "HarmonicRoad", "MeasuredRoad", "check_random_road",
+           "named_refusals"]
+
+
+@contextmanager
+def named_refusals(caller: str) -> Iterator[None]:
+    """A ValueError raised inside, re-raised starting with ``caller`` (the public class or method the user
+    called): for the packed modules (:mod:`.iso8608_ou`, :mod:`.road_profile`), which cannot take it."""
+    try:
+        yield
+    except ValueError as exc:
+        raise ValueError(f"{caller}: {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -56,18 +74,22 @@ class Road(ABC):
     def sample(self, t) -> np.ndarray:
         """x0 [m] at the increasing times t [s]."""
 
-    def sample_steps(self, step: float, duration: float) -> RoadSamples:
+    def sample_steps(self, step: float, duration: float, *, caller: Optional[str] = None) -> RoadSamples:
         """One path on the grid of step/2 from 0 to ``duration``, split into grid points and step midpoints.
 
         This is :meth:`sample_grid` with spacing step/2, so grid values and midpoint values belong to the
-        same path (the exact OU bridge is not needed: the half grid is itself sampled exactly).
+        same path (the exact OU bridge is not needed: the half grid is itself sampled exactly).  Refusals
+        name ``caller`` (default: this method, e.g. ``RandomRoad.sample_steps``).
         """
-        if not (math.isfinite(step) and step > 0.0 and math.isfinite(duration) and duration >= step):
-            raise ValueError(f"step = {step!r} s and duration = {duration!r} s are not allowed; need "
+        caller = caller or f"{type(self).__name__}.sample_steps"
+        if not all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in (step, duration)) or not (
+                math.isfinite(step) and step > 0.0 and math.isfinite(duration) and duration >= step):
+            raise ValueError(f"{caller}: step = {step!r} s and duration = {duration!r} s are not allowed; need "
                              f"0 < step <= duration, both finite")
         n = int(round(duration / step))
         if not math.isclose(n * step, duration, rel_tol=1e-9):
-            raise ValueError(f"duration = {duration!r} s is not an integer number of steps of {step!r} s")
+            raise ValueError(f"{caller}: duration = {duration!r} s is not allowed; it must be an integer number of "
+                             f"steps of {step!r} s")
         x = self.sample_grid(0.5 * step, 2 * n + 1)
         return RoadSamples(time=step * np.arange(n + 1), value=x[0::2], midpoint=x[1::2])
 
@@ -95,6 +117,20 @@ class RandomRoad(ISO8608Process, Road):
     different seeds (``RandomRoad("C", seed=1)`` and ``RandomRoad("D", seed=2)``).
     """
 
+    def __post_init__(self) -> None:
+        with named_refusals(type(self).__name__):
+            super().__post_init__()
+
+    def sample(self, t) -> np.ndarray:
+        """Exact values x0(t) [m] at increasing times t >= 0 (see :meth:`ISO8608Process.sample`)."""
+        with named_refusals(f"{type(self).__name__}.sample"):
+            return super().sample(t)
+
+    def grid(self, spacing: float):
+        """A stream of x0(j spacing), j = 0, 1, 2, ... (see :meth:`ISO8608Process.grid`)."""
+        with named_refusals(f"{type(self).__name__}.grid"):
+            return super().grid(spacing)
+
     def psd(self, f) -> np.ndarray:
         """One-sided PSD [m^2/Hz] of the road model at f [Hz]: 2 q g^2 / (a^2 + (2 pi f)^2)."""
         w = 2.0 * math.pi * np.asarray(f, dtype=float)
@@ -110,7 +146,17 @@ class RandomRoad(ISO8608Process, Road):
 
     def sample_grid(self, spacing: float, count: int) -> np.ndarray:
         """x0 at t_j = j ``spacing``, j = 0 .. count - 1: the first ``count`` values of the grid stream."""
-        return self.grid(spacing).take(count)
+        with named_refusals(f"{type(self).__name__}.sample_grid"):
+            return self.grid(spacing).take(count)
+
+
+def check_random_road(road: object, caller: str) -> RandomRoad:
+    """``road``, or a TypeError from ``caller`` (the public function the user called) when it is not a
+    :class:`RandomRoad`: exact random-road values need the road's spectrum."""
+    if not isinstance(road, RandomRoad):
+        raise TypeError(f"{caller}: the road must be a RandomRoad (the ISO 8608 random road, whose spectrum the "
+                        f"exact values use), not {type(road).__name__}")
+    return road
 
 
 @dataclass(frozen=True)
@@ -121,10 +167,11 @@ class HarmonicRoad(Road):
     frequency: float
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.amplitude) and self.amplitude > 0.0):
-            raise ValueError(f"amplitude = {self.amplitude!r} is not allowed; it must be a finite number > 0 [m]")
-        if not (math.isfinite(self.frequency) and self.frequency > 0.0):
-            raise ValueError(f"frequency = {self.frequency!r} is not allowed; it must be a finite number > 0 [Hz]")
+        for name, unit in (("amplitude", "m"), ("frequency", "Hz")):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
+                raise ValueError(f"HarmonicRoad: {name} = {value!r} is not allowed; it must be a finite number > 0 "
+                                 f"[{unit}]")
 
     def sample(self, t) -> np.ndarray:
         """x0(t) [m]."""
@@ -144,7 +191,8 @@ class MeasuredRoad(Road):
     speed: float
 
     def __post_init__(self) -> None:
-        check_speed(self.speed)
+        with named_refusals("MeasuredRoad"):
+            check_speed(self.speed)
 
     @classmethod
     def from_csv(cls, path: str | Path, speed: float) -> "MeasuredRoad":
@@ -153,8 +201,9 @@ class MeasuredRoad(Road):
         One ``distance,elevation`` point per line in metres, distance strictly increasing, an optional
         header line; anything else raises ValueError naming the file, the line number and what is allowed.
         """
-        speed = check_speed(speed)
-        distance, elevation = read_profile_csv(path)
+        with named_refusals("MeasuredRoad.from_csv"):
+            speed = check_speed(speed)
+            distance, elevation = read_profile_csv(path)
         return cls(distance=distance, elevation=elevation, speed=speed)
 
     @property
@@ -164,4 +213,5 @@ class MeasuredRoad(Road):
 
     def sample(self, t) -> np.ndarray:
         """x0(t) [m] for 0 <= t <= duration, by linear interpolation in distance."""
-        return profile_elevation(self.distance, self.elevation, self.speed, t)
+        with named_refusals("MeasuredRoad.sample"):
+            return profile_elevation(self.distance, self.elevation, self.speed, t)

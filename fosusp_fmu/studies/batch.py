@@ -109,7 +109,7 @@ def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "ra
     check_errors(errors, caller)
     session = session or _open_session(None)
     try:
-        result = session.run(task.suspension, task.road.sample_steps(task.step, task.duration),
+        result = session.run(task.suspension, task.road.sample_steps(task.step, task.duration, caller=caller),
                              numerics=task.numerics, outputs=task.outputs, caller=caller)
     except FmuError as exc:
         if errors == "return":
