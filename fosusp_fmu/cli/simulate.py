@@ -170,7 +170,7 @@ def _check_resolved(frequency: float, step: float, numerics: Dict[str, float]) -
     try:
         check_resolved([frequency], step, float(numerics.get("internal_step", DEFAULT_INTERNAL_STEP)))
     except UnresolvedFrequencyError as exc:
-        raise UsageError(f"argument --frequency: {exc}; lower --frequency, or shorten --step or --internal-step") \
+        raise UsageError(f"argument --frequency: {exc.reason}; lower --frequency, or shorten --step or --internal-step") \
             from None
 
 

@@ -164,12 +164,12 @@ def _resolved(args, frequencies: "np.ndarray", numerics: Dict[str, float]) -> "n
         return frequencies
     except UnresolvedFrequencyError as exc:
         if not args.skip_unresolved:
-            raise UsageError(f"argument --fmax: {exc}; lower --fmax, shorten --step or --internal-step, or add "
+            raise UsageError(f"argument --fmax: {exc.reason}; lower --fmax, shorten --step or --internal-step, or add "
                              f"--skip-unresolved") from None
         kept = frequencies[frequencies <= resolved_frequency(args.step, internal_step)]
         if len(kept) == 0:
-            raise UsageError(f"argument --fmin: every frequency is unresolved: {exc}") from None
-        print(f"fosusp: warning: left out {len(frequencies) - len(kept)} frequencies: {exc}", file=sys.stderr)
+            raise UsageError(f"argument --fmin: every frequency is unresolved: {exc.reason}") from None
+        print(f"fosusp: warning: left out {len(frequencies) - len(kept)} frequencies: {exc.reason}", file=sys.stderr)
         return kept
 
 

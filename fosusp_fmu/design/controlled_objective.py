@@ -72,7 +72,7 @@ def controlled_objective(target: Mapping[str, np.ndarray], control: Mapping[str,
     controls = tuple(controls) or tuple(terms)
     unknown = [t for t in (*terms, *controls) if t not in INDICES]
     if unknown or not terms:
-        raise ValueError(f"terms = {list(terms)!r}, controls = {list(controls)!r} are not allowed; name one or "
+        raise ValueError(f"controlled_objective: terms = {list(terms)!r}, controls = {list(controls)!r} are not allowed; name one or "
                          f"more of {list(INDICES)}")
     means = [getattr(control_exact, n) ** 2 for n in controls]
     controls = [np.asarray(control[n], dtype=float) for n in controls]

@@ -434,8 +434,8 @@ def optimise(problem: SuspensionDesignProblem, algorithm: Algorithm, generations
     to resume from if it exists (see the module docstring); ``progress`` shows a bar of generations.
     ``algorithm`` itself is not modified (a copy is run).
     """
-    if not (isinstance(generations, int) and generations >= 1):
-        raise ValueError(f"generations = {generations!r} is not allowed; it must be an integer >= 1")
+    if isinstance(generations, bool) or not (isinstance(generations, int) and generations >= 1):
+        raise ValueError(f"optimise: generations = {generations!r} is not allowed; it must be an integer >= 1")
     engine = engine if engine is not None else LocalEngine()
     history: List[GenerationRecord] = []
     failures: List[EvaluationFailure] = []

@@ -141,16 +141,16 @@ class Scenario:
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
-            raise ValueError(f"objective = {self.objective!r} is not allowed; allowed: "
+            raise ValueError(f"Scenario: objective = {self.objective!r} is not allowed; allowed: "
                              f"{', '.join(map(repr, OBJECTIVES))}")
         if not (math.isfinite(self.transient) and 0.0 <= self.transient < self.duration):
-            raise ValueError(f"transient = {self.transient!r} s is not allowed; it must satisfy "
+            raise ValueError(f"Scenario: transient = {self.transient!r} s is not allowed; it must satisfy "
                              f"0 <= transient < duration = {self.duration!r} s")
         if self.estimator not in ESTIMATORS:
-            raise ValueError(f"estimator = {self.estimator!r} is not allowed; allowed: "
+            raise ValueError(f"Scenario: estimator = {self.estimator!r} is not allowed; allowed: "
                              f"{', '.join(map(repr, ESTIMATORS))}")
         if self.controlled and (self.objective != "raw" or not isinstance(self.road, RandomRoad)):
-            raise ValueError(f"estimator = {self.estimator!r} is not allowed with objective = {self.objective!r} on "
+            raise ValueError(f"Scenario: estimator = {self.estimator!r} is not allowed with objective = {self.objective!r} on "
                              f"a {type(self.road).__name__}; the control variate needs the raw objective on a "
                              f"RandomRoad (the traditional suspension's exact mean squares)")
 
@@ -204,17 +204,21 @@ class Outcome:
     failures: List[Tuple[int, str]]
 
 
-def _check_bounds(bounds: Mapping[str, Tuple[float, float]]) -> Dict[str, Tuple[float, float]]:
+def _check_bounds(bounds: Mapping[str, Tuple[float, float]], caller: str) -> Dict[str, Tuple[float, float]]:
     missing = [v for v in DESIGN_VARIABLES if v not in bounds]
     unknown = sorted(set(bounds) - set(DESIGN_VARIABLES))
     if missing or unknown:
-        raise ValueError(f"bounds must give exactly the design variables {DESIGN_VARIABLES}; "
-                         f"missing {missing}, unknown {unknown}")
+        raise ValueError(f"{caller}: bounds = {dict(bounds)!r} is not allowed; the bounds must give exactly the "
+                         f"design variables {DESIGN_VARIABLES}; missing {missing}, unknown {unknown}")
     checked = {}
     for name in DESIGN_VARIABLES:
-        lo, hi = (float(b) for b in bounds[name])
+        try:
+            lo, hi = (float(b) for b in bounds[name])
+        except (TypeError, ValueError):
+            lo = hi = math.nan
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise ValueError(f"bounds[{name!r}] = {bounds[name]!r} is not allowed; need finite lower < upper")
+            raise ValueError(f"{caller}: bounds[{name!r}] = {bounds[name]!r} is not allowed; need (lower, upper), "
+                             f"finite, lower < upper")
         checked[name] = (lo, hi)
     return checked
 
@@ -236,7 +240,7 @@ class SuspensionDesignProblem(Problem):
                  reference: Optional[IndexRMS] = None):
         self.scenario = scenario if scenario is not None else Scenario()
         self.baseline = baseline if baseline is not None else Suspension()
-        self.design_bounds = _check_bounds(bounds)
+        self.design_bounds = _check_bounds(bounds, type(self).__name__)
         traditional = self.baseline.traditional()
         self.control = run_task(self.scenario.task(traditional)) if self.scenario.controlled else None
         if reference is None:

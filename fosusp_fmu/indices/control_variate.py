@@ -181,7 +181,7 @@ def controlled_batch_mean(target_batches, control_batches, control_means: Sequen
 
 def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, transient: float,
                      batches: Optional[int] = None, confidence: float = 0.95,
-                     exact: Optional[Mapping] = None) -> ControlledMeanSquare:
+                     exact: Optional[Mapping] = None, *, caller: str = "controlled_index") -> ControlledMeanSquare:
     """The mean square of output ``name`` of the run ``target`` with the runs ``controls`` on the same record.
 
     ``target`` and ``controls`` are :class:`~fosusp_fmu.fmi.session.Result` objects (anything with ``time``,
@@ -191,9 +191,8 @@ def controlled_index(target, controls: Sequence, road: RandomRoad, name: str, tr
     values already computed).  ``name`` is an index of :data:`fosusp_fmu.performance.INDICES`; the first
     ``transient`` seconds are left out; ``batches`` defaults to :func:`batches_for` the window.  Raises ValueError when the runs do not share the time grid and the
     road record, or a control is not linear, TypeError for another road than a random one; each names
-    ``controlled_index``.
+    ``caller`` (this function, or :func:`~fosusp_fmu.studies.controlled_rms.controlled_random_rms`).
     """
-    caller = "controlled_index"
     with named_refusals(caller):
         check_choice("name", name, INDICES)
     controls = list(controls)

@@ -118,12 +118,12 @@ def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "ra
     return task.reduce(result) if task.reduce is not None else result
 
 
-def _worker_run(task: Task, errors: str) -> Any:
-    return run_task(task, errors=errors, caller="run_many")
+def _worker_run(task: Task, errors: str, caller: str) -> Any:
+    return run_task(task, errors=errors, caller=caller)
 
 
 def _run_in_pool(tasks: Sequence[Task], workers: int, fmu_path: str, errors: str, results: Dict[int, Any],
-                 done: Callable[[], Any]) -> None:
+                 done: Callable[[], Any], caller: str) -> None:
     """Run ``tasks`` on a pool of forked (or spawned) workers, storing ``results[i]``, calling ``done()``
     after each; on any exception (Ctrl-C included) cancel the rest and terminate the workers first."""
     methods = multiprocessing.get_all_start_methods()
@@ -134,7 +134,7 @@ def _run_in_pool(tasks: Sequence[Task], workers: int, fmu_path: str, errors: str
     blocked = signal.pthread_sigmask(signal.SIG_BLOCK, set(STOP_SIGNALS))
     try:
         try:  # the first submit forks every worker; a signal meanwhile waits until their policy is set
-            futures = {pool.submit(_worker_run, task, errors): i for i, task in enumerate(tasks)}
+            futures = {pool.submit(_worker_run, task, errors, caller): i for i, task in enumerate(tasks)}
         finally:
             pool_workers = [p for p in multiprocessing.active_children() if p not in before]
             signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
@@ -168,16 +168,17 @@ def default_workers() -> int:
 
 
 def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: bool = True,
-             description: str = "FMU runs", errors: str = "raise") -> List[Any]:
+             description: str = "FMU runs", errors: str = "raise", *, caller: str = "run_many") -> List[Any]:
     """Run ``tasks`` and return their results in task order.
 
     ``workers`` = 1 runs in this process; more starts that many worker processes (default: one per CPU,
     never more than there are tasks).  ``progress`` shows a tqdm bar on stderr.  ``errors`` is
     ``"raise"`` (the first FMU failure raises :class:`FmuError`) or ``"return"`` (failures come back as
-    :class:`TaskFailure` in their place).
+    :class:`TaskFailure` in their place).  Refusals name ``caller``: this function, or the public one that
+    runs it (:func:`~fosusp_fmu.studies.sweeps.frequency_sweep`).
     """
-    check_errors(errors, "run_many")
-    check_workers(workers, "run_many")
+    check_errors(errors, caller)
+    check_workers(workers, caller)
     tasks = list(tasks)
     if workers is None:
         workers = default_workers()
@@ -189,10 +190,10 @@ def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: boo
         if workers == 1:
             session = _open_session(fmu_path)
             for i, task in enumerate(tasks):
-                results[i] = run_task(task, session, errors, caller="run_many")
+                results[i] = run_task(task, session, errors, caller=caller)
                 bar.update()
         else:
-            _run_in_pool(tasks, workers, fmu_path, errors, results, bar.update)
+            _run_in_pool(tasks, workers, fmu_path, errors, results, bar.update, caller)
     finally:
         bar.close()
     return [results[i] for i in range(len(tasks))]

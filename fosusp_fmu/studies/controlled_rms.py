@@ -13,7 +13,7 @@ from ..analytical import random_rms
 from ..fmi.session import FmuSession
 from ..indices.control_variate import ControlledMeanSquare, controlled_index
 from ..performance import INDICES
-from ..roads import RandomRoad
+from ..roads import RandomRoad, check_random_road
 from ..suspension import Suspension
 
 __all__ = ["CONTROLS", "control_suspensions", "controlled_random_rms"]
@@ -22,11 +22,14 @@ __all__ = ["CONTROLS", "control_suspensions", "controlled_random_rms"]
 CONTROLS = {"passive": Suspension.passive, "traditional": Suspension.traditional}
 
 
-def control_suspensions(suspension: Suspension, controls: Sequence[str]) -> list:
-    """The linear suspensions named by ``controls`` (keys of :data:`CONTROLS`) for ``suspension``."""
+def control_suspensions(suspension: Suspension, controls: Sequence[str], *,
+                        caller: str = "control_suspensions") -> list:
+    """The linear suspensions named by ``controls`` (keys of :data:`CONTROLS`) for ``suspension``; a refusal
+    names ``caller``."""
     unknown = [c for c in controls if c not in CONTROLS]
-    if unknown or not controls:
-        raise ValueError(f"controls = {list(controls)!r} is not allowed; name one or more of {sorted(CONTROLS)}")
+    if isinstance(controls, str) or unknown or not controls:
+        raise ValueError(f"{caller}: controls = {list(controls)!r} is not allowed; name one or more of "
+                         f"{sorted(CONTROLS)}")
     return [CONTROLS[c](suspension) for c in controls]
 
 
@@ -41,11 +44,13 @@ def controlled_random_rms(session: FmuSession, suspension: Suspension, road: Ran
     :func:`fosusp_fmu.indices.control_variate.batches_for` the window (batches of 5 s or more).
     1 + len(controls) FMU runs.
     """
-    record = road.sample_steps(step, duration)
-    linear = control_suspensions(suspension, controls)
-    target = session.run(suspension, record, numerics=numerics, outputs=INDICES)
-    runs = [session.run(s, record, numerics=numerics, outputs=INDICES) for s in linear]
-    exact = [random_rms(s, road) for s in linear]
+    caller = "controlled_random_rms"
+    linear = control_suspensions(suspension, controls, caller=caller)
+    check_random_road(road, caller)
+    record = road.sample_steps(step, duration, caller=caller)
+    target = session.run(suspension, record, numerics=numerics, outputs=INDICES, caller=caller)
+    runs = [session.run(s, record, numerics=numerics, outputs=INDICES, caller=caller) for s in linear]
+    exact = [random_rms(s, road, caller=caller) for s in linear]
     return {name: controlled_index(target, runs, road, name, transient, batches, confidence,
-                                   exact={j: getattr(e, name) ** 2 for j, e in enumerate(exact)})
+                                   exact={j: getattr(e, name) ** 2 for j, e in enumerate(exact)}, caller=caller)
             for name in INDICES}

@@ -26,6 +26,7 @@ from .batch import Task, run_many
 from ..fmi.session import Result
 from ..indices import INDICES, ResonancePeaks, harmonic_amplitude, resonance_peaks
 from ..roads import HarmonicRoad
+from ..roads.kinds import named_refusals
 from ..suspension import Suspension
 
 __all__ = ["DEFAULT_INTERNAL_STEP", "HARMONIC_STEP", "HOLD_RESOLUTION", "RESOLUTION_TOLERANCE", "SUBSTEP_RESOLUTION",
@@ -59,7 +60,18 @@ class SteadyState:
 
 
 class UnresolvedFrequencyError(ValueError):
-    """Frequencies a harmonic run with the given steps cannot resolve (see :func:`resolved_frequency`)."""
+    """Frequencies a harmonic run with the given steps cannot resolve (see :func:`resolved_frequency`).
+
+    ``str(error)`` is ``"{where}: {reason}"``: ``where`` the public function the user called, ``reason`` the
+    frequencies, the bound and the steps (the command line quotes ``reason`` after its option's name).
+    """
+
+    def __init__(self, where: str, reason: str):
+        super().__init__(where, reason)
+        self.where, self.reason = where, reason
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.reason}"
 
 
 def resolved_frequency(step: float, internal_step: float = DEFAULT_INTERNAL_STEP) -> float:
@@ -73,13 +85,15 @@ def resolved_frequency(step: float, internal_step: float = DEFAULT_INTERNAL_STEP
     return min(SUBSTEP_RESOLUTION / substep, HOLD_RESOLUTION / step)
 
 
-def check_resolved(frequencies: Sequence[float], step: float, internal_step: float = DEFAULT_INTERNAL_STEP) -> None:
-    """Raise :class:`UnresolvedFrequencyError` naming the frequencies above :func:`resolved_frequency`."""
+def check_resolved(frequencies: Sequence[float], step: float, internal_step: float = DEFAULT_INTERNAL_STEP, *,
+                   caller: str = "check_resolved") -> None:
+    """Raise :class:`UnresolvedFrequencyError` from ``caller`` naming the frequencies above
+    :func:`resolved_frequency`."""
     bound = resolved_frequency(step, internal_step)
     above = [float(f) for f in frequencies if f > bound]
     if above:
         shown = ", ".join(f"{f:g}" for f in above[:5]) + (f" and {len(above) - 5} more" if len(above) > 5 else "")
-        raise UnresolvedFrequencyError(
+        raise UnresolvedFrequencyError(caller,
             f"{shown} Hz {'is' if len(above) == 1 else 'are'} above {bound:.4g} Hz, the highest frequency a "
             f"{step:g} s step with internal_step {internal_step:g} s resolves to {RESOLUTION_TOLERANCE:.0%} of "
             f"the gain")
@@ -113,9 +127,10 @@ def harmonic_duration(frequency: float, step: float = HARMONIC_STEP) -> float:
 def harmonic_task(suspension: Suspension, frequency: float, amplitude: float = 0.01,
                   step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None) -> Task:
     """The FMU run that measures the steady state at ``frequency`` (reduced to a :class:`SteadyState`)."""
+    road = HarmonicRoad(amplitude, frequency)   # first: it refuses a frequency or amplitude that is not > 0
     periods = measured_periods(frequency)
     duration = harmonic_duration(frequency, step)
-    return Task(suspension, HarmonicRoad(amplitude, frequency), step, duration, dict(numerics or {}),
+    return Task(suspension, road, step, duration, dict(numerics or {}),
                 outputs=INDICES, reduce=partial(_steady_state, frequency=frequency, amplitude=amplitude,
                                                 periods=periods))
 
@@ -137,7 +152,7 @@ class FrequencyResponse:
     def __getitem__(self, index: str) -> np.ndarray:
         """The complex first-harmonic gain of one index by name; a KeyError lists the names."""
         if index not in self.first_harmonic:
-            raise KeyError(f"{index!r} is not an index of this sweep; the indices are "
+            raise KeyError(f"FrequencyResponse: {index!r} is not an index of this sweep; the indices are "
                            + ", ".join(repr(n) for n in self.first_harmonic))
         return self.first_harmonic[index]
 
@@ -148,15 +163,22 @@ class FrequencyResponse:
 
 def frequency_sweep(suspension: Suspension, frequencies: Sequence[float], amplitude: float = 0.01,
                     step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None,
-                    workers: Optional[int] = None, progress: bool = True) -> FrequencyResponse:
+                    workers: Optional[int] = None, progress: bool = True, *,
+                    caller: str = "frequency_sweep") -> FrequencyResponse:
     """Steady-state gains of BA, SDD and WDL through the FMU at each frequency (one run each, in parallel).
 
-    Frequencies the steps cannot resolve are refused first (:func:`check_resolved`).
+    Frequencies the steps cannot resolve are refused first (:func:`check_resolved`); every refusal names
+    ``caller`` (this function, or :func:`compare_averaging`).
     """
     frequencies = np.asarray(frequencies, dtype=float)
-    check_resolved(frequencies, step, float(dict(numerics or {}).get("internal_step", DEFAULT_INTERNAL_STEP)))
-    tasks = [harmonic_task(suspension, float(f), amplitude, step, numerics) for f in frequencies]
-    states = run_many(tasks, workers=workers, progress=progress, description="frequency sweep")
+    if frequencies.ndim != 1 or frequencies.size == 0:
+        raise ValueError(f"{caller}: frequencies of shape {frequencies.shape} are not allowed; give a 1-D sequence "
+                         f"of one or more frequencies > 0 [Hz]")
+    check_resolved(frequencies, step, float(dict(numerics or {}).get("internal_step", DEFAULT_INTERNAL_STEP)),
+                   caller=caller)
+    with named_refusals(caller):
+        tasks = [harmonic_task(suspension, float(f), amplitude, step, numerics) for f in frequencies]
+    states = run_many(tasks, workers=workers, progress=progress, description="frequency sweep", caller=caller)
     return FrequencyResponse(
         suspension, frequencies,
         {n: np.array([s.first_harmonic[n] for s in states]) for n in INDICES},
@@ -188,6 +210,7 @@ def compare_averaging(suspension: Suspension, frequencies: Sequence[float], ampl
                       step: float = HARMONIC_STEP, numerics: Optional[Mapping[str, float]] = None,
                       workers: Optional[int] = None, progress: bool = True) -> AveragingComparison:
     """Sweep the FMU and evaluate the averaging solution (:func:`averaging_gains`) at the same frequencies."""
-    response = frequency_sweep(suspension, frequencies, amplitude, step, numerics, workers, progress)
+    response = frequency_sweep(suspension, frequencies, amplitude, step, numerics, workers, progress,
+                               caller="compare_averaging")
     gains = averaging_gains(suspension, response.frequency)
     return AveragingComparison(response, {n: getattr(gains, n) for n in INDICES})
