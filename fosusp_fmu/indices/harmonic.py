@@ -121,7 +121,8 @@ def resonance_peaks(f, gain) -> ResonancePeaks:
                          f"frequency")
     if np.any(g <= 0.0) or not np.all(np.isfinite(g)):
         bad = np.flatnonzero(~(np.isfinite(g) & (g > 0.0)))
-        raise ValueError(f"{caller}: the gain at f = {f[bad[0]]!r} Hz is {g[bad[0]]!r} (and {bad.size - 1} more); "
+        raise ValueError(f"{caller}: the gain at f = {float(f[bad[0]])!r} Hz is {float(g[bad[0]])!r} (and "
+                         f"{bad.size - 1} more); "
                          f"the gains must be finite and nonzero")
     peaks, props = find_peaks(g, prominence=0.0)
     if peaks.size < 2:

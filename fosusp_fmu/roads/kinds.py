@@ -36,13 +36,19 @@ __all__ = ["CONVENTIONS", "CUTOFF_SPATIAL_FREQUENCY", "N0", "ROAD_CLASSES", "STA
 
 
 @contextmanager
-def named_refusals(caller: str) -> Iterator[None]:
+def named_refusals(caller: str, given: str = "") -> Iterator[None]:
     """A ValueError raised inside, re-raised starting with ``caller`` (the public class or method the user
-    called): for the packed modules (:mod:`.iso8608_ou`, :mod:`.road_profile`), which cannot take it."""
+    called) and ending with ``given`` (the value given, where the message does not quote it): for the packed
+    modules (:mod:`.iso8608_ou`, :mod:`.road_profile`), which cannot take them."""
     try:
         yield
     except ValueError as exc:
-        raise ValueError(f"{caller}: {exc}") from None
+        raise ValueError(f"{caller}: {exc}" + (f"; got {given}" if given else "")) from None
+
+
+def _times(t) -> str:
+    """Sample times as a refusal quotes them (a long array shortened)."""
+    return f"t = {np.array2string(np.asarray(t, dtype=float), threshold=6)} s"
 
 
 @dataclass(frozen=True)
@@ -123,7 +129,7 @@ class RandomRoad(ISO8608Process, Road):
 
     def sample(self, t) -> np.ndarray:
         """Exact values x0(t) [m] at increasing times t >= 0 (see :meth:`ISO8608Process.sample`)."""
-        with named_refusals(f"{type(self).__name__}.sample"):
+        with named_refusals(f"{type(self).__name__}.sample", _times(t)):
             return super().sample(t)
 
     def grid(self, spacing: float):
@@ -213,5 +219,5 @@ class MeasuredRoad(Road):
 
     def sample(self, t) -> np.ndarray:
         """x0(t) [m] for 0 <= t <= duration, by linear interpolation in distance."""
-        with named_refusals("MeasuredRoad.sample"):
+        with named_refusals("MeasuredRoad.sample", _times(t)):
             return profile_elevation(self.distance, self.elevation, self.speed, t)
