@@ -330,7 +330,7 @@ CASES = {
     "design-bounds-order": Case("PaperDesignProblem", lambda r: PaperDesignProblem(Scenario(ROAD), bounds={
         "c": (2000.0, 1000.0), "lambda_max": (0.0, 0.5), "lambda_min": (0.0, 0.5), "mu": (1.1, 2.0)}), ValueError,
         ["bounds['c'] = (2000.0, 1000.0)", "lower < upper"]),
-    "optimise-generations": Case("optimise", lambda r: optimise(None, None, 0), ValueError,
+    "optimise-generations": Case("optimise (optimize)", lambda r: optimise(None, None, 0), ValueError,
                                  ["generations = 0", "an integer >= 1"]),
     "local-engine-workers": Case("LocalEngine", lambda r: LocalEngine(workers=-2), ValueError,
                                  ["workers = -2", "an integer >= 1"]),

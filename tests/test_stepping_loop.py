@@ -77,8 +77,9 @@ def test_a_refused_call_raises_the_same_error_from_both_loops(sessions, where):
         # the instance names and unpack folders differ
         messages.append(re.sub(r"\[fosusp\d+\]|resources [^)]*", "#", str(caught.value)))
     assert messages[0] == messages[1]
-    assert messages[0].startswith("setting x0 or reading the outputs at t = 1.234 s failed: status"
-                                  if where == "point" else "doStep at t = 1.234 s failed: status"), messages[0]
+    assert messages[0].startswith("FmuSession.run: setting x0 or reading the outputs at t = 1.234 s failed: status"
+                                  if where == "point" else "FmuSession.run: doStep at t = 1.234 s failed: status"), \
+        messages[0]
     assert "FMU said: no message logged" not in messages[0]
     for session in sessions:   # the refused instance was freed (or, after fmi2Fatal, abandoned): runs go on
         assert len(session.run(Suspension(), RandomRoad("C", seed=1).sample_steps(1e-3, 0.5)).time) == 501

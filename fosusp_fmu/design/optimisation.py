@@ -435,7 +435,8 @@ def optimise(problem: SuspensionDesignProblem, algorithm: Algorithm, generations
     ``algorithm`` itself is not modified (a copy is run).
     """
     if isinstance(generations, bool) or not (isinstance(generations, int) and generations >= 1):
-        raise ValueError(f"optimise: generations = {generations!r} is not allowed; it must be an integer >= 1")
+        raise ValueError(f"optimise (optimize): generations = {generations!r} is not allowed; it must be an integer "
+                         f">= 1")
     engine = engine if engine is not None else LocalEngine()
     history: List[GenerationRecord] = []
     failures: List[EvaluationFailure] = []
