@@ -25,7 +25,7 @@ from ..roads import Road
 from ..suspension import Suspension
 from .worker_pool import map_in_workers
 
-__all__ = ["Task", "TaskFailure", "default_workers", "run_many", "run_task"]
+__all__ = ["Task", "TaskFailure", "check_errors", "check_workers", "default_workers", "run_many", "run_task"]
 
 
 @dataclass(frozen=True)
@@ -65,24 +65,40 @@ def _worker_init(fmu_path: str) -> None:
     _SESSION = FmuSession(Path(fmu_path))
 
 
-def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "raise") -> Any:
+def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "raise", *,
+             caller: str = "run_task") -> Any:
     """Run one task (in this process) and return its result, reduced if the task says so.
 
-    With ``errors="return"`` an :class:`FmuError` becomes a :class:`TaskFailure` naming the task.
+    With ``errors="return"`` an :class:`FmuError` becomes a :class:`TaskFailure` naming the task (its
+    message is the FMU's reason); refusals name ``caller``, the function the user called.
     """
+    check_errors(errors, caller)
     session = session or _open_session(None)
     try:
-        result = session.run(task.suspension, task.road.sample_steps(task.step, task.duration),
-                             numerics=task.numerics, outputs=task.outputs)
+        result = session.run(task.suspension, task.road.sample_steps(task.step, task.duration, caller=caller),
+                             numerics=task.numerics, outputs=task.outputs, caller=caller)
     except FmuError as exc:
         if errors == "return":
-            return TaskFailure(task, str(exc))
+            return TaskFailure(task, exc.reason)
         raise
     return task.reduce(result) if task.reduce is not None else result
 
 
-def _worker_run(task: Task, errors: str) -> Any:
-    return run_task(task, errors=errors)
+def _worker_run(task: Task, errors: str, caller: str) -> Any:
+    return run_task(task, errors=errors, caller=caller)
+
+
+def check_errors(errors: str, caller: str) -> None:
+    """ValueError from ``caller`` unless ``errors`` is ``"raise"`` or ``"return"``."""
+    if errors not in ("raise", "return"):
+        raise ValueError(f"{caller}: errors = {errors!r} is not allowed; allowed: 'raise', 'return'")
+
+
+def check_workers(workers: Optional[int], caller: str) -> None:
+    """ValueError from ``caller`` unless ``workers`` is None (one per CPU) or an integer >= 1."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"{caller}: workers = {workers!r} is not allowed; it must be an integer >= 1 "
+                         f"(or None: one per CPU)")
 
 
 def default_workers() -> int:
@@ -91,21 +107,20 @@ def default_workers() -> int:
 
 
 def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: bool = True,
-             description: str = "FMU runs", errors: str = "raise") -> List[Any]:
+             description: str = "FMU runs", errors: str = "raise", *, caller: str = "run_many") -> List[Any]:
     """Run ``tasks`` and return their results in task order.
 
     ``workers`` = 1 runs in this process; more starts that many worker processes (default: one per CPU,
     never more than there are tasks).  ``progress`` shows a tqdm bar on stderr.  ``errors`` is
     ``"raise"`` (the first FMU failure raises :class:`FmuError`) or ``"return"`` (failures come back as
-    :class:`TaskFailure` in their place).
+    :class:`TaskFailure` in their place).  Refusals name ``caller``: this function, or the public one that
+    runs it (:func:`~fosusp_fmu.studies.sweeps.frequency_sweep`).
     """
-    if errors not in ("raise", "return"):
-        raise ValueError(f"errors = {errors!r} is not allowed; allowed: 'raise', 'return'")
+    check_errors(errors, caller)
+    check_workers(workers, caller)
     tasks = list(tasks)
     if workers is None:
         workers = default_workers()
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ValueError(f"workers = {workers!r} is not allowed; it must be an integer >= 1")
     workers = min(workers, max(1, len(tasks)))
     fmu_path = str(process_fmu())  # located once per process, before any worker looks for it
     bar = tqdm(total=len(tasks), desc=description, disable=not progress, unit="run")
@@ -114,10 +129,10 @@ def run_many(tasks: Sequence[Task], workers: Optional[int] = None, progress: boo
             session = _open_session(fmu_path)
             results = []
             for task in tasks:
-                results.append(run_task(task, session, errors))
+                results.append(run_task(task, session, errors, caller=caller))
                 bar.update()
         else:
-            results = map_in_workers(_worker_run, [(task, errors) for task in tasks], workers, bar.update,
+            results = map_in_workers(_worker_run, [(task, errors, caller) for task in tasks], workers, bar.update,
                                      _worker_init, (fmu_path,))
     finally:
         bar.close()
