@@ -11,6 +11,7 @@ started and ended (Ctrl-C, SIGTERM, a killed parent) is :mod:`.worker_pool`'s.
 """
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +22,7 @@ from tqdm import tqdm
 from ..fmi.fmu_choice import process_fmu
 from ..fmi.session import INTEGER_OUTPUT_NAMES, OUTPUT_NAMES, FmuError, FmuSession, Result
 from ..fmi.interruptible import InterruptibleSession
-from ..roads import Road
+from ..roads import Road, RoadSamples
 from ..suspension import Suspension
 from .worker_pool import map_in_workers
 
@@ -65,6 +66,25 @@ def _worker_init(fmu_path: str) -> None:
     _SESSION = FmuSession(Path(fmu_path))
 
 
+@functools.lru_cache(maxsize=4)
+def _shared_samples(road: Road, step: float, duration: float, caller: str) -> RoadSamples:
+    samples = road.sample_steps(step, duration, caller=caller)
+    for values in (samples.time, samples.value, samples.midpoint):
+        values.flags.writeable = False   # shared by the tasks that follow: nobody may change them
+    return samples
+
+
+def _road_samples(task: Task, caller: str) -> RoadSamples:
+    """The task's road record, sampled once per process for the tasks that share road, step and duration (every
+    design of a GA generation does; sampling a 100 s ISO 8608 record cost about a quarter of the run).  A
+    road that cannot be a cache key (a measured profile holds arrays) is sampled each time."""
+    try:
+        hash(task.road)
+    except TypeError:
+        return task.road.sample_steps(task.step, task.duration, caller=caller)
+    return _shared_samples(task.road, float(task.step), float(task.duration), caller)
+
+
 def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "raise", *,
              caller: str = "run_task") -> Any:
     """Run one task (in this process) and return its result, reduced if the task says so.
@@ -75,8 +95,8 @@ def run_task(task: Task, session: Optional[FmuSession] = None, errors: str = "ra
     check_errors(errors, caller)
     session = session or _open_session(None)
     try:
-        result = session.run(task.suspension, task.road.sample_steps(task.step, task.duration, caller=caller),
-                             numerics=task.numerics, outputs=task.outputs, caller=caller)
+        result = session.run(task.suspension, _road_samples(task, caller), numerics=task.numerics,
+                             outputs=task.outputs, caller=caller)
     except FmuError as exc:
         if errors == "return":
             return TaskFailure(task, exc.reason)
