@@ -90,3 +90,19 @@ def test_unknown_outputs_are_refused_with_the_valid_names(session):
     with pytest.raises(KeyError, match=r"FmuSession.run: the FMU has no output\(s\) \['body_accel'\]; its outputs "
                                        r"are: body_acceleration, suspension_deflection"):
         session.run(SWITCHING, ROAD, outputs=("body_accel",))
+
+
+def test_runs_one_after_another_reuse_the_freed_wrapper_and_give_the_same_bits(session):
+    """A freed instance's fmpy wrapper serves the next instance (its FMI functions are looked up once); the
+    next run on it is the same as the first, and an instance alive beside it gets a wrapper of its own."""
+    first = session.run(SWITCHING, ROAD)
+    idle = list(session._idle)
+    assert idle, "the freed instance's wrapper was not kept"
+    second = session.run(SWITCHING, ROAD)
+    assert session._idle == idle   # the same wrapper went out and came back
+    _assert_same_bits({n: second[n] for n in second.outputs}, first)
+    with session.start(SWITCHING, ROAD) as a, session.start(SWITCHING, ROAD) as b:
+        assert a.fmu is not b.fmu
+        for run in (a, b):
+            result = run.advance()
+            _assert_same_bits({n: result[n] for n in result.outputs}, first)

@@ -24,7 +24,6 @@ import sys
 from pathlib import Path
 from typing import Dict, Iterable, Mapping, Optional, Sequence
 
-import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
@@ -126,9 +125,11 @@ class FmuSession:
         self.types = {v.name: v.type for v in self.model_description.modelVariables}
         self.log: list[str] = []
         finalize_at_exit()   # pythonfmu's library would write into freed memory at process exit
-        # holds the shared library open for the session's lifetime; instances get wrappers of their own
+        # holds the shared library open for the session's lifetime; instances get wrappers of their own,
+        # and a freed instance's wrapper waits in _idle for the next one (see free)
         self._library = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
                                   modelIdentifier=self.model_description.coSimulation.modelIdentifier)
+        self._idle: list[FMU2Slave] = []
 
     def close(self) -> None:
         """Delete the extracted folder.
@@ -175,18 +176,23 @@ class FmuSession:
         FMI calls themselves (tests of the FMU's state machine, for example).
         """
         name = name if name is not None else f"fosusp{next(_INSTANCE_NUMBERS)}"
-        fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
-                        modelIdentifier=self.model_description.coSimulation.modelIdentifier, instanceName=name)
+        if self._idle:
+            fmu = self._idle.pop()
+            fmu.instanceName = name
+        else:
+            fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self.unzip_dir,
+                            modelIdentifier=self.model_description.coSimulation.modelIdentifier, instanceName=name)
         _LOGS[name] = self.log
         fmu.instantiate(loggingOn=logging, callbacks=CALLBACKS)
         return fmu
 
-    @staticmethod
-    def free(fmu: FMU2Slave) -> None:
-        """Free an instance (never one that returned fmi2Fatal); the library stays loaded for the next one."""
+    def free(self, fmu: FMU2Slave) -> None:
+        """Free an instance (never one that returned fmi2Fatal).  The library stays loaded, and the wrapper,
+        with the FMI functions it looked up (12 ms, a tenth of a 100 s run), serves the next instance."""
         fmu.fmi2FreeInstance(fmu.component)
         fmu.component = None
         _LOGS.pop(fmu.instanceName, None)
+        self._idle.append(fmu)
 
     def _message(self, exc, since: int = 0) -> str:
         """``exc`` (an exception or a status text) with what the FMU logged (from message ``since`` on)."""
