@@ -8,7 +8,8 @@ and the paper's P-FOIB.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Dict, List, Tuple
 
@@ -28,9 +29,14 @@ PAIRED = ("Figure 14", "Figure 15")
 """The figures whose SA-FOIB the paper compares with the P-FOIB (their P-FOIB counterparts run too)."""
 
 
-@lru_cache(maxsize=None)
 def exact_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
-    """Exact stationary RMS of a linear suspension (cached)."""
+    """Exact stationary RMS of a linear suspension on ``road``'s spectrum: the same for every realisation
+    (seed), so one computation serves them all (cached; about 0.14 s of quadrature each)."""
+    return _spectrum_rms(s, replace(road, seed=0))
+
+
+@lru_cache(maxsize=None)
+def _spectrum_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
     return random_rms(s, road)
 
 
@@ -88,10 +94,18 @@ def random_road_study(column: ModelColumn, settings: Settings, runs: Runs) -> Ra
     references = {"traditional": column.traditional, "P-FOIB": column.p_foib}
     passive = [_passive_counterpart(s) for figure in PAIRED for s in plan[figure][2]]
     everything = [s for *_, cases in plan.values() for s in cases] + list(references.values()) + passive
-    done = dict(zip(everything, runs.road(everything, column.road, settings.batches, settings.batch_length)))
+    linear = [_passive_counterpart(s) for *_, cases in plan.values() for s in cases] + list(references.values())
+    # the exact RMS (quadrature in this process, as long as the FMU runs) while the workers run the FMU
+    background = ThreadPoolExecutor(max_workers=1)
+    try:
+        exact_future = background.submit(lambda: {s: exact_rms(s, column.road) for s in dict.fromkeys(linear)})
+        done = dict(zip(everything, runs.road(everything, column.road, settings.batches, settings.batch_length,
+                                              spectra=False)))
+        exact = exact_future.result()
+    finally:
+        background.shutdown(wait=False, cancel_futures=True)
     sweeps = {figure: RoadSweep(figure, column.name, parameter, tuple(values), cases, [done[s] for s in cases],
-                                [exact_rms(_passive_counterpart(s), column.road) for s in cases],
+                                [exact[_passive_counterpart(s)] for s in cases],
                                 [done[_passive_counterpart(s)] for s in cases] if figure in PAIRED else [])
               for figure, (parameter, values, cases) in plan.items()}
-    return RandomRoadStudy(column, sweeps, {name: (s, done[s], exact_rms(s, column.road))
-                                            for name, s in references.items()})
+    return RandomRoadStudy(column, sweeps, {name: (s, done[s], exact[s]) for name, s in references.items()})

@@ -72,18 +72,22 @@ def batch_band_powers(time: np.ndarray, x: np.ndarray, batches: int, segment: fl
     return {b: np.array([band_power(f, row, b) for row in p]) for b in bands}
 
 
-def reduce_road_run(result: Result, batches: int, psd_segment: float) -> RoadRun:
-    """Reduce a random-road run inside the worker (only these arrays travel back)."""
+def reduce_road_run(result: Result, batches: int, psd_segment: float, spectra: bool = True) -> RoadRun:
+    """Reduce a random-road run inside the worker (only these arrays travel back).  Without ``spectra`` the
+    PSD and the band powers are left empty: the sweeps of Figures 13-15 read RMS values only, and the
+    spectra were a quarter of such a run's cost."""
     keep = result.time >= TRANSIENT
     record = BatchRecord({n: batch_mean_squares(result[n][keep], batches) for n in INDICES})
-    bands = {(n, b): p for n in INDICES
-             for b, p in batch_band_powers(result.time[keep], result[n][keep], batches, psd_segment).items()}
-    spectra = {n: psd(result.time, result[n], TRANSIENT, psd_segment) for n in INDICES}
-    f = spectra[INDICES[0]][0]
-    band = f <= PSD_MAX_FREQUENCY
+    f, shown_psd, bands = np.array([]), {}, {}
+    if spectra:
+        bands = {(n, b): p for n in INDICES
+                 for b, p in batch_band_powers(result.time[keep], result[n][keep], batches, psd_segment).items()}
+        whole = {n: psd(result.time, result[n], TRANSIENT, psd_segment) for n in INDICES}
+        f = whole[INDICES[0]][0]
+        band = f <= PSD_MAX_FREQUENCY
+        f, shown_psd = f[band], {n: whole[n][1][band] for n in INDICES}
     shown = keep & (result.time <= TRANSIENT + EXCERPT)
-    return RoadRun(record, f[band], {n: spectra[n][1][band] for n in INDICES},
-                   result.time[shown], {n: result[n][shown] for n in INDICES},
+    return RoadRun(record, f, shown_psd, result.time[shown], {n: result[n][shown] for n in INDICES},
                    weighted_rms(result.time, result["body_acceleration"], TRANSIENT),
                    valve_duty({"time": result.time, **result.outputs}, TRANSIENT), bands)
 
@@ -119,17 +123,19 @@ class Runs:
     workers: int
     progress: bool
     psd_segment: float
-    road_runs: Dict[Tuple[Suspension, RandomRoad, float, int], RoadRun] = field(default_factory=dict)
+    road_runs: Dict[Tuple[Suspension, RandomRoad, float, int, bool], RoadRun] = field(default_factory=dict)
     sweeps: Dict[Tuple[Suspension, Tuple[float, ...]], FrequencyResponse] = field(default_factory=dict)
     points: Dict[Tuple[Suspension, float, float], SteadyState] = field(default_factory=dict)
 
     def road(self, suspensions: Sequence[Suspension], road: RandomRoad, batches: int,
-             batch_length: float) -> List[RoadRun]:
-        """Runs of ``suspensions`` on ``road`` for the transient plus ``batches`` x ``batch_length`` s."""
+             batch_length: float, spectra: bool = True) -> List[RoadRun]:
+        """Runs of ``suspensions`` on ``road`` for the transient plus ``batches`` x ``batch_length`` s, with
+        their PSDs and band powers unless not ``spectra`` (:func:`reduce_road_run`)."""
         duration = TRANSIENT + batches * batch_length
-        keys = [(s, road, duration, batches) for s in suspensions]
+        keys = [(s, road, duration, batches, spectra) for s in suspensions]
         missing = [k for k in dict.fromkeys(keys) if k not in self.road_runs]
-        reduce = partial(reduce_road_run, batches=batches, psd_segment=min(self.psd_segment, batch_length))
+        reduce = partial(reduce_road_run, batches=batches, psd_segment=min(self.psd_segment, batch_length),
+                         spectra=spectra)
         tasks = [Task(s, road, ROAD_STEP, duration, outputs=INDICES + VALVE_OUTPUTS, reduce=reduce)
                  for s, *_ in missing]
         if tasks:
