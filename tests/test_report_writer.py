@@ -84,3 +84,21 @@ def test_write_draws_what_is_still_pending(tmp_path):
     r.figure("f", partial(_curve_figure, slope=2.0), "F.", ("x",), [(1.0,)])
     r.write({})
     assert (tmp_path / "f.png").stat().st_size > 0 and (tmp_path / "report.md").is_file()
+
+
+def _record_drawing(path, log):
+    log.append(path.stem)
+
+
+def test_figures_with_the_most_data_are_drawn_first(tmp_path):
+    """draw_figures starts with the figures of the most data rows (their drawing takes longest), the rest in
+    the order they were laid out, so no long drawing starts last."""
+    from functools import partial
+
+    from fosusp_fmu.reproduce.report import Report
+
+    r, log = Report(tmp_path), []
+    for name, rows in (("small", 1), ("large", 5), ("medium", 3), ("small2", 1)):
+        r.figure(name, partial(_record_drawing, log=log), f"{name}.", ("x",), [(1.0,)] * rows)
+    r.draw_figures(1)
+    assert log == ["large", "medium", "small", "small2"]

@@ -5,7 +5,9 @@ text it produced (``summary.json`` lists them), so a test can check that every n
 ``report.md`` was computed.  Tables carry their values to CSV unformatted.
 
 Figures are drawn last, all at once (:meth:`Report.draw_figures`), in worker processes when there are
-several: Matplotlib draws on one core, and the report's figures took 20 s of it.
+several: Matplotlib draws on one core, and the report's figures took 20 s of it.  The figures with the
+most data go first (a figure's data rows stand for its drawing time: the two largest took 9 of those 20 s), so
+that no long drawing starts when the other workers are nearly done.
 """
 from __future__ import annotations
 
@@ -60,7 +62,7 @@ class Report:
         self.tables: List[str] = []
         self.data: List[str] = []
         self.numbers: Set[str] = set()
-        self.pending: List[Tuple[Callable[[Path], object], Path]] = []
+        self.pending: List[Tuple[int, Callable[[Path], object], Path]] = []   # (data rows, draw, PNG path)
 
     def n(self, value: float, spec: str = ".4g") -> str:
         """A computed number for the prose, formatted by ``spec`` (and recorded)."""
@@ -92,7 +94,7 @@ class Report:
         :meth:`draw_figures` runs (``draw`` a module-level function or a partial of one: it may travel to a
         worker process)."""
         png = f"{name}.png"
-        self.pending.append((draw, self.out_dir / png))
+        self.pending.append((len(rows), draw, self.out_dir / png))
         data = self.csv(name, header, rows)
         self.figures.append(png)
         self.data.append(data)
@@ -114,8 +116,10 @@ class Report:
         self.lines.append("")
 
     def draw_figures(self, workers: int = 1, progress: bool = False) -> None:
-        """Draw every figure not drawn yet, in ``workers`` processes (1: in this one), with a progress bar."""
-        jobs, self.pending = self.pending, []
+        """Draw every figure not drawn yet, in ``workers`` processes (1: in this one), with a progress bar;
+        the figures with the most data rows first."""
+        ordered, self.pending = sorted(self.pending, key=lambda job: -job[0]), []
+        jobs = [(draw, path) for _, draw, path in ordered]
         workers = min(workers, len(jobs))
         bar = tqdm(total=len(jobs), desc="figures", disable=not progress, unit="figure")
         try:
