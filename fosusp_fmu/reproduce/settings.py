@@ -7,7 +7,7 @@ and the correction is stated in the report (:attr:`Caption.correction`).
 
 The resolution (:class:`Settings`: record lengths, batches, sweep sizes, GA size) is ours: the paper
 gives no road speed, record length, step or noise convention.  :data:`FULL` is sized for a full report
-in a few minutes on a 2-CPU machine, :data:`QUICK` for continuous integration (about a minute).
+in about a minute on a 2-CPU machine, :data:`QUICK` for continuous integration (about 20 s).
 """
 from __future__ import annotations
 
@@ -196,10 +196,9 @@ on 45 s records (40 s after the transient, in 4 batches) with the plain estimato
 on 35 s records was wider than the plain one's on 45 s for each of the four designs measured, and on 65 s it
 was about the plain one's on 100 s (benchmarks/results/controlled_objective.md).
 
-Measured with the compiled stepping loop (benchmarks/results/reproduce_full.md): 144 s of CPU in all, of which
-the two design studies (each a GA at the paper's size and the compared suspensions) take 66 s; 499 s wall on
-the 2 CPUs shared with other jobs (load average 7.6-9.7).  At the former GA size (16 x 8) the report took 57 s
-wall and 83 s of CPU on the idle machine; the paper-sized GA was not timed on an idle machine."""
+Measured on the idle 2-CPU machine (benchmarks/results/reproduce_full.md): 59 s wall and 110 s of CPU in all,
+of which the two design studies (each a GA at the paper's size and the compared suspensions) take 27 s wall and
+51 s of CPU."""
 
 QUICK = Settings(
     name="quick", harmonic_frequencies=tuple(np.geomspace(0.7, 16.0, 9)),
