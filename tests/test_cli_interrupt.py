@@ -26,7 +26,9 @@ EXIT_TIMEOUT = 60.0     # s: longest wait for the process to exit after SIGINT
 GROUP_TIMEOUT = 10.0    # s: longest wait for every process of the group to be gone
 #: a simulation that lasts seconds even through the compiled stepping loop (300 s at 20 internal steps per
 #: 1 ms step: about 3 s per run on the native FMU), so that a signal 1 s into a run finds it still running
-LONG_SIMULATE = ["simulate", "--duration", "300", "--internal-step", "5e-5", "--out", "out"]
+# each run about 5 s on the 2-core machine (100 substeps per 1 ms step), so that 1 s past its progress line is well
+# inside it (at 20 substeps the SA-FOIB run took 1 s, and an interrupt 1 s in could land in the next run)
+LONG_SIMULATE = ["simulate", "--duration", "300", "--internal-step", "1e-5", "--out", "out"]
 
 
 class Command:
