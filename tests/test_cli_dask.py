@@ -92,8 +92,12 @@ def test_a_port_nobody_listens_on_is_refused_within_the_deadline(tmp_path):
 def test_a_running_scheduler_is_accepted_and_its_workers_run_the_designs(tmp_path):
     """The positive case of the checks above: a real Dask scheduler answers the identity request."""
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    import dask
+
+    # Dask's scratch folder (lock files it never removes) in the test's folder, not the machine's /tmp
+    with dask.config.set({"temporary-directory": str(tmp_path / "dask")}), \
+            distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                     dashboard_address=None) as cluster:
         proc = subprocess.run([*FOSUSP, "optimise", "--scheduler", cluster.scheduler_address, "--scheduler-timeout",
                                TIMEOUT, "--population", "2", "--generations", "1", "--duration", "1", "--transient",
                                "0.2", "--json", "--out", str(tmp_path / "o")], capture_output=True, text=True,

@@ -133,10 +133,14 @@ def test_small_ga_improves_and_respects_the_constraints(problem, ga_run):
     assert np.all(ga_run.population["X"][feasible, 2] <= ga_run.population["X"][feasible, 1])
 
 
-def test_dask_cluster_gives_the_same_result_as_the_local_pool(problem, ga_run):
+def test_dask_cluster_gives_the_same_result_as_the_local_pool(problem, ga_run, tmp_path):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    import dask
+
+    # Dask's scratch folder (lock files it never removes) in the test's folder, not the machine's /tmp
+    with dask.config.set({"temporary-directory": str(tmp_path / "dask")}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                     dashboard_address=None) as cluster:
         with DaskEngine(cluster.scheduler_address) as engine:
             dask_run = optimise(problem, GA(pop_size=8), GENERATIONS, engine=engine, seed=SEED, progress=False)
     assert _comparable(dask_run) == _comparable(ga_run)
