@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import time
 
+from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .index_text import parameter_text, rms_change, rms_lines, rms_of
 from .options import add_json
@@ -39,6 +40,7 @@ def run(args) -> int:
     road = RandomRoad(road_class=args.road_class, speed=args.speed, seed=args.seed)
     samples = road_samples(road, args.step, args.duration)
     suspension = Suspension()
+    process_fmu()   # built on an installed fosusp's first use (minutes): not part of the runs' time
     start = time.perf_counter()
     results = run_fmu({"SA-FOIB": suspension, "traditional": suspension.traditional()}, samples, {},
                       recorded, progress=not args.json)
