@@ -29,9 +29,9 @@ INTEGER_ORDER_CASES = [
 
 @pytest.mark.parametrize("suspension, road", INTEGER_ORDER_CASES)
 def test_random_rms_equals_lyapunov(suspension, road):
-    # Two exact methods: the quadrature is requested to 1e-11 relative per piece and the Lyapunov solve
-    # is backward stable (~1e-14); 1e-9 leaves margin for the summation of pieces and still checks the
-    # brief's 1e-6 by three orders of magnitude.
+    # Two exact methods: the quadrature is requested to 1e-12 relative on each of its two parts and the
+    # Lyapunov solve is backward stable (~1e-14); 1e-9 leaves margin for the summation of pieces and is still
+    # three orders of magnitude below the 1e-6 the random-road checks of the FMU rest on.
     quadrature, lyapunov = random_rms(suspension, road), lyapunov_rms(suspension, road)
     for name in INDICES:
         assert getattr(quadrature, name) == pytest.approx(getattr(lyapunov, name), rel=1e-9), name

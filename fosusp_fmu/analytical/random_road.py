@@ -9,19 +9,22 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import quad
 from scipy.linalg import solve_continuous_lyapunov
 
 from ..performance import INDICES, IndexRMS
 from ..roads import RandomRoad, check_random_road
 from ..suspension import Suspension
 from .linear import check_linear, linear_gains
+from .quadrature import integrate
 
 __all__ = ["lyapunov_rms", "random_rms"]
 
 
 _BREAKS = np.geomspace(1e-2, 1e3, 16)
 """Quadrature breakpoints [Hz]: pieces of a factor 2.15 over the dynamics, then [0, 0.01] and [1e3, inf)."""
+RELATIVE_TOLERANCE = 1e-12
+"""Relative tolerance of each of the two quadratures (the pieces up to 1e3 Hz, the tail above) on each index's
+mean square (:func:`fosusp_fmu.analytical.quadrature.integrate`)."""
 
 
 def random_rms(s: Suspension, road: RandomRoad, *, caller: str = "random_rms") -> IndexRMS:
@@ -33,11 +36,13 @@ def random_rms(s: Suspension, road: RandomRoad, *, caller: str = "random_rms") -
     Convergence: G ~ f^-2 at high f.  H_SDD = -kt m1 s^2/Den ~ f^-2, H_BA = s^2 X1 ~ f^(mu-2) for mu < 2 (f^-1
     for lambda = 0) and tends to the constant kt b/(m1 m2 + b (m1 + m2)) for mu = 2, H_WDL = kt (X2 - 1) tends
     to -kt (the wheel stands still while the road moves).  The integrands therefore decay at least like
-    f^-2, and the tail is integrated exactly by QUADPACK's transformation of [1e3 Hz, inf) (no truncation).
-    At low f every H vanishes like f^2 while G stays finite.  The integral is split into [0, 0.01],
-    pieces of a factor 2.15 up to 1e3 Hz and the infinite tail, each by adaptive Gauss-Kronrod ``quad``
-    to a relative tolerance of 1e-11; against the exact Lyapunov solution (:func:`lyapunov_rms`) the
-    result agreed to better than 1e-12 relative in every case tried (about 0.1 s per call).
+    f^-2, and the tail [1e3 Hz, inf) is integrated exactly after the substitution f = 1e3 / t, t in (0, 1]
+    (no truncation; the integrand in t stays bounded).  At low f every H vanishes like f^2 while G stays finite.
+    The integral is split into [0, 0.01] and pieces of a factor 2.15 up to 1e3 Hz, then the tail, the three
+    indices at once by the vectorised adaptive Gauss rule of :func:`fosusp_fmu.analytical.quadrature.integrate`
+    to a relative tolerance of :data:`RELATIVE_TOLERANCE` on each part; against the exact Lyapunov solution
+    (:func:`lyapunov_rms`) the result agreed to better than 1e-12 relative in every case tried, and with
+    scipy's adaptive ``quad`` on the same pieces (1e-11 per piece, 35 times slower) to 5e-16.
     Raises ValueError for a switching suspension and TypeError for another road than a :class:`RandomRoad`,
     naming ``caller`` (the public function the user called).
     """
@@ -45,12 +50,15 @@ def random_rms(s: Suspension, road: RandomRoad, *, caller: str = "random_rms") -
                             "fosusp_fmu.indices.rms_interval (batch means)")
     check_random_road(road, caller)
 
-    def integrand(f: float, name: str) -> float:
-        return abs(getattr(linear_gains(s, f), name)[0]) ** 2 * float(road.psd(f))
+    def integrand(f: np.ndarray) -> np.ndarray:
+        gains = linear_gains(s, f)
+        return np.abs([getattr(gains, name) for name in INDICES]) ** 2 * road.psd(f)
 
-    edges = np.concatenate(([0.0], _BREAKS, [np.inf]))
-    mean_squares = [sum(quad(integrand, lo, hi, args=(name,), epsabs=0.0, epsrel=1e-11, limit=200)[0]
-                        for lo, hi in zip(edges[:-1], edges[1:])) for name in INDICES]
+    def tail(t: np.ndarray) -> np.ndarray:   # f = F / t on t in (0, 1]: df = F / t^2 dt
+        return integrand(_BREAKS[-1] / t) * (_BREAKS[-1] / t ** 2)
+
+    mean_squares = (integrate(integrand, np.concatenate(([0.0], _BREAKS)), RELATIVE_TOLERANCE)
+                    + integrate(tail, [0.0, 1.0], RELATIVE_TOLERANCE))
     return IndexRMS(*(math.sqrt(v) for v in mean_squares))
 
 

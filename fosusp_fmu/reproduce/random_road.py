@@ -8,7 +8,6 @@ and the paper's P-FOIB.
 """
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Dict, List, Tuple
@@ -31,7 +30,7 @@ PAIRED = ("Figure 14", "Figure 15")
 
 def exact_rms(s: Suspension, road: RandomRoad) -> IndexRMS:
     """Exact stationary RMS of a linear suspension on ``road``'s spectrum: the same for every realisation
-    (seed), so one computation serves them all (cached; about 0.14 s of quadrature each)."""
+    (seed), so one computation serves them all (cached; a few milliseconds of quadrature each)."""
     return _spectrum_rms(s, replace(road, seed=0))
 
 
@@ -95,15 +94,9 @@ def random_road_study(column: ModelColumn, settings: Settings, runs: Runs) -> Ra
     passive = [_passive_counterpart(s) for figure in PAIRED for s in plan[figure][2]]
     everything = [s for *_, cases in plan.values() for s in cases] + list(references.values()) + passive
     linear = [_passive_counterpart(s) for *_, cases in plan.values() for s in cases] + list(references.values())
-    # the exact RMS (quadrature in this process, as long as the FMU runs) while the workers run the FMU
-    background = ThreadPoolExecutor(max_workers=1)
-    try:
-        exact_future = background.submit(lambda: {s: exact_rms(s, column.road) for s in dict.fromkeys(linear)})
-        done = dict(zip(everything, runs.road(everything, column.road, settings.batches, settings.batch_length,
-                                              spectra=False)))
-        exact = exact_future.result()
-    finally:
-        background.shutdown(wait=False, cancel_futures=True)
+    exact = {s: exact_rms(s, column.road) for s in dict.fromkeys(linear)}
+    done = dict(zip(everything, runs.road(everything, column.road, settings.batches, settings.batch_length,
+                                          spectra=False)))
     sweeps = {figure: RoadSweep(figure, column.name, parameter, tuple(values), cases, [done[s] for s in cases],
                                 [exact[_passive_counterpart(s)] for s in cases],
                                 [done[_passive_counterpart(s)] for s in cases] if figure in PAIRED else [])
