@@ -252,17 +252,19 @@ def test_valve_mode_changes_per_cycle_are_a_property_of_the_motion(mu, lambda_ma
     assert coarse_events == pytest.approx(4.0, abs=0.5) and fine_events == pytest.approx(4.0, abs=0.5), counts
 
 
+@pytest.mark.parametrize("short_steps", [0, 3], ids=["regular", "recent-intervals"])
 @pytest.mark.parametrize("memory", [0, 1])
-def test_a_diverging_step_is_undone_with_its_memory(memory):
+def test_a_diverging_step_is_undone_with_its_memory(memory, short_steps):
     """A step into a non-finite state raises DivergenceError and leaves everything as it was: the node
     values, the valve and the fractional memory (the fast memory's vector is restored by the kernel, the
-    exact memory's intervals by the car), exactly."""
+    exact memory's intervals by the car), exactly: after regular steps (the diverging step's two substeps
+    take the fast memory's regular path) and after short ones (several recent intervals)."""
     from safoib_core.quarter_car import DivergenceError
 
     car = QuarterCar(SuspensionParameters(mu=1.6, lambda_max=0.3, lambda_min=0.05, fractional_memory=memory))
     for k in range(40):
         car.advance(0.01 * math.sin(0.3 * k), 1e-3)
-    for _ in range(3):   # short steps: the fast memory holds several recent intervals
+    for _ in range(short_steps):   # short steps: the fast memory holds several recent intervals
         car.advance(0.0, 1e-7)
     car.set_state(edited(car.get_state(), lambda s: s.double("v1", 1e308)))   # finite, but the next step overflows
     before = car.get_state()

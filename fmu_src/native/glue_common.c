@@ -8,7 +8,7 @@
 
 int glue_kind_of(unsigned vr, int *index)
 {
-    unsigned n_parameters = (unsigned)fosusp_parameter_count();
+    const unsigned n_parameters = FOSUSP_PARAMETER_COUNT;
     if (vr < n_parameters) {
         *index = (int)vr;
         return KIND_PARAMETER;
@@ -42,14 +42,14 @@ int glue_type_of(unsigned vr)
     switch (glue_kind_of(vr, &i)) {
     case KIND_PARAMETER: return fosusp_parameter(i)->type;
     case KIND_INPUT: return FOSUSP_REAL;
-    case KIND_OUTPUT: return fosusp_output(i)->type;
+    case KIND_OUTPUT: return i < FOSUSP_REAL_OUTPUT_COUNT ? FOSUSP_REAL : FOSUSP_INTEGER;   /* Real ones first */
     default: return -1;
     }
 }
 
 unsigned glue_last_reference(void)
 {
-    return (unsigned)(fosusp_parameter_count() + fosusp_output_count());
+    return (unsigned)(FOSUSP_PARAMETER_COUNT + FOSUSP_OUTPUT_COUNT);
 }
 
 const char *glue_category(int status)
@@ -159,7 +159,7 @@ static int update_outputs(GlueVariables *vars, char *message, size_t size)
 
 static double value_of(const GlueVariables *vars, unsigned vr)
 {
-    int i, n_reals = fosusp_real_output_count();
+    int i, n_reals = FOSUSP_REAL_OUTPUT_COUNT;
     switch (glue_kind_of(vr, &i)) {
     case KIND_PARAMETER: return vars->parameters[i];
     case KIND_INPUT: return vars->x0;

@@ -15,7 +15,7 @@
 /* the parameters, in the order of the table (parameters.c) */
 enum { P_M1, P_M2, P_K1, P_KT, P_C, P_MU, P_LAMBDA_MAX, P_LAMBDA_MIN, P_CONTROL, P_VALVE_TIME_CONSTANT,
        P_INTERNAL_STEP, P_FRACTIONAL_MEMORY, P_MEMORY_TOLERANCE, P_MEMORY_HORIZON, PARAMETER_COUNT };
-enum { OUTPUT_COUNT = 15, REAL_OUTPUT_COUNT = 12 };
+enum { OUTPUT_COUNT = FOSUSP_OUTPUT_COUNT, REAL_OUTPUT_COUNT = FOSUSP_REAL_OUTPUT_COUNT };
 
 /* the fast memory's exponentials cover distances from internal_step / MEMORY_RANGE_DIVISOR on; the
    intervals younger than that are integrated exactly, so shorter substeps need no smaller range */

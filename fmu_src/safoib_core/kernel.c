@@ -123,23 +123,29 @@ void soe_coefficients(const Memory *m, double dt, Coefficients *c)
     c->dt = dt;
 }
 
+/* sum_i wdecay_i u_i in four partial sums: one running sum is a chain of dependent additions (about 80 of
+   them), which was the longest part of a substep; four chains run side by side (a step costs 0.32 us instead
+   of 0.42).  regular_push takes the same sums in the same order, so a sum it took is this one to the bit. */
+static double history_sum(const double *wdecay, const double *u, int size)
+{
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= size; i += 4) {
+        part[0] += wdecay[i] * u[i];
+        part[1] += wdecay[i + 1] * u[i + 1];
+        part[2] += wdecay[i + 2] * u[i + 2];
+        part[3] += wdecay[i + 3] * u[i + 3];
+    }
+    for (; i < size; i++)
+        part[0] += wdecay[i] * u[i];
+    return (part[0] + part[1]) + (part[2] + part[3]);
+}
+
 /* Fast memory: I^beta of the committed past at dt after the node (m->use holds the coefficients of dt). */
 double memory_history(const Memory *m, double dt)
 {
     const Coefficients *c = m->use;
-    /* four partial sums: one running sum is a chain of dependent additions (about 80 of them), which was
-       the longest part of a substep; four chains run side by side (a step costs 0.32 us instead of 0.42) */
-    double part[4] = {0.0, 0.0, 0.0, 0.0};
-    int i = 0;
-    for (; i + 4 <= m->size; i += 4) {
-        part[0] += c->wdecay[i] * m->u[i];
-        part[1] += c->wdecay[i + 1] * m->u[i + 1];
-        part[2] += c->wdecay[i + 2] * m->u[i + 2];
-        part[3] += c->wdecay[i + 3] * m->u[i + 3];
-    }
-    for (; i < m->size; i++)
-        part[0] += c->wdecay[i] * m->u[i];
-    double history = (part[0] + part[1]) + (part[2] + part[3]);
+    double history = m->summed == c ? m->sum : history_sum(c->wdecay, m->u, m->size);
     if (m->recent == 1 && m->length[0] == dt) {        /* regular steps: the newest interval alone */
         history += c->prev_start * m->start[0] + c->prev_end * m->end[0];
     } else {
@@ -152,7 +158,7 @@ double memory_history(const Memory *m, double dt)
     return history;
 }
 
-/* Keep what a step may change (MemoryMark) and put it back. */
+/* Keep what a step may change (MemoryMark; the history vector by Memory.marked) and put it back. */
 void memory_mark(Memory *m, MemoryMark *mark)
 {
     size_t bytes = (size_t)m->recent * sizeof(double);
@@ -161,7 +167,7 @@ void memory_mark(Memory *m, MemoryMark *mark)
     memcpy(mark->start, m->start, bytes);
     memcpy(mark->end, m->end, bytes);
     memcpy(mark->age, m->age, bytes);
-    memcpy(m->backup, m->u, (size_t)m->size * sizeof(double));
+    m->marked = 1;
 }
 
 void memory_rewind(Memory *m, const MemoryMark *mark)
@@ -172,7 +178,28 @@ void memory_rewind(Memory *m, const MemoryMark *mark)
     memcpy(m->start, mark->start, bytes);
     memcpy(m->end, mark->end, bytes);
     memcpy(m->age, mark->age, bytes);
-    memcpy(m->u, m->backup, (size_t)m->size * sizeof(double));
+    if (!m->marked) {   /* changed since the mark: the marked vector is in the other buffer */
+        double *kept = m->backup;
+        m->backup = m->u;
+        m->u = kept;
+        m->marked = 1;
+    }
+    m->summed = NULL;
+}
+
+/* The buffer a change of the history vector writes into: u itself, or, first after memory_mark, the other
+   buffer, which becomes u (the marked vector, read as *old, stays untouched in backup). */
+static double *changed_vector(Memory *m, const double **old)
+{
+    *old = m->u;
+    m->summed = NULL;
+    if (m->marked) {
+        double *fresh = m->backup;
+        m->backup = m->u;
+        m->u = fresh;
+        m->marked = 0;
+    }
+    return m->u;
 }
 
 /* Remove recent interval j (the later ones move up). */
@@ -221,21 +248,54 @@ static void merge_shortest(Memory *m)
     drop_recent(m, j + 1);
 }
 
+/* A regular step's push: the interval before ages by dt and is folded into u (from the values of *old), and
+   the next history's sum is taken in the same loop, by history_sum's partial sums in its order. */
+static void regular_push(Memory *m, const Coefficients *c)
+{
+    const double *old;
+    double *u = changed_vector(m, &old);
+    double s = m->start[0], e = m->end[0];
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    const double *decay = c->decay, *fold_p = c->fold_p, *fold_q = c->fold_q, *wdecay = c->wdecay;
+    for (; i + 4 <= m->size; i += 4) {
+        double v0 = decay[i] * old[i] + fold_p[i] * s + fold_q[i] * e;
+        double v1 = decay[i + 1] * old[i + 1] + fold_p[i + 1] * s + fold_q[i + 1] * e;
+        double v2 = decay[i + 2] * old[i + 2] + fold_p[i + 2] * s + fold_q[i + 2] * e;
+        double v3 = decay[i + 3] * old[i + 3] + fold_p[i + 3] * s + fold_q[i + 3] * e;
+        u[i] = v0;
+        u[i + 1] = v1;
+        u[i + 2] = v2;
+        u[i + 3] = v3;
+        part[0] += wdecay[i] * v0;
+        part[1] += wdecay[i + 1] * v1;
+        part[2] += wdecay[i + 2] * v2;
+        part[3] += wdecay[i + 3] * v3;
+    }
+    for (; i < m->size; i++) {
+        double v = c->decay[i] * old[i] + c->fold_p[i] * s + c->fold_q[i] * e;
+        u[i] = v;
+        part[0] += c->wdecay[i] * v;
+    }
+    m->sum = (part[0] + part[1]) + (part[2] + part[3]);
+    m->summed = c;
+}
+
 /* Fast memory: commit a substep of length dt on which g went linearly from start to end. */
 void memory_push(Memory *m, double dt, double start, double end)
 {
     const Coefficients *c = m->use;
     if (m->recent == 1 && m->length[0] == dt && dt >= m->tau_min) {
         /* regular steps: the interval before ages by dt and is folded; the new one is the newest */
-        double s = m->start[0], e = m->end[0];
-        for (int i = 0; i < m->size; i++)
-            m->u[i] = c->decay[i] * m->u[i] + c->fold_p[i] * s + c->fold_q[i] * e;
+        regular_push(m, c);
         m->start[0] = start;
         m->end[0] = end;
         return;
     }
+    const double *old;
+    double *u = changed_vector(m, &old);
     for (int i = 0; i < m->size; i++)
-        m->u[i] *= c->decay[i];
+        u[i] = old[i] * c->decay[i];
     for (int j = 0; j < m->recent; j++)
         m->age[j] += dt;
     if (m->recent == RECENT_CAPACITY)

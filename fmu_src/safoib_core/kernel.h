@@ -42,8 +42,13 @@ typedef struct {
     double alpha, gamma1;         /* kernel tau^-alpha / Gamma(1 - alpha); gamma1 = Gamma(1 - alpha) */
     double tau_min, tau_max, tolerance;   /* the kernel's range and accuracy (soe.c) */
     double *rates, *weights;      /* s_i, w_i */
-    double *u, *backup;           /* the history vector; scratch for undoing a diverged step */
+    double *u, *backup;           /* the history vector, and the other buffer (see MemoryMark) */
+    int marked;                   /* u is the vector memory_mark kept: the next change writes into backup and
+                                     swaps the two, so the kept one stays as it was */
     const Coefficients *use;      /* those of the substep length in use (memory_use) */
+    const Coefficients *summed;   /* the coefficients `sum` was taken with (NULL: no sum of the present u) */
+    double sum;                   /* sum_i wdecay_i u_i of the present u: the push of a regular step takes it
+                                     in its own loop, so the next substep's history need not read u again */
     Coefficients slot[COEFFICIENT_SLOTS];
     int slots, next_slot;
     /* recent intervals, oldest first: length, values of g at start and end, time from its end to the node */
@@ -52,8 +57,9 @@ typedef struct {
 } Memory;
 
 /* What a step may change in a fast memory, kept to undo a diverged step: the recent intervals (only the
-   first `recent` entries are copied, usually one) with, in the memory's own backup, the history vector.
-   Copying the whole Memory record instead (2.7 kB) was a third of the cost of a communication step. */
+   first `recent` entries are copied, usually one).  The history vector is not copied: the first change after
+   the mark writes into the memory's other buffer (Memory.marked), where the marked one then waits.  Copying
+   the whole Memory record instead (2.7 kB) was a third of the cost of a communication step. */
 typedef struct {
     int recent;
     double length[RECENT_CAPACITY], start[RECENT_CAPACITY], end[RECENT_CAPACITY], age[RECENT_CAPACITY];

@@ -72,6 +72,9 @@ FOSUSP_API Memory *fosusp_fast_memory_copy(const Memory *m)
         c->w_start = o->w_start;
         c->w_end = o->w_end;
     }
+    memcpy(copy->u, m->u, (size_t)m->size * sizeof(double));   /* the buffers may have swapped places */
+    memcpy(copy->backup, m->backup, (size_t)m->size * sizeof(double));
+    copy->marked = m->marked;
     copy->slots = m->slots;
     copy->next_slot = m->next_slot;
     copy->use = m->use ? copy->slot + (m->use - m->slot) : NULL;
@@ -101,6 +104,8 @@ FOSUSP_API const Coefficients *fosusp_memory_use(Memory *m, double dt)
     m->next_slot = (m->next_slot + 1) % COEFFICIENT_SLOTS;
     if (m->slots < COEFFICIENT_SLOTS)
         m->slots += 1;
+    if (m->summed == c)
+        m->summed = NULL;   /* the slot's coefficients change */
     soe_coefficients(m, dt, c);
     return m->use = c;
 }
@@ -192,7 +197,11 @@ FOSUSP_API int fosusp_fast_memory_kernel(const Memory *m, const double **rates, 
     *weights = m->weights;
     return m->size;
 }
-FOSUSP_API double *fosusp_fast_memory_vector(Memory *m) { return m->u; }
+FOSUSP_API double *fosusp_fast_memory_vector(Memory *m)
+{
+    m->summed = NULL;   /* the caller may write into it */
+    return m->u;
+}
 FOSUSP_API int fosusp_fast_memory_cached_lengths(const Memory *m) { return m->slots; }
 FOSUSP_API long long fosusp_exact_memory_steps(const ExactMemory *e) { return e->steps; }
 FOSUSP_API double fosusp_exact_memory_history(const ExactMemory *e, double dt) { return exact_history(e, dt); }

@@ -157,6 +157,9 @@ void core_say(char *message, size_t size, const char *format, ...)
     va_end(args);
 }
 
+/* model.h's constant is the parameter table's size (a negative array size stops the build otherwise) */
+typedef char parameter_count_matches_the_table[PARAMETER_COUNT == FOSUSP_PARAMETER_COUNT ? 1 : -1];
+
 FOSUSP_API int fosusp_parameter_count(void) { return PARAMETER_COUNT; }
 FOSUSP_API double fosusp_max_road_input(void) { return MAX_ROAD_INPUT; }
 FOSUSP_API int fosusp_output_count(void) { return OUTPUT_COUNT; }

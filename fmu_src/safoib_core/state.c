@@ -166,6 +166,8 @@ static int restore_fast_memory(Cursor *c, Memory *m, double longest, char *messa
         return FOSUSP_REFUSED;
     }
     get(c, m->u, (size_t)n * sizeof(double));
+    m->summed = NULL;
+    m->marked = 0;
     get(c, &recent, sizeof recent);
     if (c->failed || recent < 0 || recent > RECENT_CAPACITY) {
         core_say(message, size, "the state's fast memory is truncated or holds %d recent intervals (0..%d)", (int)recent,
