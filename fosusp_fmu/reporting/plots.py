@@ -5,8 +5,14 @@ general helper, :func:`index_figure`: a grid with one column per index (BA, SDD,
 named) and one row per :class:`Row`, each row a set of :class:`Curve` objects over a common x quantity.
 Two rules keep every figure readable: an axis asked to be logarithmic is drawn linear when its data
 span less than a decade (:data:`LOG_SPAN`; log ticks on a few per cent of range say nothing), and each
-row's legend sits outside its panels, so it never covers data.  The helpers only
-draw: the numbers come from the studies in :mod:`fosusp_fmu.reproduce`, which also write every plotted array to
+row's legend sits outside its panels, so it never covers data.
+
+The panels are placed by fixed margins in inches (:data:`MARGINS`), room for the legends measured, not by
+Matplotlib's constrained layout: that layout measures every tick label of every panel twice before the
+figure is drawn, which was a third of the report's drawing time; our panels all carry the same kinds of
+labels, so their room is known in advance.  For the same reason a log axis has minor grid lines at 2 and 5
+times each power of ten (:data:`MINOR_SUBS`), not at every integer multiple (each is a tick object to lay
+out).  The helpers only draw: the numbers come from the studies in :mod:`fosusp_fmu.reproduce`, which also write every plotted array to
 CSV (the GA convergence plot is :func:`fosusp_fmu.design.report.plot_convergence`).
 """
 from __future__ import annotations
@@ -21,6 +27,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.ticker import LogLocator  # noqa: E402
 
 from ..indices import INDICES  # noqa: E402
 
@@ -37,6 +44,16 @@ STYLES = {"line": dict(linestyle="-", marker=""), "dashed": dict(linestyle="--",
 """Named line styles a :class:`Curve` can ask for."""
 LOG_SPAN = 10.0
 """A logarithmic axis is kept only where the data's largest positive value exceeds this times the smallest."""
+MINOR_SUBS = (2.0, 5.0)
+"""Where a logarithmic axis has its minor ticks and grid lines: at these multiples of each power of ten."""
+MARGINS = {"left": 1.05, "edge": 0.15, "bottom": 0.6, "column_gap": 1.15, "row_gap": 0.85, "shared_row_gap": 0.45,
+           "title_line": 0.24, "panel_title": 0.3, "legend_gap": 0.12, "below_gap": 0.6}
+"""The figures' margins [in]: left of the first column (its y tick labels and y label), at the right, top and
+(under a legend there) bottom edges, below the last row (x tick labels and x label); between
+columns (the next panel's y labels) and rows (x labels and the next panel's title; rows sharing their x axis
+show no x labels but the last row's); per line of the title,
+and for the first row's panel titles; between a panel and a legend right of it, and from a panel's bottom
+edge to a legend below it."""
 
 
 @dataclass(frozen=True)
@@ -142,21 +159,22 @@ def _scale(log: bool, values: Sequence[np.ndarray]) -> str:
     return "log" if data.size and data.max() >= LOG_SPAN * data.min() else "linear"
 
 
-def _legend(axes: Sequence, vertical: bool, below: bool = False) -> None:
+def _legend(axes: Sequence, vertical: bool, below: bool = False):
     """One legend for the panels ``axes`` of a row (labels in drawing order, each once), outside them: right of
     the row (``vertical``: of its first panel), or ``below`` its last panel (a column of panels with another
-    column right of it)."""
+    column right of it).  Returns it (None: no labelled curve)."""
     handles: dict = {}
     for ax in axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, handle)
     if handles and below:
-        axes[-1].legend(list(handles.values()), list(handles), fontsize=7, loc="upper center", ncol=2,
-                        bbox_to_anchor=(0.5, -0.35), borderaxespad=0.0)
-    elif handles:
+        return axes[-1].legend(list(handles.values()), list(handles), fontsize=7, loc="upper center", ncol=2,
+                               bbox_to_anchor=(0.5, -0.35), borderaxespad=0.0)
+    if handles:
         anchor = axes[0] if vertical else axes[-1]
-        anchor.legend(list(handles.values()), list(handles), fontsize=7, loc="upper left",
-                      bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        return anchor.legend(list(handles.values()), list(handles), fontsize=7, loc="upper left",
+                             bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    return None
 
 
 def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, names: Sequence[str]) -> Path:
@@ -165,7 +183,8 @@ def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, n
     size = ((10.5 if n == 1 else 7.0) * n, 3.0 * len(names) + (1.2 if n > 1 else 0.0)) if vertical else \
         (4.7 * len(names) + 3.0, 3.9 * n)
     fig, axes = plt.subplots(*shape, figsize=size, squeeze=False, sharex="col" if vertical else False,
-                             sharey="row" if vertical and n > 1 else False, layout="constrained")
+                             sharey="row" if vertical and n > 1 else False)
+    legends = []
     for r, row in enumerate(rows):
         panels = []
         for i, name in enumerate(names):
@@ -180,8 +199,7 @@ def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, n
             if name in row.vlines:
                 ax.axvline(row.vlines[name], color="0.3", linewidth=0.8, linestyle="-.")
             drawn = [c for c in row.curves if name in c.y]
-            ax.set_xscale(_scale(row.logx, [c.x for c in drawn]))
-            ax.set_yscale(_scale(row.logy, [c.y[name] for c in drawn]))
+            _set_scales(ax, _scale(row.logx, [c.x for c in drawn]), _scale(row.logy, [c.y[name] for c in drawn]))
             ax.set_ylabel(row.ylabels[name])
             if not vertical or i == len(names) - 1:
                 ax.set_xlabel(row.xlabel)
@@ -189,9 +207,51 @@ def _index_figure(path: Path, rows: Sequence[Row], title: str, vertical: bool, n
             panel = f"{short}: {row.title}" if row.title else full
             ax.set_title(f"{panel}: {row.panel_notes[name]}" if name in row.panel_notes else panel, fontsize=9)
             ax.grid(True, which="both", alpha=0.3)
-        _legend(panels, vertical, below=vertical and n > 1)
-    fig.suptitle(textwrap.fill(title, int(11 * size[0])))
+        legends.append(_legend(panels, vertical, below=vertical and n > 1))
+    title = textwrap.fill(title, int(11 * size[0]))
+    fig.suptitle(title, y=1.0 - MARGINS["edge"] / size[1], va="top")
+    _place(fig, axes, [legend for legend in legends if legend is not None], title.count("\n") + 1,
+           below=vertical and n > 1, shared_x=vertical)
     return _save(fig, path)
+
+
+def _set_scales(ax, xscale: str, yscale: str) -> None:
+    """The axis scales, with the minor ticks of a log axis at :data:`MINOR_SUBS`."""
+    ax.set_xscale(xscale)
+    ax.set_yscale(yscale)
+    for axis, scale in ((ax.xaxis, xscale), (ax.yaxis, yscale)):
+        if scale == "log":
+            axis.set_minor_locator(LogLocator(subs=MINOR_SUBS))
+
+
+def _place(fig, axes: np.ndarray, legends: Sequence, title_lines: int, below: bool, shared_x: bool) -> None:
+    """Place the grid of panels ``axes`` by :data:`MARGINS` and the room the legends take: right of the grid,
+    as wide as the widest legend there, or (``below``) under it, as high as the highest, each legend then
+    moved to :data:`MARGINS`' distance below its panel.  ``shared_x``: the rows share their x axes."""
+    width, height = fig.get_size_inches()
+    renderer = fig.canvas.get_renderer()
+    sizes = [legend.get_window_extent(renderer) for legend in legends]
+    right, bottom = MARGINS["edge"], MARGINS["bottom"]
+    if below:
+        bottom = max([bottom] + [MARGINS["below_gap"] + box.height / fig.dpi + MARGINS["edge"] for box in sizes])
+    else:
+        right += max([0.0] + [MARGINS["legend_gap"] + box.width / fig.dpi for box in sizes])
+    top = MARGINS["edge"] + title_lines * MARGINS["title_line"] + MARGINS["panel_title"]
+    rows, columns = axes.shape
+    row_gap = MARGINS["shared_row_gap" if shared_x else "row_gap"]
+    panel_width = (width - MARGINS["left"] - right - (columns - 1) * MARGINS["column_gap"]) / columns
+    panel_height = (height - top - bottom - (rows - 1) * row_gap) / rows
+    if panel_width <= 0.0 or panel_height <= 0.0:
+        raise ValueError(f"a {width:g} x {height:g} in figure of {rows} x {columns} panels leaves them no room beside "
+                         f"its margins and legends ({right:.2f} in right, {bottom:.2f} in below)")
+    fig.subplots_adjust(left=MARGINS["left"] / width, right=1.0 - right / width, bottom=bottom / height,
+                        top=1.0 - top / height, wspace=MARGINS["column_gap"] / panel_width,
+                        hspace=row_gap / panel_height)
+    for legend in legends:
+        if below:
+            legend.set_bbox_to_anchor((0.5, -MARGINS["below_gap"] / panel_height))
+        else:
+            legend.set_bbox_to_anchor((1.0 + MARGINS["legend_gap"] / panel_width, 1.0))
 
 
 def _save(fig, path: Path) -> Path:
