@@ -29,6 +29,10 @@ GROUP_TIMEOUT = 10.0    # s: longest wait for every process of the group to be g
 # each run about 5 s on the 2-core machine (100 substeps per 1 ms step), so that 1 s past its progress line is well
 # inside it (at 20 substeps the SA-FOIB run took 1 s, and an interrupt 1 s in could land in the next run)
 LONG_SIMULATE = ["simulate", "--duration", "300", "--internal-step", "1e-5", "--out", "out"]
+LONG_SWEEP = ["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "24", "--internal-step", "1e-5", "--workers", "2",
+              "--out", "out"]
+"""A sweep whose runs take 2-3 s on two workers (50 substeps per step): an interrupt a second into them lands
+inside them, well before its files are written (at the default substep they took 0.3 s)."""
 
 
 class Command:
@@ -141,8 +145,7 @@ def test_an_interrupted_run_leaves_the_previous_result_whole(tmp_path, fmu_path)
 @pytest.mark.parametrize("moment", [dict(after=0.2), dict(stage="frequency sweep", after=1.0)],
                          ids=["starting", "workers-running"])
 def test_sweep_with_two_workers_interrupted_leaves_no_worker(tmp_path, fmu_path, moment):
-    interrupted(["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "24", "--workers", "2", "--out", "out"],
-                tmp_path, **moment)
+    interrupted(LONG_SWEEP, tmp_path, **moment)
 
 
 OPTIMISE = ["optimise", "--population", "6", "--generations", "20", "--duration", "20", "--transient", "1",
@@ -266,8 +269,7 @@ def test_sigterm_to_the_process_exits_143_says_which_run_and_writes_nothing(tmp_
 
 def test_sigterm_to_the_group_ends_a_sweep_and_its_workers(tmp_path, fmu_path):
     """A batch system signals the whole process group: the workers end at once, the parent cleans up."""
-    command = Command(["sweep", "--fmin", "0.5", "--fmax", "3", "--points", "24", "--workers", "2", "--out", "out"],
-                      tmp_path)
+    command = Command(LONG_SWEEP, tmp_path)
     command.wait_for("frequency sweep")
     time.sleep(1.0)
     os.killpg(command.proc.pid, signal.SIGTERM)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import ctypes
 import multiprocessing
 import signal
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any, Callable, Dict, List, Sequence
 
@@ -44,7 +45,9 @@ def _no_setup() -> None:
 
 
 def _terminate(workers: Sequence[multiprocessing.process.BaseProcess], grace: float = 5.0) -> None:
-    """End worker processes: SIGTERM, then SIGKILL for any still alive after ``grace`` seconds."""
+    """End worker processes: SIGTERM, then SIGKILL for any still alive after ``grace`` seconds.  Returns once
+    each is known to have ended: the pool's own thread may reap a worker first (its wait then returns nothing
+    here), and sets the exit code a moment later."""
     for process in workers:
         process.terminate()
     for process in workers:
@@ -52,6 +55,9 @@ def _terminate(workers: Sequence[multiprocessing.process.BaseProcess], grace: fl
         if process.is_alive():
             process.kill()
             process.join()
+    deadline = time.monotonic() + grace
+    while any(process.is_alive() for process in workers) and time.monotonic() < deadline:
+        time.sleep(0.005)
 
 
 def map_in_workers(function: Callable[..., Any], jobs: Sequence[tuple], workers: int,
