@@ -5,8 +5,8 @@ text it produced (``summary.json`` lists them), so a test can check that every n
 ``report.md`` was computed.  Tables carry their values to CSV unformatted.
 
 Figures are drawn last, all at once (:meth:`Report.draw_figures`), in worker processes when there are
-several: Matplotlib draws on one core, and the report's figures took 20 s of it.  The figures with the
-most data go first (a figure's data rows stand for its drawing time: the two largest took 9 of those 20 s), so
+several: Matplotlib draws on one core, and the report's figures take about 10 s of it.  The figures with the
+most data go first (a figure's data rows stand for its drawing time: the two largest take about a third), so
 that no long drawing starts when the other workers are nearly done.
 """
 from __future__ import annotations

@@ -7,7 +7,7 @@ and the correction is stated in the report (:attr:`Caption.correction`).
 
 The resolution (:class:`Settings`: record lengths, batches, sweep sizes, GA size) is ours: the paper
 gives no road speed, record length, step or noise convention.  :data:`FULL` is sized for a full report
-in about a minute on a 2-CPU machine, :data:`QUICK` for continuous integration (about 20 s).
+in under a minute on a 2-CPU machine, :data:`QUICK` for continuous integration (about 20 s).
 """
 from __future__ import annotations
 
@@ -196,9 +196,9 @@ on 45 s records (40 s after the transient, in 4 batches) with the plain estimato
 on 35 s records was wider than the plain one's on 45 s for each of the four designs measured, and on 65 s it
 was about the plain one's on 100 s (benchmarks/results/controlled_objective.md).
 
-Measured on the idle 2-CPU machine (benchmarks/results/reproduce_full.md): 59 s wall and 110 s of CPU in all,
-of which the two design studies (each a GA at the paper's size and the compared suspensions) take 27 s wall and
-51 s of CPU."""
+Measured on the idle 2-CPU machine (benchmarks/results/reproduce_full.md): 41 s wall and 76 s of CPU in all,
+of which the two design studies (each a GA at the paper's size and the compared suspensions) take 20 s wall and
+38 s of CPU."""
 
 QUICK = Settings(
     name="quick", harmonic_frequencies=tuple(np.geomspace(0.7, 16.0, 9)),
