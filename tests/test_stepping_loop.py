@@ -13,7 +13,7 @@ from fosusp_fmu.fmi import stepping
 from fosusp_fmu.fmi.session import INTEGER_OUTPUT_NAMES, FmuError, FmuSession
 from fosusp_fmu.packaging.native_fmu import ensure_native_fmu
 from fosusp_fmu.packaging.pythonfmu_fmu import ensure_fmu
-from fosusp_fmu.packaging.stepping_loop import build_stepping_loop, host_platform, library_suffix
+from fosusp_fmu.packaging.stepping_loop import SOURCE, build_stepping_loop, host_platform, library_suffix
 from fosusp_fmu.packaging.zig_cc import compile_library
 from fosusp_fmu.packaging.native_fmu import fmi_headers
 from fosusp_fmu.performance import INDICES
@@ -101,7 +101,7 @@ def test_progress_comes_every_block_and_at_the_end_with_the_compiled_loop(sessio
 def test_the_python_loop_runs_where_the_library_is_missing_or_built_from_other_sources(tmp_path, compiled_loop):
     assert stepping.load_compiled_loop(tmp_path / "missing.so") is None
     stale = tmp_path / ("stale" + library_suffix())
-    compile_library([stepping.SOURCE], stale, host_platform(), include=[fmi_headers()],
+    compile_library([SOURCE], stale, host_platform(), include=[fmi_headers()],
                     defines={"FOSUSP_SOURCE_DIGEST": '"0000"'})
     assert stepping.load_compiled_loop(stale) is None
     copy = tmp_path / ("current" + library_suffix())

@@ -20,7 +20,7 @@ from ..fmi.fmu_choice import process_fmu
 from ..suspension import Suspension
 from .errors import UsageError
 from .refusals import refuse_chosen, refuse_valve_options
-from .values import WORKERS_PER_CPU, count, finite, flag, positive, workers
+from .values import WORKERS_PER_CPU, finite, flag, positive, workers
 
 PARAMS_LIMIT = 1 << 20
 """Largest ``--params`` file read [bytes] (a template of every parameter is about 3 KiB)."""

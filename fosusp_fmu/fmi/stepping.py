@@ -23,7 +23,7 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
-from ..packaging.stepping_loop import LIBRARY, SOURCE, source_digest
+from ..packaging.stepping_loop import LIBRARY, source_digest
 
 __all__ = ["AT_POINT", "AT_STEP", "COMPILED_REPORT_EVERY", "REPORT_EVERY", "STEPPINGS", "CompiledStepper", "Failure",
            "PythonStepper", "RunBuffers", "fmi_function_addresses", "load_compiled_loop"]
