@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 
+from fosusp_fmu.fmi import unpack
 from fosusp_fmu.fmi.unpack import FALLBACKS, is_safe_folder, unpack_root
 
 HARNESS = """
@@ -74,3 +75,30 @@ def test_no_safe_writable_folder_is_refused_naming_each_candidate(tmp_path):
     assert f"{str(unsafe)!r}: a character other than ASCII letters" in message
     assert f"{str(missing)!r}: not a writable folder" in message
     assert "set TMPDIR" in message
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_stop_signal_during_the_removal_waits_until_the_folder_is_gone(tmp_path, monkeypatch, signum):
+    # The process's folder is removed as the process ends; Ctrl-C (or SIGTERM) then must not stop the removal
+    # half-way: the signal arrives while the first file is deleted, the whole folder goes, and only then does
+    # the signal take effect (here: the test's own handler records it).
+    folder = tmp_path / "process"
+    for k in range(5):
+        (folder / f"sub{k}").mkdir(parents=True)
+        (folder / f"sub{k}" / "file").write_text("x")
+    real_unlink, seen = os.unlink, []
+
+    def unlink_with_a_signal(path, *args, **kwargs):
+        if not seen:
+            seen.append("signal sent")
+            os.kill(os.getpid(), signum)
+        return real_unlink(path, *args, **kwargs)
+
+    monkeypatch.setattr(os, "unlink", unlink_with_a_signal)
+    delivered = []
+    previous = signal.signal(signum, lambda number, frame: delivered.append(folder.exists()))
+    try:
+        unpack.remove_folder(str(folder))
+    finally:
+        signal.signal(signum, previous)
+    assert seen == ["signal sent"] and delivered == [False] and not folder.exists()

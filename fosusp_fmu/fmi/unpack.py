@@ -13,6 +13,8 @@ one folder per process tree, :func:`process_folder`, which the process that made
 (normally, by an exception, after Ctrl-C; :mod:`multiprocessing`'s exit hook, which runs in the main process and
 in every worker process that ends normally).  Forked workers inherit their parent's folder, so the parent's
 exit removes what a worker it terminated left; a spawned worker (Dask, a spawn pool) makes and removes its own.
+The removal holds Ctrl-C and SIGTERM back until it is done (:func:`remove_folder`): one arriving as the process
+ends would otherwise stop it half-way and leave part of the folder behind.
 """
 from __future__ import annotations
 
@@ -20,13 +22,15 @@ import multiprocessing.util
 import os
 import re
 import shutil
+import signal
 import tempfile
+import threading
 from pathlib import Path
 from typing import Optional, Sequence
 
 from fmpy import extract
 
-__all__ = ["FALLBACKS", "SAFE_PATH", "is_safe_folder", "process_folder", "unpack", "unpack_root"]
+__all__ = ["FALLBACKS", "SAFE_PATH", "is_safe_folder", "process_folder", "remove_folder", "unpack", "unpack_root"]
 
 SAFE_PATH = re.compile(r"/[A-Za-z0-9._~/ -]*")
 """An absolute path whose ``file:`` URI pythonfmu 0.7.0 decodes correctly."""
@@ -69,8 +73,26 @@ def process_folder() -> str:
     if _PROCESS_FOLDER is None or not os.path.isdir(_PROCESS_FOLDER):
         _PROCESS_FOLDER = tempfile.mkdtemp(prefix="fosusp-", dir=unpack_root())
         # a finaliser runs only in the process that registered it (a forked worker leaves its parent's folder)
-        multiprocessing.util.Finalize(None, shutil.rmtree, args=(_PROCESS_FOLDER, True), exitpriority=0)
+        multiprocessing.util.Finalize(None, remove_folder, args=(_PROCESS_FOLDER,), exitpriority=0)
     return _PROCESS_FOLDER
+
+
+def remove_folder(path: str) -> None:
+    """Remove the folder ``path`` with all it holds (nothing if it is gone), with Ctrl-C and SIGTERM held back
+    until it is: a stop signal meanwhile is recorded and raised again right after (on the main thread, where
+    Python handles signals; elsewhere the folder is removed as it is)."""
+    caught = []
+    held = {}
+    if threading.current_thread() is threading.main_thread():
+        held = {number: signal.signal(number, lambda signum, frame: caught.append(signum))
+                for number in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        shutil.rmtree(path, ignore_errors=True)
+    finally:
+        for number, handler in held.items():
+            signal.signal(number, handler if handler is not None else signal.SIG_DFL)
+        if caught:
+            signal.raise_signal(caught[0])
 
 
 def unpack(fmu: Path) -> str:
