@@ -165,8 +165,10 @@ def wine_command() -> str:
 
 def wine_environment(folder: Path) -> dict:
     """An environment for one Wine run: its own prefix under ``folder``, no Python variable, Wine's debug
-    output off."""
-    return {"PATH": "/usr/bin:/bin", "WINEPREFIX": str(folder / "wine"), "WINEDEBUG": "-all", "HOME": str(folder)}
+    output off, and ``folder`` as ``TMPDIR`` (the wineserver makes its socket folder ``TMPDIR/wine-XXXXXX``
+    and leaves it behind)."""
+    return {"PATH": "/usr/bin:/bin", "WINEPREFIX": str(folder / "wine"), "WINEDEBUG": "-all", "HOME": str(folder),
+            "TMPDIR": str(folder)}
 
 
 def windows_path(path: Path) -> str:

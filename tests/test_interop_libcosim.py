@@ -3,8 +3,10 @@
 libcosim (the Open Simulation Platform's co-simulation library, from PyPI as ``libcosimpy``) loads the
 FMU through FMI Library, extracts it itself and steps it from a worker thread.  It runs in a
 subprocess, ``tests/interop/libcosim_run.py`` (its docstring has the details), which inherits this
-process's environment unchanged: being a Python host, it needs no LD_PRELOAD, PYTHONHOME or
-PYTHONPATH, and keeping e.g. ``OPENBLAS_CORETYPE`` keeps the same BLAS kernels as here.
+process's environment but for ``TMPDIR``: being a Python host, it needs no LD_PRELOAD, PYTHONHOME or
+PYTHONPATH, and keeping e.g. ``OPENBLAS_CORETYPE`` keeps the same BLAS kernels as here.  ``TMPDIR`` is
+the test's own folder, because libcosim extracts the FMU into ``TMPDIR/libcosim_<uuid>`` and a run that
+libcosim aborts (a refused parameter) never removes that folder.
 
 Timing is matched like for like: libcosim records the outputs at ``t_0`` after initialisation with
 ``x0 = x0_initial`` and at ``t_{k+1}`` right after ``doStep(t_k, .)`` with the input held over that step
@@ -98,7 +100,8 @@ def run_libcosim(fmu: Path, suspension: Suspension, held: np.ndarray, x0_initial
     cmd = [sys.executable, str(SCRIPT), str(fmu), "--params", json.dumps(params), "--road", str(road_file),
            "--x0-initial", repr(x0_initial), "--step", repr(STEP), "--steps", str(held.size),
            "--out", str(out_file)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=dict(os.environ))
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ, TMPDIR=str(workdir)))
     data = dict(np.load(out_file)) if proc.returncode == 0 and out_file.exists() else None
     return proc, data
 
