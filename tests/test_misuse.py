@@ -304,6 +304,24 @@ def _diverge(host):
     return fmu, good, expected
 
 
+def test_a_diverged_step_leaves_the_state_as_it_was_to_the_byte(host):
+    """The undone step puts back every part of the state, the fractional memory's history vector included
+    (the step writes it into the memory's other buffer, which the undo swaps back): the state serialised
+    before the diverging step and after it are the same bytes."""
+    fmu = host.ready(name="diverge")
+    host.run(fmu, 20)
+    blob = bytes(fmu.serializeFMUstate(fmu.getFMUstate()))
+    fmu.setFMUstate(fmu.deSerializeFMUstate(edited(blob, lambda s: s.double("v1", 1e308))))
+    fmu.setReal([host.vr["x0"]], [0.0])
+    before = bytes(fmu.serializeFMUstate(fmu.getFMUstate()))
+    expect_discard(fmu.doStep, 20e-3, 1e-3)
+    expect_discard(fmu.doStep, 20e-3, 1e-3)      # and again, from the state the first undo put back
+    after = bytes(fmu.serializeFMUstate(fmu.getFMUstate()))
+    host.messages()
+    host.free(fmu)
+    assert after == before
+
+
 def test_divergence_is_discarded_the_step_undone_and_a_saved_state_recovers(host):
     """A step into a non-finite state is discarded like any other refusal: the state stays as it was (so it
     can still be read and serialised), the same step is refused again, and a saved good state recovers."""
