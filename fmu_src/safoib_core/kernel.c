@@ -273,9 +273,9 @@ static void regular_push(Memory *m, const Coefficients *c)
         part[3] += wdecay[i + 3] * v3;
     }
     for (; i < m->size; i++) {
-        double v = c->decay[i] * old[i] + c->fold_p[i] * s + c->fold_q[i] * e;
+        double v = decay[i] * old[i] + fold_p[i] * s + fold_q[i] * e;
         u[i] = v;
-        part[0] += c->wdecay[i] * v;
+        part[0] += wdecay[i] * v;
     }
     m->sum = (part[0] + part[1]) + (part[2] + part[3]);
     m->summed = c;
