@@ -7,7 +7,7 @@ and the correction is stated in the report (:attr:`Caption.correction`).
 
 The resolution (:class:`Settings`: record lengths, batches, sweep sizes, GA size) is ours: the paper
 gives no road speed, record length, step or noise convention.  :data:`FULL` is sized for a full report
-in under a minute on a 2-CPU machine, :data:`QUICK` for continuous integration (about 20 s).
+in under a minute on a 2-CPU machine, :data:`QUICK` for continuous integration (about 25 s).
 """
 from __future__ import annotations
 
